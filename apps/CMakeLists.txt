@@ -1,0 +1,1 @@
+# One executable per process or tool; each is a thin layer over the modules.

@@ -1,0 +1,56 @@
+# Helpers that give every module, app and test the same shape.
+
+set(ODAMOT_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
+
+function(odamot_target_defaults target)
+  target_compile_options(${target} PRIVATE ${ODAMOT_WARNINGS})
+  if(ODAMOT_SANITIZE)
+    target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer
+                                             -fno-sanitize-recover=undefined)
+    target_link_options(${target} PRIVATE -fsanitize=address,undefined)
+  endif()
+endfunction()
+
+# odamot_add_module(<name> SOURCES ... [PUBLIC_DEPS ...] [PRIVATE_DEPS ...])
+# Creates odamot_<name> (alias odamot::<name>) from modules/<name>/{include,src}.
+function(odamot_add_module name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
+  set(target odamot_${name})
+  add_library(${target} ${ARG_SOURCES})
+  add_library(odamot::${name} ALIAS ${target})
+  target_include_directories(${target} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+  target_link_libraries(${target} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
+  set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  odamot_target_defaults(${target})
+endfunction()
+
+# odamot_add_tests(<name> SOURCES ... [LIBS ...] [TIMEOUT s])
+# One gtest binary per module; every TEST is a ctest test.
+function(odamot_add_tests name)
+  if(NOT ODAMOT_BUILD_TESTS)
+    return()
+  endif()
+  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 300)
+  endif()
+  set(target test_${name})
+  add_executable(${target} ${ARG_SOURCES})
+  target_link_libraries(${target} PRIVATE ${ARG_LIBS} odamot::test_support GTest::gtest GTest::gmock
+                                          GTest::gtest_main)
+  odamot_target_defaults(${target})
+  gtest_discover_tests(${target}
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+    PROPERTIES TIMEOUT ${ARG_TIMEOUT}
+    DISCOVERY_TIMEOUT 60)
+endfunction()
+
+# odamot_add_app(<exe-name> SOURCES ... [LIBS ...])
+function(odamot_add_app name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS})
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+  odamot_target_defaults(${name})
+endfunction()

@@ -1,0 +1,9 @@
+#pragma once
+
+// Umbrella header of odamot::common.
+#include "odamot/common/assignment.hpp"
+#include "odamot/common/box.hpp"
+#include "odamot/common/config.hpp"
+#include "odamot/common/error.hpp"
+#include "odamot/common/header.hpp"
+#include "odamot/common/random.hpp"
