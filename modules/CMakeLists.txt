@@ -1,3 +1,16 @@
-# Modules, bottom floor first (docs/architecture.md): a module may use only
-# modules listed above it.
+# Modules, bottom floor first (docs/architecture.md). A module uses only
+# modules on lower floors; modules on one floor are independent.
+#   floor 0: common (and the generated lcmtypes)
 add_subdirectory(common)
+#   floor 1: io, features, flow, transport (the only module that knows LCM)
+add_subdirectory(io)
+add_subdirectory(features)
+add_subdirectory(flow)
+add_subdirectory(transport)
+#   floor 2: detector, proposals, eval
+add_subdirectory(detector)
+add_subdirectory(proposals)
+add_subdirectory(eval)
+#   floor 3: tracking, learning
+add_subdirectory(tracking)
+add_subdirectory(learning)

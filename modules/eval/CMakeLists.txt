@@ -1,0 +1,2 @@
+odamot_add_module(eval
+  PUBLIC_DEPS odamot::common odamot::io)

@@ -1,0 +1,2 @@
+odamot_add_module(features
+  PUBLIC_DEPS odamot::common Eigen3::Eigen opencv_core opencv_imgproc)

@@ -1,0 +1,2 @@
+odamot_add_module(io
+  PUBLIC_DEPS odamot::common ${OpenCV_LIBS})

@@ -1,0 +1,2 @@
+odamot_add_module(tracking
+  PUBLIC_DEPS odamot::common odamot::features odamot::flow odamot::detector odamot::proposals)
