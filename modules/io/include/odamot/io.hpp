@@ -1,0 +1,5 @@
+#pragma once
+
+// Umbrella header of odamot::io.
+#include "odamot/io/kitti_labels.hpp"
+#include "odamot/io/mot_format.hpp"
