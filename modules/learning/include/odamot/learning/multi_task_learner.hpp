@@ -1,0 +1,123 @@
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "odamot/common/config.hpp"
+#include "odamot/features/extractor.hpp"
+
+namespace odamot::learning {
+
+// The parameters of one linear detector: score(x) = weights . x + bias.
+struct LinearParameters {
+  Eigen::VectorXd weights;
+  double bias = 0;
+
+  double score(const Eigen::Ref<const Eigen::VectorXf>& x) const { return weights.dot(x.cast<double>()) + bias; }
+};
+
+struct LearnerParams {
+  // Paper §3.2: a new target starts from the category model (CIT, ODAMOT) or
+  // from zero (CFT).
+  bool warm_start = true;
+  // Paper Eq. 2: pull each target towards w_bar(t-1) (ODAMOT). Off: plain
+  // L2 towards zero, i.e. independent logistic regressions (CIT, CFT).
+  bool multi_task = true;
+  // Paper Eq. 4: w_bar(t) becomes the running mean of the target models
+  // (ODAMOT). Off: the category model stays the pre-trained one.
+  bool adapt_category = true;
+  // lambda of Eq. 1.
+  double lambda = 1.0;
+  // Constant SGD step (paper §5: 1e-5).
+  double learning_rate = 1e-5;
+  // Passes over the frame's samples per update.
+  int epochs = 5;
+  // Weight the positive and negative samples of each target so both classes
+  // contribute equally to its loss (one positive meets many negatives).
+  bool balance_classes = true;
+  // Count given to the pre-trained category model in Eq. 4 (N_bar(t0)); 0
+  // is the paper's choice: w_bar(t) is the mean of the instance models only.
+  double category_prior_count = 0;
+  // Seed of the SGD sample order.
+  uint64_t seed = 1;
+
+  static LearnerParams fromConfig(const ConfigSection& section);
+};
+
+// One target's training windows in one frame, already pooled (paper §3.2:
+// the estimate is the positive, negatives follow "no teleportation, no cloning").
+struct TargetSamples {
+  int target_id = -1;
+  // The target appeared in this frame: its model is initialised first.
+  bool is_new = false;
+  // The target ended in this frame: its model is dropped after the update
+  // (its past contributions to w_bar stay).
+  bool has_ended = false;
+  // Category component that detected the target; a target keeps it for life.
+  int component = 0;
+  features::DescriptorMatrix positives;
+  features::DescriptorMatrix negatives;
+};
+
+// Joint on-line learning of all target models with mean regularisation, and
+// the category adapter (paper §3.2-3.3).
+//
+// Per frame t, with w_bar(t-1) fixed, the objective of Eq. 1-2 separates into
+// one term per target i:
+//   (1/N_t) [ (1/n_i) sum_k l(x_ik, y_ik, w_i) + (lambda/2) ||w_i - w_bar_c(t-1)||^2 ]
+// so plain SGD on each target's term, in a seeded sample order, minimises the
+// joint objective (the constant 1/N_t is folded into the step). The coupling
+// between targets is w_bar, recomputed after the update by Eq. 4.
+//
+// Biases: each target's bias is learned by SGD on the loss only and is not
+// pulled towards the category bias (a target's operating point is its own);
+// the category bias is the running mean of the target biases, like the weights.
+//
+// Multi-component category models keep one running mean and count per
+// component; a target is regularised towards, and averaged into, its own.
+class MultiTaskLearner {
+ public:
+  MultiTaskLearner(LearnerParams params, std::vector<LinearParameters> category_components);
+
+  // One frame's update: initialise new targets, run SGD on all targets with
+  // samples, update the category model (Eq. 4), drop ended targets.
+  void update(const std::vector<TargetSamples>& frame_samples);
+
+  const std::vector<LinearParameters>& categoryModels() const { return category_; }
+  // N_bar(t) of component c: instance models averaged into w_bar so far.
+  double categoryCount(int component) const { return category_count_.at(component); }
+  const std::map<int, LinearParameters>& targetModels() const { return targets_; }
+  int targetComponent(int target_id) const { return target_component_.at(target_id); }
+  const LearnerParams& params() const { return params_; }
+  int framesUpdated() const { return frames_; }
+
+  // The frame objective of one target (Eq. 1-2 without the 1/N_t factor),
+  // and its gradient w.r.t. (weights, bias); exposed for tests.
+  double targetObjective(const LinearParameters& model, const TargetSamples& samples,
+                         const LinearParameters& anchor) const;
+  LinearParameters targetGradient(const LinearParameters& model, const TargetSamples& samples,
+                                  const LinearParameters& anchor) const;
+
+ private:
+  struct WeightedSample {
+    const float* x;
+    double label;
+    double weight;
+  };
+  std::vector<WeightedSample> weightedSamples(const TargetSamples& samples) const;
+  void runSgd(LinearParameters& model, const TargetSamples& samples, const LinearParameters& anchor,
+              uint64_t stream) const;
+
+  LearnerParams params_;
+  std::vector<LinearParameters> category_;
+  std::vector<double> category_count_;
+  std::map<int, LinearParameters> targets_;
+  std::map<int, int> target_component_;
+  LinearParameters zero_anchor_;
+  int frames_ = 0;
+};
+
+}  // namespace odamot::learning

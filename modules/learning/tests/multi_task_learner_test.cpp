@@ -1,0 +1,211 @@
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "odamot/common/random.hpp"
+#include "odamot/learning/multi_task_learner.hpp"
+
+namespace odamot::learning {
+namespace {
+
+constexpr int kDim = 6;
+
+features::DescriptorMatrix randomRows(Rng& rng, int rows, float offset) {
+  features::DescriptorMatrix m(rows, kDim);
+  for (int r = 0; r < rows; ++r) {
+    for (int c = 0; c < kDim; ++c) m(r, c) = static_cast<float>(rng.normal() * 0.5 + (c < 2 ? offset : 0));
+  }
+  return m;
+}
+
+TargetSamples samplesFor(int id, Rng& rng, bool is_new = false, int component = 0) {
+  TargetSamples s;
+  s.target_id = id;
+  s.is_new = is_new;
+  s.component = component;
+  s.positives = randomRows(rng, 1, 1.0f);
+  s.negatives = randomRows(rng, 8, -1.0f);
+  return s;
+}
+
+LinearParameters categoryModel() {
+  LinearParameters w;
+  w.weights = Eigen::VectorXd::LinSpaced(kDim, 0.5, -0.5);
+  w.bias = -0.25;
+  return w;
+}
+
+LearnerParams fastParams() {
+  LearnerParams p;
+  p.learning_rate = 0.05;
+  p.lambda = 0.1;
+  p.epochs = 3;
+  return p;
+}
+
+TEST(MultiTaskLearner, GradientMatchesFiniteDifferences) {
+  Rng rng(3);
+  MultiTaskLearner learner(fastParams(), {categoryModel()});
+  const TargetSamples s = samplesFor(1, rng);
+  LinearParameters model = categoryModel();
+  model.weights += Eigen::VectorXd::Constant(kDim, 0.3);
+  model.bias = 0.4;
+  LinearParameters anchor = categoryModel();
+  const LinearParameters g = learner.targetGradient(model, s, anchor);
+  const double h = 1e-6;
+  for (int i = 0; i < kDim; ++i) {
+    LinearParameters plus = model, minus = model;
+    plus.weights[i] += h;
+    minus.weights[i] -= h;
+    const double numeric = (learner.targetObjective(plus, s, anchor) - learner.targetObjective(minus, s, anchor)) / (2 * h);
+    EXPECT_NEAR(g.weights[i], numeric, 1e-6) << "weight " << i;
+  }
+  LinearParameters plus = model, minus = model;
+  plus.bias += h;
+  minus.bias -= h;
+  EXPECT_NEAR(g.bias, (learner.targetObjective(plus, s, anchor) - learner.targetObjective(minus, s, anchor)) / (2 * h),
+              1e-6);
+}
+
+TEST(MultiTaskLearner, SgdLowersTheTargetObjective) {
+  Rng rng(4);
+  LearnerParams p = fastParams();
+  p.epochs = 20;
+  MultiTaskLearner learner(p, {categoryModel()});
+  const TargetSamples s = samplesFor(1, rng, true);
+  const double before = learner.targetObjective(categoryModel(), s, categoryModel());
+  learner.update({s});
+  const double after = learner.targetObjective(learner.targetModels().at(1), s, categoryModel());
+  EXPECT_LT(after, before);
+}
+
+TEST(MultiTaskLearner, CategoryIsTheRunningMeanOfAllTargetModels) {
+  // Eq. 4 against a direct mean over the recorded history of every w_i(t).
+  Rng rng(5);
+  MultiTaskLearner learner(fastParams(), {categoryModel()});
+  Eigen::VectorXd history_sum = Eigen::VectorXd::Zero(kDim);
+  double bias_sum = 0;
+  int history_count = 0;
+  for (int frame = 0; frame < 6; ++frame) {
+    std::vector<TargetSamples> samples;
+    if (frame == 0) samples = {samplesFor(1, rng, true), samplesFor(2, rng, true)};
+    if (frame == 1 || frame == 2) samples = {samplesFor(1, rng), samplesFor(2, rng)};
+    if (frame == 2) samples.push_back(samplesFor(3, rng, true));
+    if (frame == 3) {
+      // Target 2 ends without samples; target 1 is lost (no samples either).
+      TargetSamples ended;
+      ended.target_id = 2;
+      ended.has_ended = true;
+      samples = {ended, samplesFor(3, rng)};
+    }
+    if (frame >= 4) samples = {samplesFor(1, rng), samplesFor(3, rng)};
+    learner.update(samples);
+    for (const auto& s : samples) {
+      if (s.positives.rows() + s.negatives.rows() == 0) continue;
+      history_sum += learner.targetModels().at(s.target_id).weights;
+      bias_sum += learner.targetModels().at(s.target_id).bias;
+      ++history_count;
+    }
+    EXPECT_LT((learner.categoryModels()[0].weights - history_sum / history_count).norm(), 1e-12) << frame;
+    EXPECT_NEAR(learner.categoryModels()[0].bias, bias_sum / history_count, 1e-12);
+    EXPECT_DOUBLE_EQ(learner.categoryCount(0), history_count);
+  }
+  // The ended target is gone, its contributions stay in the mean above.
+  EXPECT_EQ(learner.targetModels().count(2), 0u);
+  EXPECT_EQ(learner.targetModels().size(), 2u);
+}
+
+TEST(MultiTaskLearner, WarmStartCopiesTheComponentThatDetectedTheTarget) {
+  LearnerParams p = fastParams();
+  p.learning_rate = 0;  // look at the initialisation alone
+  LinearParameters other = categoryModel();
+  other.weights *= -2;
+  other.bias = 3;
+  MultiTaskLearner learner(p, {categoryModel(), other});
+  TargetSamples s;
+  s.target_id = 9;
+  s.is_new = true;
+  s.component = 1;
+  learner.update({s});
+  EXPECT_EQ(learner.targetModels().at(9).weights, other.weights);
+  EXPECT_EQ(learner.targetModels().at(9).bias, 3);
+  EXPECT_EQ(learner.targetComponent(9), 1);
+}
+
+TEST(MultiTaskLearner, CftStartsFromZeroAndKeepsTheCategoryFixed) {
+  Rng rng(6);
+  LearnerParams p = fastParams();
+  p.warm_start = false;
+  p.multi_task = false;
+  p.adapt_category = false;
+  LearnerParams no_sgd = p;
+  no_sgd.learning_rate = 0;
+  MultiTaskLearner init_only(no_sgd, {categoryModel()});
+  init_only.update({samplesFor(1, rng, true)});
+  EXPECT_TRUE(init_only.targetModels().at(1).weights.isZero());
+  EXPECT_EQ(init_only.targetModels().at(1).bias, 0);
+
+  MultiTaskLearner learner(p, {categoryModel()});
+  learner.update({samplesFor(1, rng, true)});
+  learner.update({samplesFor(1, rng)});
+  EXPECT_EQ(learner.categoryModels()[0].weights, categoryModel().weights);
+  EXPECT_DOUBLE_EQ(learner.categoryCount(0), 0);
+  EXPECT_FALSE(learner.targetModels().at(1).weights.isZero());
+}
+
+TEST(MultiTaskLearner, CitWarmStartsButRegularisesTowardsZero) {
+  Rng rng(7);
+  LearnerParams cit = fastParams();
+  cit.multi_task = false;
+  cit.adapt_category = false;
+  LearnerParams odamot = fastParams();
+  const TargetSamples s = samplesFor(1, rng, true);
+  MultiTaskLearner a(cit, {categoryModel()}), b(odamot, {categoryModel()});
+  a.update({s});
+  b.update({s});
+  // Same data, same order: only the regulariser's anchor differs.
+  EXPECT_GT((a.targetModels().at(1).weights - b.targetModels().at(1).weights).norm(), 1e-6);
+  EXPECT_EQ(a.categoryModels()[0].weights, categoryModel().weights);
+  EXPECT_NE(b.categoryModels()[0].weights, categoryModel().weights);
+}
+
+TEST(MultiTaskLearner, SameSeedSameModelsDifferentSeedDifferentOrder) {
+  auto run = [](uint64_t seed) {
+    Rng rng(8);
+    LearnerParams p = fastParams();
+    p.seed = seed;
+    MultiTaskLearner learner(p, {categoryModel()});
+    learner.update({samplesFor(1, rng, true), samplesFor(2, rng, true)});
+    learner.update({samplesFor(1, rng), samplesFor(2, rng)});
+    return learner.categoryModels()[0].weights;
+  };
+  EXPECT_EQ(run(1), run(1));
+  EXPECT_NE(run(1), run(2));
+}
+
+TEST(MultiTaskLearner, RejectsInconsistentInput) {
+  Rng rng(9);
+  MultiTaskLearner learner(fastParams(), {categoryModel()});
+  EXPECT_THAT([&] { learner.update({samplesFor(4, rng)}); },
+              ::testing::ThrowsMessage<std::invalid_argument>(::testing::HasSubstr("never announced as new")));
+  TargetSamples bad = samplesFor(5, rng, true);
+  bad.negatives(0, 2) = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_THAT([&] { learner.update({bad}); },
+              ::testing::ThrowsMessage<std::invalid_argument>(::testing::HasSubstr("target 5: negatives contain non-finite")));
+  TargetSamples wide = samplesFor(6, rng, true);
+  wide.positives = features::DescriptorMatrix::Zero(1, kDim + 1);
+  EXPECT_THROW(learner.update({wide}), std::invalid_argument);
+  TargetSamples comp = samplesFor(7, rng, true, 3);
+  EXPECT_THROW(learner.update({comp}), std::invalid_argument);
+}
+
+TEST(LearnerParams, ReadsItsSection) {
+  const auto p = LearnerParams::fromConfig(
+      ConfigSection::loadString("learner:\n  lambda: 0.5\n  warm_start: false\n  epochs: 2\n").section("learner"));
+  EXPECT_EQ(p.lambda, 0.5);
+  EXPECT_FALSE(p.warm_start);
+  EXPECT_EQ(p.epochs, 2);
+  EXPECT_THROW(LearnerParams::fromConfig(ConfigSection::loadString("l:\n  lamda: 1\n").section("l")), ConfigError);
+}
+
+}  // namespace
+}  // namespace odamot::learning
