@@ -35,7 +35,8 @@ KittiObject parseRow(const std::vector<std::string_view>& f, const LineRef& wher
   o.alpha = number(5);
   const double x1 = number(6), y1 = number(7), x2 = number(8), y2 = number(9);
   if (x2 < x1) {
-    throw InputError(where.file, where.line, "field 'x2': " + std::string(f[8]) + " is left of x1 " + std::string(f[6]));
+    throw InputError(where.file, where.line,
+                     "field 'x2': " + std::string(f[8]) + " is left of x1 " + std::string(f[6]));
   }
   if (y2 < y1) {
     throw InputError(where.file, where.line, "field 'y2': " + std::string(f[9]) + " is above y1 " + std::string(f[7]));

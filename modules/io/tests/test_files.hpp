@@ -7,13 +7,20 @@
 #include <string>
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 namespace odamot::io::testing {
 
-// A new empty folder under the gtest temp dir, named after the running test.
+// A new empty folder under the gtest temp dir, named after the running test
+// and the process (several build trees may run the same tests at once).
+// The folder is removed when the test binary exits.
+inline std::filesystem::path testRootDir() {
+  return std::filesystem::path(::testing::TempDir()) / ("odamot_io_" + std::to_string(::getpid()));
+}
+
 inline std::filesystem::path freshTestDir() {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const auto dir = std::filesystem::path(::testing::TempDir()) / "odamot_io" /
+  const auto dir = testRootDir() /
                    (std::string(info->test_suite_name()) + "." + info->name());
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);

@@ -3,3 +3,4 @@
 // Umbrella header of odamot::io.
 #include "odamot/io/kitti_labels.hpp"
 #include "odamot/io/mot_format.hpp"
+#include "odamot/io/sequence_source.hpp"
