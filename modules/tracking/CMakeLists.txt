@@ -1,2 +1,2 @@
 odamot_add_module(tracking
-  PUBLIC_DEPS odamot::common odamot::features odamot::flow odamot::detector odamot::proposals)
+  PUBLIC_DEPS odamot::common odamot::features odamot::flow)

@@ -3,12 +3,17 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <ostream>
 #include <stdexcept>
 
 namespace odamot {
 
 bool Box::isValid() const {
   return std::isfinite(x) && std::isfinite(y) && std::isfinite(w) && std::isfinite(h) && w > 0 && h > 0;
+}
+
+std::ostream& operator<<(std::ostream& os, const Box& b) {
+  return os << '[' << b.x << ' ' << b.y << ' ' << b.w << ' ' << b.h << ']';
 }
 
 double intersectionArea(const Box& a, const Box& b) {

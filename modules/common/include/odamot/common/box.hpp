@@ -1,5 +1,6 @@
 #pragma once
 
+#include <iosfwd>
 #include <vector>
 
 namespace odamot {
@@ -19,6 +20,9 @@ struct Box {
   bool operator==(const Box& o) const { return x == o.x && y == o.y && w == o.w && h == o.h; }
   bool operator!=(const Box& o) const { return !(*this == o); }
 };
+
+// Prints "[x y w h]" (test messages, logs).
+std::ostream& operator<<(std::ostream& os, const Box& b);
 
 double intersectionArea(const Box& a, const Box& b);
 // Intersection over union, 0 when either box is empty.
