@@ -1,0 +1,138 @@
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <functional>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <tuple>
+#include <utility>
+
+#include "odamot/transport/frame_buffer.hpp"
+#include "odamot/transport/node.hpp"
+
+namespace odamot::transport {
+
+// The inputs a stage subscribes to: channel(t + frame_offset) is needed for frame t.
+struct StageInput {
+  std::string_view channel;
+  int frame_offset = 0;
+  SubscribeOptions options{};
+};
+
+// A pipeline stage on a Node: subscribes to its inputs, collects them in a
+// FrameBuffer (keyed on each message's header.frame, never on arrival time),
+// calls `process` for every complete frame in order, and reports processing
+// time, input lag, queue depth, gaps and drops on STATUS. At the end of the
+// sequence it hands over the remaining frames and finishes the node, giving
+// up what is still incomplete after FrameBufferParams::end_timeout_s.
+//
+// Every Msgs type has a `header` (header_t). `process` may publish; an
+// exception it throws is a counted error for that frame.
+template <class... Msgs>
+class FrameStage {
+ public:
+  using Buffer = FrameBuffer<Msgs...>;
+  using Frame = typename Buffer::Frame;
+  static constexpr std::size_t kInputs = Buffer::kInputs;
+
+  FrameStage(Node& node, const std::array<StageInput, kInputs>& inputs, FrameBufferParams params,
+             std::function<void(const Frame&)> process)
+      : node_(node), buffer_(frameInputs(inputs), params), process_(std::move(process)) {
+    subscribeAll(inputs, std::make_index_sequence<kInputs>{});
+    node_.onEndOfSequence([this](const header_t& last) { onEnd(last); });
+    node_.onIdle([this] { drain(); });
+  }
+
+  FrameStage(const FrameStage&) = delete;
+  FrameStage& operator=(const FrameStage&) = delete;
+
+  const Buffer& buffer() const { return buffer_; }
+
+ private:
+  static std::array<FrameInput, kInputs> frameInputs(const std::array<StageInput, kInputs>& inputs) {
+    std::array<FrameInput, kInputs> result;
+    for (std::size_t i = 0; i < kInputs; ++i) {
+      result[i] = FrameInput{std::string(inputs[i].channel), inputs[i].frame_offset};
+    }
+    return result;
+  }
+
+  template <std::size_t... I>
+  void subscribeAll(const std::array<StageInput, kInputs>& inputs, std::index_sequence<I...>) {
+    (subscribeInput<I>(inputs[I]), ...);
+  }
+
+  template <std::size_t I>
+  void subscribeInput(const StageInput& input) {
+    using Msg = typename Buffer::template Input<I>;
+    node_.subscribe<Msg>(
+        input.channel,
+        [this](Msg msg) {
+          const int frame = msg.header.frame;
+          buffer_.template offer<I>(frame, std::move(msg), monotonicMicros());
+        },
+        input.options);
+  }
+
+  void onEnd(const header_t& last) {
+    buffer_.endAt(last.frame);
+    end_deadline_ = monotonicMicros() + static_cast<int64_t>(buffer_.schedule().params().end_timeout_s * 1e6);
+  }
+
+  void drain() {
+    FrameSchedule& schedule = buffer_.schedule();
+    if (end_deadline_ && monotonicMicros() >= *end_deadline_) {
+      schedule.flush();
+    }
+    while (auto frame = buffer_.take()) {
+      reportGaps();
+      processFrame(*frame);
+    }
+    reportGaps();
+    node_.setQueueDepth(schedule.pendingFrames());
+    if (schedule.finished()) {
+      node_.finish();
+    }
+  }
+
+  void reportGaps() {
+    for (const FrameGap& gap : buffer_.schedule().takeGaps()) {
+      const std::string frames = gap.first == gap.last
+                                     ? "frame " + std::to_string(gap.first)
+                                     : "frames " + std::to_string(gap.first) + "-" + std::to_string(gap.last);
+      node_.countDropped(gap.last - gap.first + 1, frames + " dropped: " + gap.reason);
+    }
+  }
+
+  void processFrame(const Frame& frame) {
+    const int64_t start = monotonicMicros();
+    try {
+      process_(frame);
+    } catch (const std::exception& e) {
+      node_.reportError("frame " + std::to_string(frame.frame) + ": " + e.what());
+      return;
+    }
+    const int64_t end = monotonicMicros();
+    node_.frameDone(headerOf(frame), (end - start) / 1e3, (end - frame.first_arrival) / 1e3);
+  }
+
+  // The header of the frame's first present input (one always is).
+  static header_t headerOf(const Frame& frame) {
+    std::optional<header_t> header;
+    std::apply(
+        [&](const auto&... input) {
+          ((header = !header && input ? std::optional<header_t>(input->header) : header), ...);
+        },
+        frame.inputs);
+    return *header;
+  }
+
+  Node& node_;
+  Buffer buffer_;
+  std::function<void(const Frame&)> process_;
+  std::optional<int64_t> end_deadline_;
+};
+
+}  // namespace odamot::transport

@@ -1,0 +1,177 @@
+#include "odamot/transport/frame_schedule.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+#include <utility>
+
+namespace odamot::transport {
+
+FrameBufferParams FrameBufferParams::fromConfig(const ConfigSection& section) {
+  FrameBufferParams p;
+  std::string delivery = p.delivery == Delivery::kInOrder ? "in_order" : "newest";
+  section.read("delivery", delivery, {"in_order", "newest"});
+  p.delivery = delivery == "in_order" ? Delivery::kInOrder : Delivery::kNewest;
+  section.read("first_frame", p.first_frame, Range<int>{0, 1 << 30});
+  section.read("max_pending", p.max_pending, Range<int>{1, 100000});
+  section.read("end_timeout_s", p.end_timeout_s, Range<double>{0.0, 3600.0});
+  section.finish();
+  return p;
+}
+
+FrameSchedule::FrameSchedule(std::vector<FrameInput> inputs, FrameBufferParams params)
+    : inputs_(std::move(inputs)), params_(params), next_(params.first_frame) {
+  if (inputs_.empty()) {
+    throw std::invalid_argument("FrameSchedule: a stage needs at least one input");
+  }
+  if (params_.max_pending < 1) {
+    throw std::invalid_argument("FrameSchedule: max_pending must be >= 1, got " +
+                                std::to_string(params_.max_pending));
+  }
+}
+
+bool FrameSchedule::needs(std::size_t slot, int frame) const {
+  return frame + inputs_[slot].frame_offset >= params_.first_frame;
+}
+
+bool FrameSchedule::complete(int frame, const Pending& p) const {
+  for (std::size_t s = 0; s < inputs_.size(); ++s) {
+    if (!p.present[s] && needs(s, frame)) {
+      return false;
+    }
+  }
+  return true;
+}
+
+std::string FrameSchedule::missing(int frame, const Pending* p) const {
+  std::string names;
+  for (std::size_t s = 0; s < inputs_.size(); ++s) {
+    if ((p == nullptr || !p->present[s]) && needs(s, frame)) {
+      names += (names.empty() ? "" : ", ") + inputs_[s].name;
+    }
+  }
+  return names;
+}
+
+std::string FrameSchedule::missingInputs(int frame) const {
+  const auto it = pending_.find(frame);
+  return missing(frame, it == pending_.end() ? nullptr : &it->second);
+}
+
+Offer FrameSchedule::offer(std::size_t slot, int message_frame, int64_t arrival, int* stage_frame) {
+  if (slot >= inputs_.size()) {
+    throw std::out_of_range("FrameSchedule::offer: no input " + std::to_string(slot));
+  }
+  const int frame = message_frame - inputs_[slot].frame_offset;
+  if (frame < next_ || !needs(slot, frame)) {
+    ++stale_;
+    return Offer::kStale;
+  }
+  if (last_ && frame > *last_) {
+    ++stale_;
+    return Offer::kAfterEnd;
+  }
+  auto [it, created] = pending_.try_emplace(frame);
+  Pending& p = it->second;
+  if (created) {
+    p.present.assign(inputs_.size(), false);
+    p.first_arrival = arrival;
+  }
+  if (p.present[slot]) {
+    ++duplicates_;
+    return Offer::kDuplicate;
+  }
+  p.present[slot] = true;
+  // The earliest arrival, so that the figure does not depend on arrival order.
+  p.first_arrival = std::min(p.first_arrival, arrival);
+  *stage_frame = frame;
+  return Offer::kAccepted;
+}
+
+void FrameSchedule::giveUp(int first, int last, const std::string& reason) {
+  dropped_ += last - first + 1;
+  if (!gaps_.empty() && gaps_.back().last == first - 1 && gaps_.back().reason == reason) {
+    gaps_.back().last = last;
+  } else {
+    gaps_.push_back({first, last, reason});
+  }
+}
+
+FrameHandover FrameSchedule::handOver(std::map<int, Pending>::iterator it) {
+  const FrameHandover h{it->first, it->second.first_arrival};
+  next_ = it->first + 1;
+  pending_.erase(it);
+  return h;
+}
+
+std::optional<FrameHandover> FrameSchedule::takeInOrder() {
+  while (!finished()) {
+    auto head = pending_.begin();
+    if (head != pending_.end() && head->first == next_ && complete(head->first, head->second)) {
+      return handOver(head);
+    }
+    const bool overfull = static_cast<int>(pending_.size()) > params_.max_pending;
+    if (!flushing_ && !overfull) {
+      return std::nullopt;
+    }
+    if (head == pending_.end()) {
+      if (!last_) {
+        return std::nullopt;
+      }
+      giveUp(next_, *last_, "no input arrived");
+      next_ = *last_ + 1;
+    } else if (head->first > next_) {
+      giveUp(next_, head->first - 1, "no input arrived");
+      next_ = head->first;
+    } else {
+      giveUp(next_, next_, "missing " + missing(next_, &head->second));
+      pending_.erase(head);
+      ++next_;
+    }
+  }
+  return std::nullopt;
+}
+
+std::optional<FrameHandover> FrameSchedule::takeNewest() {
+  auto newest = pending_.end();
+  for (auto it = pending_.begin(); it != pending_.end(); ++it) {
+    if (complete(it->first, it->second)) {
+      newest = it;
+    }
+  }
+  if (newest == pending_.end() || finished()) {
+    return takeInOrder();
+  }
+  const std::string superseded = "superseded by frame " + std::to_string(newest->first);
+  for (auto it = pending_.begin(); it != newest;) {
+    if (it->first > next_) {
+      giveUp(next_, it->first - 1, "no input arrived");
+    }
+    giveUp(it->first, it->first, complete(it->first, it->second) ? superseded : "missing " + missing(it->first, &it->second));
+    next_ = it->first + 1;
+    it = pending_.erase(it);
+  }
+  if (newest->first > next_) {
+    giveUp(next_, newest->first - 1, "no input arrived");
+  }
+  return handOver(newest);
+}
+
+std::optional<FrameHandover> FrameSchedule::take() {
+  return params_.delivery == Delivery::kInOrder ? takeInOrder() : takeNewest();
+}
+
+std::vector<FrameGap> FrameSchedule::takeGaps() { return std::exchange(gaps_, {}); }
+
+void FrameSchedule::endAt(int last_frame) {
+  last_ = last_ ? std::min(*last_, last_frame) : last_frame;
+  for (auto it = pending_.upper_bound(*last_); it != pending_.end();) {
+    ++stale_;
+    it = pending_.erase(it);
+  }
+}
+
+void FrameSchedule::flush() { flushing_ = true; }
+
+bool FrameSchedule::finished() const { return last_ && next_ > *last_; }
+
+}  // namespace odamot::transport

@@ -1,0 +1,231 @@
+#include <algorithm>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "odamot/common/random.hpp"
+#include "odamot/transport/frame_buffer.hpp"
+
+namespace odamot::transport {
+namespace {
+
+using ::testing::ElementsAre;
+using ::testing::HasSubstr;
+
+// The tracker's inputs, with strings standing in for the messages:
+// FEATURES(t), FLOW(t), MODELS(t-1).
+using TrackerBuffer = FrameBuffer<std::string, std::string, std::string>;
+const std::array<FrameInput, 3> kTrackerInputs{{{"FEATURES", 0}, {"FLOW", 0}, {"MODELS", -1}}};
+
+struct Message {
+  int slot;
+  int frame;
+};
+
+// What a stage saw: the frame and its inputs joined, e.g. "2:F2|W2|M1".
+std::string describe(const TrackerBuffer::Frame& f) {
+  const auto& [features, flow, models] = f.inputs;
+  return std::to_string(f.frame) + ":" + features.value_or("-") + "|" + flow.value_or("-") + "|" +
+         models.value_or("-");
+}
+
+Offer offerMessage(TrackerBuffer& buffer, const Message& m) {
+  const std::string payload = std::string(1, "FWM"[m.slot]) + std::to_string(m.frame);
+  switch (m.slot) {
+    case 0:
+      return buffer.offer<0>(m.frame, payload, 0);
+    case 1:
+      return buffer.offer<1>(m.frame, payload, 0);
+    default:
+      return buffer.offer<2>(m.frame, payload, 0);
+  }
+}
+
+// Offers the messages one by one, taking after each (as a node does), and
+// returns everything handed over.
+std::vector<std::string> feed(TrackerBuffer& buffer, const std::vector<Message>& messages) {
+  std::vector<std::string> handed;
+  for (const Message& m : messages) {
+    offerMessage(buffer, m);
+    while (auto f = buffer.take()) {
+      handed.push_back(describe(*f));
+    }
+  }
+  return handed;
+}
+
+// Every input of frames [0, frames): FEATURES and FLOW of each frame, and the
+// MODELS of each frame but the last (the tracker of frame t needs MODELS(t-1)).
+std::vector<Message> allInputs(int frames) {
+  std::vector<Message> messages;
+  for (int t = 0; t < frames; ++t) {
+    messages.push_back({0, t});
+    messages.push_back({1, t});
+    if (t + 1 < frames) {
+      messages.push_back({2, t});
+    }
+  }
+  return messages;
+}
+
+TEST(FrameBuffer, FirstFrameNeedsNoPreviousModels) {
+  TrackerBuffer buffer(kTrackerInputs, {});
+  EXPECT_EQ(offerMessage(buffer, {0, 0}), Offer::kAccepted);
+  EXPECT_FALSE(buffer.take());
+  EXPECT_EQ(buffer.schedule().missingInputs(0), "FLOW");
+  offerMessage(buffer, {1, 0});
+  const auto f = buffer.take();
+  ASSERT_TRUE(f);
+  EXPECT_EQ(describe(*f), "0:F0|W0|-");
+  // Frame 1 waits for MODELS(0).
+  offerMessage(buffer, {0, 1});
+  offerMessage(buffer, {1, 1});
+  EXPECT_FALSE(buffer.take());
+  EXPECT_EQ(buffer.schedule().missingInputs(1), "MODELS");
+  offerMessage(buffer, {2, 0});
+  EXPECT_EQ(describe(*buffer.take()), "1:F1|W1|M0");
+}
+
+TEST(FrameBuffer, HandsOverInFrameOrderWhateverTheArrivalOrder) {
+  const std::vector<Message> in_order = allInputs(8);
+  TrackerBuffer reference(kTrackerInputs, {});
+  const std::vector<std::string> expected = feed(reference, in_order);
+  ASSERT_EQ(expected.size(), 8u);
+  EXPECT_EQ(expected.front(), "0:F0|W0|-");
+  EXPECT_EQ(expected.back(), "7:F7|W7|M6");
+
+  for (uint64_t seed = 1; seed <= 50; ++seed) {
+    std::vector<Message> shuffled = in_order;
+    Rng rng(seed);
+    for (std::size_t i = shuffled.size() - 1; i > 0; --i) {
+      std::swap(shuffled[i], shuffled[rng.below(i + 1)]);
+    }
+    TrackerBuffer buffer(kTrackerInputs, {});
+    EXPECT_EQ(feed(buffer, shuffled), expected) << "shuffle seed " << seed;
+    EXPECT_EQ(buffer.schedule().dropped(), 0);
+  }
+}
+
+TEST(FrameBuffer, IgnoresDuplicatesAndStaleFrames) {
+  TrackerBuffer buffer(kTrackerInputs, {});
+  std::vector<Message> messages = allInputs(3);
+  // A lockstep re-send of every message, after the originals.
+  const std::vector<Message> again = messages;
+  messages.insert(messages.end(), again.begin(), again.end());
+  // A re-sent FEATURES(0) before frame 0 is complete is a duplicate.
+  messages.insert(messages.begin() + 1, Message{0, 0});
+  EXPECT_THAT(feed(buffer, messages), ElementsAre("0:F0|W0|-", "1:F1|W1|M0", "2:F2|W2|M1"));
+  EXPECT_EQ(buffer.schedule().duplicates(), 1);
+  // All re-sends arrive after their frame was handed over.
+  EXPECT_EQ(buffer.schedule().stale(), static_cast<int64_t>(again.size()));
+  EXPECT_EQ(offerMessage(buffer, {0, 1}), Offer::kStale);
+}
+
+TEST(FrameBuffer, GivesUpAFrameWhenTooManyWaitBehindIt) {
+  FrameBufferParams params;
+  params.max_pending = 2;
+  TrackerBuffer buffer(kTrackerInputs, params);
+  std::vector<Message> messages;
+  for (const Message& m : allInputs(6)) {
+    // FLOW(1) is lost.
+    if (!(m.slot == 1 && m.frame == 1)) {
+      messages.push_back(m);
+    }
+  }
+  const std::vector<std::string> handed = feed(buffer, messages);
+  EXPECT_THAT(handed, ElementsAre("0:F0|W0|-", "2:F2|W2|M1", "3:F3|W3|M2", "4:F4|W4|M3", "5:F5|W5|M4"));
+  const std::vector<FrameGap> gaps = buffer.schedule().takeGaps();
+  ASSERT_EQ(gaps.size(), 1u);
+  EXPECT_EQ(gaps[0].first, 1);
+  EXPECT_EQ(gaps[0].last, 1);
+  EXPECT_EQ(gaps[0].reason, "missing FLOW");
+  EXPECT_EQ(buffer.schedule().dropped(), 1);
+}
+
+TEST(FrameBuffer, WaitsForALostMessageWhileTheWindowAllows) {
+  TrackerBuffer buffer(kTrackerInputs, {});
+  std::vector<Message> messages = allInputs(4);
+  messages.erase(std::find_if(messages.begin(), messages.end(), [](const Message& m) { return m.slot == 1 && m.frame == 1; }));
+  EXPECT_THAT(feed(buffer, messages), ElementsAre("0:F0|W0|-"));
+  EXPECT_EQ(buffer.schedule().pendingFrames(), 3);
+  // The re-sent FLOW(1) releases the frames that waited behind it, in order.
+  EXPECT_THAT(feed(buffer, {{1, 1}}), ElementsAre("1:F1|W1|M0", "2:F2|W2|M1", "3:F3|W3|M2"));
+  EXPECT_TRUE(buffer.schedule().takeGaps().empty());
+}
+
+TEST(FrameBuffer, NewestDeliverySkipsToTheNewestCompleteFrameAndCountsDrops) {
+  FrameBufferParams params;
+  params.delivery = Delivery::kNewest;
+  FrameBuffer<std::string> buffer(std::array<FrameInput, 1>{{{"IMAGE", 0}}}, params);
+  // The stage was busy while frames 0-4 arrived; frame 3 never came.
+  for (int t : {0, 1, 2, 4}) {
+    buffer.offer<0>(t, "I" + std::to_string(t), 0);
+  }
+  const auto f = buffer.take();
+  ASSERT_TRUE(f);
+  EXPECT_EQ(f->frame, 4);
+  EXPECT_FALSE(buffer.take());
+  EXPECT_EQ(buffer.schedule().dropped(), 4);
+  const std::vector<FrameGap> gaps = buffer.schedule().takeGaps();
+  ASSERT_EQ(gaps.size(), 2u);
+  EXPECT_EQ(gaps[0].first, 0);
+  EXPECT_EQ(gaps[0].last, 2);
+  EXPECT_EQ(gaps[0].reason, "superseded by frame 4");
+  EXPECT_EQ(gaps[1].first, 3);
+  EXPECT_EQ(gaps[1].reason, "no input arrived");
+  EXPECT_EQ(buffer.offer<0>(2, "late", 0), Offer::kStale);
+  // Keeping up, nothing is dropped.
+  buffer.offer<0>(5, "I5", 0);
+  EXPECT_EQ(buffer.take()->frame, 5);
+  EXPECT_EQ(buffer.schedule().dropped(), 4);
+}
+
+TEST(FrameBuffer, EndOfSequenceFlushesAndFinishes) {
+  TrackerBuffer buffer(kTrackerInputs, {});
+  // Frame 2's FLOW never comes; the sequence ends at frame 3.
+  std::vector<Message> messages = allInputs(4);
+  messages.erase(std::find_if(messages.begin(), messages.end(), [](const Message& m) { return m.slot == 1 && m.frame == 2; }));
+  EXPECT_EQ(feed(buffer, messages).size(), 2u);
+  buffer.endAt(3);
+  EXPECT_FALSE(buffer.schedule().finished());
+  EXPECT_EQ(offerMessage(buffer, {0, 4}), Offer::kAfterEnd);
+  EXPECT_FALSE(buffer.take());
+  buffer.schedule().flush();
+  const auto f = buffer.take();
+  ASSERT_TRUE(f);
+  EXPECT_EQ(describe(*f), "3:F3|W3|M2");
+  EXPECT_TRUE(buffer.schedule().finished());
+  const std::vector<FrameGap> gaps = buffer.schedule().takeGaps();
+  ASSERT_EQ(gaps.size(), 1u);
+  EXPECT_EQ(gaps[0].first, 2);
+  EXPECT_EQ(gaps[0].reason, "missing FLOW");
+}
+
+TEST(FrameBuffer, StartsAtTheConfiguredFirstFrame) {
+  FrameBufferParams params;
+  params.first_frame = 10;
+  TrackerBuffer buffer(kTrackerInputs, params);
+  EXPECT_EQ(offerMessage(buffer, {0, 9}), Offer::kStale);
+  EXPECT_EQ(offerMessage(buffer, {2, 9}), Offer::kStale);
+  EXPECT_THAT(feed(buffer, {{0, 10}, {1, 10}}), ElementsAre("10:F10|W10|-"));
+}
+
+TEST(FrameBufferParams, ReadsConfigStrictly) {
+  const auto p = FrameBufferParams::fromConfig(
+      ConfigSection::loadString("inputs:\n  delivery: newest\n  max_pending: 8\n").section("inputs"));
+  EXPECT_EQ(p.delivery, Delivery::kNewest);
+  EXPECT_EQ(p.max_pending, 8);
+  EXPECT_EQ(p.first_frame, 0);
+  try {
+    FrameBufferParams::fromConfig(ConfigSection::loadString("inputs:\n  delivery: fastest\n", "n.yaml").section("inputs"));
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("'fastest' is not one of: in_order, newest"));
+  }
+}
+
+}  // namespace
+}  // namespace odamot::transport
