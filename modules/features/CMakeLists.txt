@@ -1,2 +1,3 @@
 odamot_add_module(features
-  PUBLIC_DEPS odamot::common Eigen3::Eigen opencv_core opencv_imgproc)
+  PUBLIC_DEPS odamot::common Eigen3::Eigen opencv_core opencv_imgproc
+  TEST_LIBS opencv_imgcodecs)

@@ -1,0 +1,8 @@
+#pragma once
+
+// Umbrella header of the features module: dense feature maps and window pooling.
+#include "odamot/features/dense_scoring.hpp"
+#include "odamot/features/extractor.hpp"
+#include "odamot/features/feature_map.hpp"
+#include "odamot/features/fhog.hpp"
+#include "odamot/features/quantization.hpp"
