@@ -1,0 +1,102 @@
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <vector>
+
+#include "odamot/common/config.hpp"
+#include "odamot/flow/flow_field.hpp"
+#include "odamot/tracking/appearance_scorer.hpp"
+#include "odamot/tracking/particle_filter.hpp"
+#include "odamot/tracking/tracked_object.hpp"
+
+namespace odamot::tracking {
+
+struct TrackerParams {
+  ParticleFilterParams particle_filter;
+  // New targets: proposals whose category probability under w_bar(t-1)
+  // exceeds this, after NMS, ...
+  double detection_threshold = 0.6;
+  double detection_nms_iou = 0.3;
+  // ... and that overlap no live or lost target by more than this IoU.
+  double new_target_max_iou = 0.3;
+  // A tracked target whose own probability at its estimate falls below this
+  // is lost (paper §4.3).
+  double lost_threshold = 0.4;
+  // A lost target is re-found by the best proposal within this distance of
+  // its last box (in box sizes) whose own probability exceeds the threshold.
+  double reacquire_threshold = 0.5;
+  double reacquire_radius = 1.0;
+  // T (paper §4.3): a lost target ends after more than T failed frames; two
+  // tracks overlapping by more than `merge_iou` for more than T frames merge.
+  int max_lost_frames = 3;
+  double merge_iou = 0.3;
+  int merge_frames = 3;
+  // Negatives per target and frame (paper §3.2, "no teleportation, no
+  // cloning"): windows around the target, windows elsewhere, and the other
+  // targets' positives. Negative windows overlap the target by < negative_max_iou.
+  int negatives_near = 8;
+  int negatives_far = 8;
+  double negative_max_iou = 0.3;
+  // Seed of every random draw (particles, negatives).
+  int seed = 1;
+
+  static TrackerParams fromConfig(const ConfigSection& section);
+};
+
+// Training windows the tracker mined for one target in one frame; the learner
+// pools them from the same feature map.
+struct SampleBoxes {
+  int target_id = -1;
+  bool is_new = false;
+  bool has_ended = false;
+  int component = 0;
+  std::vector<Box> positives;
+  std::vector<Box> negatives;
+};
+
+struct FrameInput {
+  int frame = 0;
+  int image_width = 0;
+  int image_height = 0;
+  std::vector<Box> proposals;
+  const flow::FlowField* flow = nullptr;  // flow from frame - 1; null on the first frame
+};
+
+struct FrameOutput {
+  std::vector<TrackedObject> tracks;  // tracked, lost and (in their last frame) ended targets, by id
+  std::vector<SampleBoxes> samples;   // by id
+};
+
+// The per-frame algorithm of the paper (Algorithm 1): move targets with their
+// particle filters, detect new ones with w_bar(t-1), merge, check each target
+// with its own detector (lost / re-found / ended), and mine training samples.
+class Tracker {
+ public:
+  explicit Tracker(TrackerParams params);
+  ~Tracker();
+  Tracker(Tracker&&) noexcept;
+  Tracker& operator=(Tracker&&) noexcept;
+
+  FrameOutput update(const FrameInput& input, const AppearanceScorer& scorer);
+
+  int liveTargets() const;
+  const TrackerParams& params() const { return params_; }
+
+ private:
+  struct Target;
+  void moveTargets(const FrameInput& in, const AppearanceScorer& scorer);
+  void reacquireLost(const FrameInput& in, const AppearanceScorer& scorer);
+  void detectNewTargets(const FrameInput& in, const AppearanceScorer& scorer);
+  void mergeOverlapping();
+  void verifyWithOwnModels(const AppearanceScorer& scorer);
+  FrameOutput collectOutput(const FrameInput& in);
+
+  TrackerParams params_;
+  std::vector<std::unique_ptr<Target>> targets_;  // by id
+  std::map<std::pair<int, int>, int> overlap_frames_;
+  int next_id_ = 1;
+};
+
+}  // namespace odamot::tracking

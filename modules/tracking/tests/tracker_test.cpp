@@ -1,0 +1,190 @@
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "odamot/common/random.hpp"
+#include "odamot/tracking/tracker.hpp"
+
+namespace odamot::tracking {
+namespace {
+
+// Scores windows by their overlap with the frame's visible objects, as a
+// perfect detector would; the tracker's logic is tested against it.
+class OverlapScorer : public AppearanceScorer {
+ public:
+  std::vector<Box> visible;
+  int requests_served = 0;
+
+  static double probability(const std::vector<Box>& objects, const Box& b) {
+    double best = 0;
+    for (const Box& o : objects) best = std::max(best, iou(o, b));
+    return 1.0 / (1.0 + std::exp(-20.0 * (best - 0.5)));
+  }
+  std::vector<CategoryScore> scoreCategory(const std::vector<Box>& boxes) const override {
+    std::vector<CategoryScore> out;
+    for (const Box& b : boxes) out.push_back({probability(visible, b), 0});
+    return out;
+  }
+  std::vector<TargetScores> scoreTargets(const std::vector<ScoringRequest>& requests) const override {
+    std::vector<TargetScores> out;
+    for (const auto& r : requests) {
+      TargetScores s;
+      for (const Box& b : r.boxes) {
+        s.target.push_back(probability(visible, b));
+        s.category.push_back(probability(visible, b));
+      }
+      out.push_back(std::move(s));
+    }
+    return out;
+  }
+};
+
+flow::FlowField uniformFlow(float dx, float dy) {
+  flow::FlowField f;
+  f.image_width = 640;
+  f.image_height = 240;
+  f.step = 8;
+  f.vectors = cv::Mat(240 / 8, 640 / 8, CV_32FC2, cv::Scalar(dx, dy));
+  return f;
+}
+
+// Proposals: the objects, jittered copies, and clutter.
+std::vector<Box> proposalsFor(const std::vector<Box>& objects, int frame) {
+  Rng rng = Rng::forStream(99, static_cast<uint64_t>(frame));
+  std::vector<Box> out = objects;
+  for (const Box& o : objects) {
+    for (int k = 0; k < 5; ++k) out.push_back({o.x + rng.normal() * 3, o.y + rng.normal() * 3, o.w, o.h});
+  }
+  for (int k = 0; k < 40; ++k) out.push_back({rng.uniform() * 560, rng.uniform() * 160, 20 + rng.uniform() * 60, 40 + rng.uniform() * 40});
+  return out;
+}
+
+struct ScriptRun {
+  std::vector<FrameOutput> frames;
+  std::set<int> idsTracking(int frame) const {
+    std::set<int> ids;
+    for (const auto& t : frames[frame].tracks) {
+      if (t.state == TrackState::kTracked) ids.insert(t.id);
+    }
+    return ids;
+  }
+  TrackState stateOf(int frame, int id) const {
+    for (const auto& t : frames[frame].tracks) {
+      if (t.id == id) return t.state;
+    }
+    return TrackState::kEnded;
+  }
+};
+
+// Objects move right 4 px/frame; `hidden(frame, index)` hides an object from the detector.
+template <class Hidden>
+ScriptRun runScript(TrackerParams params, std::vector<Box> objects, int frames, Hidden hidden) {
+  Tracker tracker(params);
+  OverlapScorer scorer;
+  const auto flow = uniformFlow(4, 0);
+  ScriptRun run;
+  for (int f = 0; f < frames; ++f) {
+    if (f > 0) {
+      for (Box& o : objects) o.x += 4;
+    }
+    scorer.visible.clear();
+    for (std::size_t i = 0; i < objects.size(); ++i) {
+      if (!hidden(f, static_cast<int>(i))) scorer.visible.push_back(objects[i]);
+    }
+    FrameInput in{f, 640, 240, proposalsFor(scorer.visible, f), f > 0 ? &flow : nullptr};
+    run.frames.push_back(tracker.update(in, scorer));
+  }
+  return run;
+}
+
+TEST(Tracker, KeepsStableIdsAndFollowsTheObjects) {
+  const ScriptRun run = runScript(TrackerParams{}, {{20, 40, 40, 80}, {300, 60, 50, 100}}, 25, [](int, int) { return false; });
+  EXPECT_EQ(run.idsTracking(0), (std::set<int>{1, 2}));
+  for (int f = 0; f < 25; ++f) EXPECT_EQ(run.idsTracking(f), (std::set<int>{1, 2})) << "frame " << f;
+  const Box last = run.frames[24].tracks[0].box;
+  EXPECT_GT(iou(last, Box{20 + 24 * 4, 40, 40, 80}), 0.7);
+}
+
+TEST(Tracker, LostThenRefoundKeepsItsId) {
+  // Object 0 is invisible to the detector in frames 5 and 6.
+  const ScriptRun run = runScript(TrackerParams{}, {{20, 40, 40, 80}}, 12, [](int f, int) { return f == 5 || f == 6; });
+  EXPECT_EQ(run.stateOf(4, 1), TrackState::kTracked);
+  EXPECT_EQ(run.stateOf(5, 1), TrackState::kLost);
+  EXPECT_EQ(run.stateOf(6, 1), TrackState::kLost);
+  EXPECT_EQ(run.stateOf(7, 1), TrackState::kTracked);
+  EXPECT_EQ(run.idsTracking(11), (std::set<int>{1}));
+}
+
+TEST(Tracker, EndsAfterMoreThanTFailedFramesAndNeverReusesTheId) {
+  TrackerParams params;
+  params.max_lost_frames = 3;
+  // Invisible in frames 5..10: lost at 5, failed re-finds 6, 7, 8, 9 (> T) -> ended at 9.
+  const ScriptRun run = runScript(params, {{20, 40, 40, 80}}, 14, [](int f, int) { return f >= 5 && f <= 10; });
+  EXPECT_EQ(run.stateOf(5, 1), TrackState::kLost);
+  EXPECT_EQ(run.stateOf(8, 1), TrackState::kLost);
+  EXPECT_EQ(run.stateOf(9, 1), TrackState::kEnded);
+  const auto ended_samples = std::find_if(run.frames[9].samples.begin(), run.frames[9].samples.end(),
+                                          [](const SampleBoxes& s) { return s.target_id == 1; });
+  ASSERT_NE(ended_samples, run.frames[9].samples.end());
+  EXPECT_TRUE(ended_samples->has_ended);
+  EXPECT_EQ(run.idsTracking(13), (std::set<int>{2}));
+}
+
+TEST(Tracker, MergesTracksThatOverlapForMoreThanTFrames) {
+  TrackerParams params;
+  params.new_target_max_iou = 1.0;  // let two detections of one object both start
+  params.detection_nms_iou = 1.0;
+  params.merge_frames = 3;
+  Tracker tracker(params);
+  OverlapScorer scorer;
+  scorer.visible = {{100, 40, 40, 80}};
+  const auto flow = uniformFlow(0, 0);
+  std::vector<int> tracked_count;
+  for (int f = 0; f < 8; ++f) {
+    // Two detections of one object in frame 0 only.
+    std::vector<Box> proposals;
+    if (f == 0) proposals = {{100, 40, 40, 80}, {104, 40, 40, 80}};
+    FrameInput in{f, 640, 240, proposals, f > 0 ? &flow : nullptr};
+    const FrameOutput out = tracker.update(in, scorer);
+    tracked_count.push_back(static_cast<int>(std::count_if(out.tracks.begin(), out.tracks.end(), [](const auto& t) {
+      return t.state == TrackState::kTracked;
+    })));
+  }
+  // Overlapping in frames 0, 1, 2 (= T frames) is tolerated; the 4th frame merges.
+  EXPECT_EQ(tracked_count[0], 2);
+  EXPECT_EQ(tracked_count[2], 2);
+  EXPECT_EQ(tracked_count[3], 1);
+  EXPECT_EQ(tracked_count[7], 1);
+}
+
+TEST(Tracker, MinesPositivesAndNegativesForTrackedTargets) {
+  const ScriptRun run = runScript(TrackerParams{}, {{20, 40, 40, 80}, {300, 60, 50, 100}}, 3, [](int, int) { return false; });
+  const auto& samples = run.frames[2].samples;
+  ASSERT_EQ(samples.size(), 2u);
+  for (const auto& s : samples) {
+    ASSERT_EQ(s.positives.size(), 1u);
+    EXPECT_GE(s.negatives.size(), 8u);
+    for (const Box& n : s.negatives) EXPECT_LT(iou(n, s.positives[0]), 0.3);
+  }
+  EXPECT_TRUE(run.frames[0].samples[0].is_new);
+  EXPECT_FALSE(run.frames[1].samples[0].is_new);
+}
+
+TEST(Tracker, SameInputSameOutput) {
+  auto once = [] {
+    return runScript(TrackerParams{}, {{20, 40, 40, 80}, {300, 60, 50, 100}}, 10, [](int f, int i) { return i == 1 && f == 4; });
+  };
+  const ScriptRun a = once(), b = once();
+  for (int f = 0; f < 10; ++f) {
+    EXPECT_EQ(a.frames[f].tracks, b.frames[f].tracks);
+    ASSERT_EQ(a.frames[f].samples.size(), b.frames[f].samples.size());
+    for (std::size_t k = 0; k < a.frames[f].samples.size(); ++k) {
+      EXPECT_EQ(a.frames[f].samples[k].negatives, b.frames[f].samples[k].negatives);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace odamot::tracking
