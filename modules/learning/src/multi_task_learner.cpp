@@ -55,16 +55,12 @@ LearnerParams LearnerParams::fromConfig(const ConfigSection& s) {
 MultiTaskLearner::MultiTaskLearner(LearnerParams params, std::vector<LinearParameters> category_components)
     : params_(params), category_(std::move(category_components)) {
   if (category_.empty()) throw std::invalid_argument("MultiTaskLearner: the category model has no component");
-  for (std::size_t c = 1; c < category_.size(); ++c) {
-    if (category_[c].weights.size() != category_[0].weights.size()) {
-      throw std::invalid_argument("MultiTaskLearner: category components differ in dimension (component 0: " +
-                                  std::to_string(category_[0].weights.size()) + ", component " +
-                                  std::to_string(c) + ": " + std::to_string(category_[c].weights.size()) +
-                                  "); learn one learner per component geometry");
-    }
-  }
   category_count_.assign(category_.size(), params_.category_prior_count);
-  zero_anchor_.weights = Eigen::VectorXd::Zero(category_[0].weights.size());
+  for (const auto& c : category_) {
+    LinearParameters zero;
+    zero.weights = Eigen::VectorXd::Zero(c.weights.size());
+    zero_anchors_.push_back(std::move(zero));
+  }
 }
 
 std::vector<MultiTaskLearner::WeightedSample> MultiTaskLearner::weightedSamples(const TargetSamples& s) const {
@@ -131,7 +127,6 @@ void MultiTaskLearner::runSgd(LinearParameters& model, const TargetSamples& samp
 }
 
 void MultiTaskLearner::update(const std::vector<TargetSamples>& frame_samples) {
-  const int dim = static_cast<int>(category_[0].weights.size());
   const int components = static_cast<int>(category_.size());
   for (const auto& s : frame_samples) {
     if (s.component < 0 || s.component >= components) {
@@ -139,6 +134,7 @@ void MultiTaskLearner::update(const std::vector<TargetSamples>& frame_samples) {
                                   std::to_string(s.component) + ", the category model has " +
                                   std::to_string(components));
     }
+    const int dim = static_cast<int>(category_[s.component].weights.size());
     checkDescriptors(s.positives, dim, s.target_id, "positives");
     checkDescriptors(s.negatives, dim, s.target_id, "negatives");
     if (s.is_new) {
@@ -150,7 +146,7 @@ void MultiTaskLearner::update(const std::vector<TargetSamples>& frame_samples) {
       if (params_.warm_start) {
         init = category_[s.component];
       } else {
-        init.weights = Eigen::VectorXd::Zero(dim);
+        init = zero_anchors_[s.component];
       }
       targets_.emplace(s.target_id, std::move(init));
       target_component_[s.target_id] = s.component;
@@ -165,13 +161,14 @@ void MultiTaskLearner::update(const std::vector<TargetSamples>& frame_samples) {
 
   // w_bar(t-1) stays fixed while the targets move (Eq. 2).
   const std::vector<LinearParameters> previous_category = category_;
-  std::vector<Eigen::VectorXd> weight_sums(components, Eigen::VectorXd::Zero(dim));
+  std::vector<Eigen::VectorXd> weight_sums;
+  for (const auto& c : category_) weight_sums.push_back(Eigen::VectorXd::Zero(c.weights.size()));
   std::vector<double> bias_sums(components, 0.0);
   std::vector<int> updated(components, 0);
   for (const auto& s : frame_samples) {
     if (s.positives.rows() + s.negatives.rows() == 0) continue;
     LinearParameters& model = targets_.at(s.target_id);
-    const LinearParameters& anchor = params_.multi_task ? previous_category[s.component] : zero_anchor_;
+    const LinearParameters& anchor = params_.multi_task ? previous_category[s.component] : zero_anchors_[s.component];
     runSgd(model, s, anchor, static_cast<uint64_t>(frames_));
     weight_sums[s.component] += model.weights;
     bias_sums[s.component] += model.bias;

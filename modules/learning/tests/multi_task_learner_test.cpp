@@ -198,6 +198,27 @@ TEST(MultiTaskLearner, RejectsInconsistentInput) {
   EXPECT_THROW(learner.update({comp}), std::invalid_argument);
 }
 
+TEST(MultiTaskLearner, ComponentsMayHaveDifferentDimensions) {
+  Rng rng(10);
+  LinearParameters wide;
+  wide.weights = Eigen::VectorXd::Ones(kDim + 2);
+  MultiTaskLearner learner(fastParams(), {categoryModel(), wide});
+  TargetSamples a = samplesFor(1, rng, true, 0);
+  TargetSamples b;
+  b.target_id = 2;
+  b.is_new = true;
+  b.component = 1;
+  b.positives = features::DescriptorMatrix::Ones(1, kDim + 2);
+  b.negatives = -features::DescriptorMatrix::Ones(3, kDim + 2);
+  learner.update({a, b});
+  EXPECT_EQ(learner.categoryModels()[1].weights.size(), kDim + 2);
+  EXPECT_DOUBLE_EQ(learner.categoryCount(0), 1);
+  EXPECT_DOUBLE_EQ(learner.categoryCount(1), 1);
+  TargetSamples moved = samplesFor(2, rng, false, 0);
+  EXPECT_THAT([&] { learner.update({moved}); },
+              ::testing::ThrowsMessage<std::invalid_argument>(::testing::HasSubstr("changed component")));
+}
+
 TEST(LearnerParams, ReadsItsSection) {
   const auto p = LearnerParams::fromConfig(
       ConfigSection::loadString("learner:\n  lambda: 0.5\n  warm_start: false\n  epochs: 2\n").section("learner"));

@@ -76,8 +76,9 @@ struct TargetSamples {
 // pulled towards the category bias (a target's operating point is its own);
 // the category bias is the running mean of the target biases, like the weights.
 //
-// Multi-component category models keep one running mean and count per
-// component; a target is regularised towards, and averaged into, its own.
+// Multi-component category models (e.g. DPM components of different aspect
+// ratios and sizes) keep one running mean and count per component; a target
+// is warm-started from, regularised towards and averaged into its own.
 class MultiTaskLearner {
  public:
   MultiTaskLearner(LearnerParams params, std::vector<LinearParameters> category_components);
@@ -116,7 +117,7 @@ class MultiTaskLearner {
   std::vector<double> category_count_;
   std::map<int, LinearParameters> targets_;
   std::map<int, int> target_component_;
-  LinearParameters zero_anchor_;
+  std::vector<LinearParameters> zero_anchors_;  // per component, for CIT/CFT
   int frames_ = 0;
 };
 
