@@ -1,0 +1,211 @@
+// odamot-proposal-recall: recall of ground-truth boxes by object proposals
+// (IoU 0.5 and 0.7 against the number of proposals) on the real frames in
+// ../shared/data, per method; prints the docs/results.md table.
+//
+//   odamot proposal-recall [--shared DIR] [--config FILE] [--methods edge_boxes,bing]
+//                          [--datasets kitti17,tud,cars]
+//                          [--counts 100,500,1000,2000,4000] [--frame-step N]
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "odamot/common/config.hpp"
+#include "odamot/io/kitti_labels.hpp"
+#include "odamot/io/mot_format.hpp"
+#include "odamot/proposals.hpp"
+
+namespace fs = std::filesystem;
+using odamot::Box;
+using namespace odamot::proposals;
+
+namespace {
+
+struct Frame {
+  std::string image_path;
+  std::vector<Box> truth;
+};
+
+struct Dataset {
+  std::string key;  // for --datasets
+  std::string name;
+  std::string objects;
+  std::vector<Frame> frames;
+};
+
+std::string frameName(int frame, const char* ext) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%06d%s", frame, ext);
+  return buf;
+}
+
+// KITTI tracking rows of one type for the given frames (DontCare excluded).
+std::vector<Frame> kittiFrames(const fs::path& label_file, const std::string& type,
+                               const std::vector<std::pair<int, fs::path>>& images) {
+  const auto rows = odamot::io::readKittiFile(label_file.string());
+  std::vector<Frame> frames;
+  for (const auto& [frame, path] : images) {
+    Frame f{path.string(), {}};
+    for (const auto& r : rows) {
+      if (r.frame == frame && r.type == type) f.truth.push_back(r.box);
+    }
+    if (!f.truth.empty()) frames.push_back(f);
+  }
+  return frames;
+}
+
+std::vector<Dataset> loadDatasets(const fs::path& shared, int step) {
+  std::vector<Dataset> sets;
+  const fs::path kitti = shared / "data/kitti_tracking/training";
+  {
+    std::vector<std::pair<int, fs::path>> images;
+    for (int f = 0; f < 145; f += step) images.push_back({f, kitti / "image_02/0017" / frameName(f, ".jpg")});
+    sets.push_back({"kitti17", "KITTI 0017", "Pedestrian", kittiFrames(kitti / "label_02/0017.txt", "Pedestrian", images)});
+  }
+  {
+    const fs::path seq = shared / "data/mot15/TUD-Campus";
+    const auto rows = odamot::io::readMotFile((seq / "gt/gt.txt").string());
+    Dataset d{"tud", "TUD-Campus", "pedestrian", {}};
+    for (int f = 1; f <= 71; f += step) {
+      Frame fr{(seq / "img1" / frameName(f, ".jpg")).string(), {}};
+      for (const auto& r : rows) {
+        // MOT boxes count pixels from (1, 1).
+        if (r.frame == f && r.confidence != 0) fr.truth.push_back({r.box.x - 1, r.box.y - 1, r.box.w, r.box.h});
+      }
+      if (!fr.truth.empty()) d.frames.push_back(fr);
+    }
+    sets.push_back(d);
+  }
+  {
+    Dataset d{"cars", "KITTI car frames", "Car", {}};
+    for (const auto& [seq, frames] : std::vector<std::pair<std::string, std::vector<int>>>{
+             {"0001", {10, 15, 20}}, {"0016", {2, 7, 12}}}) {
+      std::vector<std::pair<int, fs::path>> images;
+      for (int f : frames) images.push_back({f, shared / "data/kitti_car_frames" / seq / frameName(f, ".png")});
+      for (auto& fr : kittiFrames(kitti / "label_02" / (seq + ".txt"), "Car", images)) d.frames.push_back(fr);
+    }
+    sets.push_back(d);
+  }
+  return sets;
+}
+
+std::vector<std::string> splitList(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream in(s);
+  for (std::string item; std::getline(in, item, ',');) {
+    if (!item.empty()) out.push_back(item);
+  }
+  return out;
+}
+
+// Index of the first proposal reaching `threshold` IoU with `truth`; size() if none.
+size_t firstHit(const Box& truth, const std::vector<Proposal>& proposals, double threshold) {
+  for (size_t i = 0; i < proposals.size(); ++i) {
+    if (odamot::iou(truth, proposals[i].box) >= threshold) return i;
+  }
+  return proposals.size();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  fs::path shared = fs::path(ODAMOT_PROPOSALS_DEFAULT_SHARED);
+  std::string config_path;
+  std::vector<std::string> methods{"edge_boxes", "bing"};
+  std::vector<int> counts{100, 500, 1000, 2000, 4000};
+  std::vector<std::string> only;
+  int step = 5;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) throw std::invalid_argument(arg + " needs a value");
+      return argv[++i];
+    };
+    if (arg == "--shared") shared = value();
+    else if (arg == "--config") config_path = value();
+    else if (arg == "--methods") methods = splitList(value());
+    else if (arg == "--datasets") only = splitList(value());
+    else if (arg == "--counts") {
+      counts.clear();
+      for (const auto& c : splitList(value())) counts.push_back(std::stoi(c));
+    } else if (arg == "--frame-step") step = std::stoi(value());
+    else {
+      std::cerr << "usage: odamot-proposal-recall [--shared DIR] [--config FILE] [--methods edge_boxes,bing] "
+                   "[--datasets kitti17,tud,cars] [--counts 100,500,...] [--frame-step N]\n";
+      return 2;
+    }
+  }
+  try {
+    cv::setNumThreads(1);
+    ProposalParams params;
+    if (!config_path.empty()) {
+      params = ProposalParams::fromConfig(odamot::ConfigSection::loadFile(config_path).section("proposals"));
+    }
+    auto datasets = loadDatasets(shared, std::max(1, step));
+    if (!only.empty()) {
+      datasets.erase(std::remove_if(datasets.begin(), datasets.end(),
+                                    [&](const Dataset& d) {
+                                      return std::find(only.begin(), only.end(), d.key) == only.end();
+                                    }),
+                     datasets.end());
+    }
+    std::cout << "| data | objects | frames | boxes | method | time/frame | IoU | "
+              << [&] {
+                   std::string h;
+                   for (int c : counts) h += "@" + std::to_string(c) + " | ";
+                   return h;
+                 }()
+              << "\n|---|---|---|---|---|---|---|";
+    for (size_t i = 0; i < counts.size(); ++i) std::cout << "---|";
+    std::cout << "\n";
+    for (const auto& method : methods) {
+      ProposalParams p = params;
+      p.method = method;
+      const auto generator = createProposalGenerator(p);
+      for (const auto& d : datasets) {
+        std::map<double, std::vector<size_t>> hits;  // IoU -> first hit per truth box
+        double seconds = 0;
+        size_t boxes = 0;
+        for (const auto& f : d.frames) {
+          const cv::Mat image = cv::imread(f.image_path, cv::IMREAD_COLOR);
+          if (image.empty()) throw odamot::InputError(f.image_path, 0, "cannot read image");
+          const auto t0 = std::chrono::steady_clock::now();
+          const auto proposals = generator->propose({image, nullptr, 0});
+          seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+          boxes += proposals.size();
+          for (double t : {0.5, 0.7}) {
+            for (const Box& b : f.truth) hits[t].push_back(firstHit(b, proposals, t));
+          }
+        }
+        for (double t : {0.5, 0.7}) {
+          const auto& h = hits[t];
+          char head[256];
+          std::snprintf(head, sizeof head, "| %s | %s | %zu | %zu | %s | %.2f s | %.1f |", d.name.c_str(),
+                        d.objects.c_str(), d.frames.size(), h.size(), method.c_str(), seconds / d.frames.size(), t);
+          std::cout << head;
+          for (int c : counts) {
+            const auto n = std::count_if(h.begin(), h.end(), [&](size_t k) { return k < static_cast<size_t>(c); });
+            std::printf(" %.3f |", static_cast<double>(n) / h.size());
+            std::fflush(stdout);
+          }
+          std::cout << "\n";
+        }
+        std::cerr << d.name << " " << method << ": " << boxes / std::max<size_t>(1, d.frames.size())
+                  << " proposals/frame\n";
+      }
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "odamot-proposal-recall: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
