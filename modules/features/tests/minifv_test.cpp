@@ -7,6 +7,7 @@
 
 #include "minifv_test_support.hpp"
 #include "odamot/features/minifv.hpp"
+#include "odamot/features/quantization.hpp"
 #include "odamot_test/shared_data.hpp"
 
 namespace odamot::features {
@@ -112,6 +113,28 @@ TEST_F(MiniFv, MapIsDeterministicAndIndependentOfThreadCount) {
   cv::setNumThreads(saved);
   EXPECT_EQ(one.levels[0].data, two.levels[0].data);
   EXPECT_EQ(two.levels[0].data, again.levels[0].data);
+}
+
+// The map as it travels in features_t (int16 per channel): the region
+// averages are within max_error of the in-memory ones; signed square root
+// turns that into at most sqrt(max_error) per value before the final L2
+// normalisation, whose effect the cosine similarity shows.
+TEST_F(MiniFv, PoolingADecodedMessageMatchesTheInMemoryMap) {
+  const FeatureMap map = extractor().computeMap(testing::texture(150, 100, 11));
+  const QuantizedMap message = quantize(map);
+  const float max_error = maxQuantizationError(message.levels.at(0));
+  const FeatureMap decoded = dequantize(message);
+  Rng rng(12);
+  std::vector<Box> boxes;
+  for (int i = 0; i < 30; ++i) {
+    boxes.push_back({rng.uniform() * 120, rng.uniform() * 80, 8 + rng.uniform() * 80, 8 + rng.uniform() * 60});
+  }
+  const DescriptorMatrix a = extractor().pool(map, boxes), b = extractor().pool(decoded, boxes);
+  for (Eigen::Index i = 0; i < a.rows(); ++i) {
+    EXPECT_GT(a.row(i).dot(b.row(i)), 0.9999f) << "box " << i;
+    EXPECT_LT((a.row(i) - b.row(i)).cwiseAbs().maxCoeff(), std::sqrt(max_error)) << "box " << i;
+  }
+  RecordProperty("max_quantization_error", std::to_string(max_error));
 }
 
 TEST_F(MiniFv, RejectsForeignMapsAndNonFiniteBoxes) {
