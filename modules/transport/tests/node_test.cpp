@@ -239,6 +239,25 @@ TEST(Node, AcksCarryTheFrameAndTheSender) {
   EXPECT_EQ(ends, 9);
 }
 
+TEST(FrameStage, AReSentInputOfTheLastFrameAsksForARepeat) {
+  Node node("learner", memqParams());
+  std::vector<int> processed;
+  std::vector<int> repeats;
+  FrameStage<features_t> stage(node, {{{channels::kFeatures, 0}}}, {},
+                               [&](const FrameStage<features_t>::Frame& f) { processed.push_back(f.frame); });
+  stage.onRepeat([&](int frame) { repeats.push_back(frame); });
+  node.publish(channels::kFeatures, features("s", 0));
+  node.publish(channels::kFeatures, features("s", 1));
+  spinUntil(node, [&] { return processed.size() == 2; });
+  // A re-send of frame 1 (its output was lost); a stale frame 0 asks for nothing.
+  node.publish(channels::kFeatures, features("s", 1));
+  node.publish(channels::kFeatures, features("s", 0));
+  spinUntil(node, [&] { return !repeats.empty(); });
+  node.spinOnce(5);
+  EXPECT_THAT(processed, ElementsAre(0, 1));
+  EXPECT_THAT(repeats, ElementsAre(1));
+}
+
 TEST(Node, SendsHeartbeats) {
   TransportParams params = memqParams();
   params.heartbeat_period_s = 0.02;

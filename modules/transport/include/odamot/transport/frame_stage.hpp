@@ -50,6 +50,12 @@ class FrameStage {
 
   const Buffer& buffer() const { return buffer_; }
 
+  // Called with frame t when an input of t arrives again after t was
+  // processed: a lockstep re-send, which means the stage's output or ACK of t
+  // was lost. The stage re-publishes what it sent for t, so a lost output
+  // cannot stall a lockstep run (re-sent inputs are otherwise ignored).
+  void onRepeat(std::function<void(int frame)> handler) { repeat_ = std::move(handler); }
+
  private:
   static std::array<FrameInput, kInputs> frameInputs(const std::array<StageInput, kInputs>& inputs) {
     std::array<FrameInput, kInputs> result;
@@ -69,9 +75,12 @@ class FrameStage {
     using Msg = typename Buffer::template Input<I>;
     node_.subscribe<Msg>(
         input.channel,
-        [this](Msg msg) {
+        [this, offset = input.frame_offset](Msg msg) {
           const int frame = msg.header.frame;
-          buffer_.template offer<I>(frame, std::move(msg), monotonicMicros());
+          const Offer result = buffer_.template offer<I>(frame, std::move(msg), monotonicMicros());
+          if (result == Offer::kStale && repeat_ && last_processed_ && frame - offset == *last_processed_) {
+            repeat_(*last_processed_);
+          }
         },
         input.options);
   }
@@ -114,6 +123,7 @@ class FrameStage {
       node_.reportError("frame " + std::to_string(frame.frame) + ": " + e.what());
       return;
     }
+    last_processed_ = frame.frame;
     const int64_t end = monotonicMicros();
     node_.frameDone(headerOf(frame), (end - start) / 1e3, (end - frame.first_arrival) / 1e3);
   }
@@ -132,6 +142,8 @@ class FrameStage {
   Node& node_;
   Buffer buffer_;
   std::function<void(const Frame&)> process_;
+  std::function<void(int)> repeat_;
+  std::optional<int> last_processed_;
   std::optional<int64_t> end_deadline_;
 };
 

@@ -1,0 +1,209 @@
+// The node base across processes over real udpm multicast: delivery of
+// KITTI-sized images, garbage from another process, and SIGTERM/SIGINT.
+// Each test process uses its own port and channel prefix.
+#include <signal.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <map>
+#include <numeric>
+#include <string>
+#include <vector>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "odamot/common/header.hpp"
+#include "odamot/features_t.hpp"
+#include "odamot/image_t.hpp"
+#include "odamot/transport.hpp"
+#include "odamot_test/child_process.hpp"
+
+namespace odamot::transport {
+namespace {
+
+using ::testing::HasSubstr;
+using odamot::testing::ChildProcess;
+using std::chrono::milliseconds;
+
+constexpr char kSequence[] = "udpm";
+
+// This process's end of the bus: publishes images, collects ACKs and statuses.
+class Bus {
+ public:
+  Bus() : node_("test", params()) {
+    node_.subscribe<module_status_t>(channels::kStatus, [this](const module_status_t& s) {
+      if (s.module == "echo") {
+        echo_status_ = s;
+        ++echo_statuses_;
+      }
+    });
+    node_.onAck([this](const control_t& c) {
+      if (c.sender == "echo") {
+        acks_[c.header.frame] = monotonicMicros();
+      }
+    });
+  }
+
+  static TransportParams params() {
+    TransportParams p;
+    p.url = odamot::testing::uniqueTestUrl();
+    p.channel_prefix = odamot::testing::uniqueChannelPrefix();
+    p.handle_signals = false;
+    p.sequence = kSequence;
+    return p;
+  }
+
+  std::vector<std::string> echoCommand(std::vector<std::string> extra = {}) const {
+    std::vector<std::string> argv{ODAMOT_ECHO_NODE_EXE, "--url", node_.url(), "--prefix", node_.params().channel_prefix};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    return argv;
+  }
+
+  // Spins until `done()` or `timeout`; returns done().
+  template <class Done>
+  bool waitFor(Done done, milliseconds timeout) {
+    const int64_t deadline = monotonicMicros() + timeout.count() * 1000;
+    while (!done() && monotonicMicros() < deadline) {
+      node_.spinOnce(10);
+    }
+    return done();
+  }
+
+  // A node counts as started when its heartbeat is seen (not after a sleep).
+  bool waitForEcho() {
+    return waitFor([this] { return echo_statuses_ > 0; }, milliseconds(5000));
+  }
+
+  Node& node() { return node_; }
+  const std::map<int, int64_t>& acks() const { return acks_; }
+  const module_status_t& echoStatus() const { return echo_status_; }
+
+ private:
+  Node node_;
+  std::map<int, int64_t> acks_;
+  module_status_t echo_status_{};
+  int echo_statuses_ = 0;
+};
+
+header_t frameHeader(int frame) {
+  header_t h;
+  h.sequence = kSequence;
+  h.frame = frame;
+  h.utime = frameTimestampUs(frame, 10.0);
+  return h;
+}
+
+// A raw BGR KITTI-sized frame: 1242 x 375 x 3 = 1.4 MB, the size that the
+// default kernel receive buffer loses (ARCHITECTURE §5).
+image_t kittiSizedImage(int frame) {
+  image_t msg;
+  msg.header = frameHeader(frame);
+  msg.width = 1242;
+  msg.height = 375;
+  msg.encoding = image_t::ENCODING_BGR;
+  msg.size = msg.width * msg.height * 3;
+  msg.data.assign(static_cast<std::size_t>(msg.size), static_cast<uint8_t>(frame));
+  return msg;
+}
+
+TEST(TransportUdpm, LockstepImagesAreAckedAndTheNodeFinishesAtTheEnd) {
+  Bus bus;
+  ChildProcess echo(bus.echoCommand());
+  ASSERT_TRUE(bus.waitForEcho()) << "no heartbeat from the echo node on " << bus.node().url();
+  constexpr int kFrames = 20;
+  std::vector<double> round_trip_ms;
+  for (int t = 0; t < kFrames; ++t) {
+    const int64_t sent = monotonicMicros();
+    bus.node().publish(channels::kImage, kittiSizedImage(t));
+    ASSERT_TRUE(bus.waitFor([&] { return bus.acks().count(t) > 0; }, milliseconds(3000))) << "no ACK of frame " << t;
+    round_trip_ms.push_back((bus.acks().at(t) - sent) / 1e3);
+  }
+  bus.node().sendEndOfSequence(frameHeader(kFrames - 1));
+  ASSERT_TRUE(bus.waitFor([&] { return bus.echoStatus().state == module_status_t::STATE_FINISHED; }, milliseconds(3000)));
+  EXPECT_EQ(echo.waitExit(milliseconds(3000)), 0);
+  EXPECT_EQ(bus.echoStatus().frames_processed, kFrames);
+  EXPECT_EQ(bus.echoStatus().errors, 0);
+  std::sort(round_trip_ms.begin(), round_trip_ms.end());
+  std::printf("1.4 MB image -> ACK round trip over %s: median %.2f ms, max %.2f ms (%d frames)\n",
+              bus.node().url().c_str(), round_trip_ms[kFrames / 2], round_trip_ms.back(), kFrames);
+}
+
+TEST(TransportUdpm, RealRateImagesAllArrive) {
+  Bus bus;
+  ChildProcess echo(bus.echoCommand({"--delivery", "newest"}));
+  ASSERT_TRUE(bus.waitForEcho());
+  constexpr int kFrames = 30;
+  const int64_t start = monotonicMicros();
+  for (int t = 0; t < kFrames; ++t) {
+    // Publish on the 10 Hz clock; the ACKs are collected meanwhile.
+    bus.waitFor([&] { return monotonicMicros() >= start + t * 100000; }, milliseconds(200));
+    bus.node().publish(channels::kImage, kittiSizedImage(t));
+  }
+  bus.waitFor([&] { return bus.acks().count(kFrames - 1) > 0; }, milliseconds(2000));
+  bus.node().sendEndOfSequence(frameHeader(kFrames - 1));
+  EXPECT_EQ(echo.waitExit(milliseconds(3000)), 0);
+  std::printf("real rate, 10 Hz, 1.4 MB images over %s: %zu of %d acked\n", bus.node().url().c_str(),
+              bus.acks().size(), kFrames);
+  EXPECT_EQ(bus.acks().size(), static_cast<std::size_t>(kFrames));
+}
+
+TEST(TransportUdpm, GarbageFromAnotherProcessIsCountedAndTheNodeGoesOn) {
+  Bus bus;
+  ChildProcess echo(bus.echoCommand());
+  ASSERT_TRUE(bus.waitForEcho());
+  Node& node = bus.node();
+  node.publish(channels::kImage, kittiSizedImage(0));
+  ASSERT_TRUE(bus.waitFor([&] { return bus.acks().count(0) > 0; }, milliseconds(3000)));
+
+  const std::vector<uint8_t> garbage{'n', 'o', 't', ' ', 'l', 'c', 'm', '!', 1, 2, 3};
+  node.publishRaw(channels::kImage, garbage.data(), garbage.size());
+  features_t features;
+  features.header = frameHeader(1);
+  features.image_width = 10;
+  features.image_height = 10;
+  features.num_proposals = 0;
+  features.feature_kind = "fhog";
+  features.num_levels = 0;
+  node.publish(channels::kImage, features);
+  const std::vector<uint8_t> image = encodeMessage(kittiSizedImage(1));
+  node.publishRaw(channels::kImage, image.data(), image.size() - 1000);
+  image_t bad_size = kittiSizedImage(1);
+  bad_size.width = 1000;
+  const std::vector<uint8_t> bad_size_bytes = encodeMessage(bad_size);
+  node.publishRaw(channels::kImage, bad_size_bytes.data(), bad_size_bytes.size());
+  image_t other = kittiSizedImage(1);
+  other.header.sequence = "another";
+  const std::vector<uint8_t> other_bytes = encodeMessage(other);
+  node.publishRaw(channels::kImage, other_bytes.data(), other_bytes.size());
+
+  node.publish(channels::kImage, kittiSizedImage(1));
+  ASSERT_TRUE(bus.waitFor([&] { return bus.acks().count(1) > 0; }, milliseconds(3000))) << "the node stopped answering";
+  ASSERT_TRUE(bus.waitFor([&] { return bus.echoStatus().errors == 5; }, milliseconds(2000)))
+      << "errors reported: " << bus.echoStatus().errors << ", last: " << bus.echoStatus().last_error;
+  EXPECT_THAT(bus.echoStatus().last_error, HasSubstr("sequence 'another', but this node serves sequence 'udpm'"));
+  node.sendEndOfSequence(frameHeader(1));
+  ASSERT_TRUE(bus.waitFor([&] { return bus.echoStatus().state == module_status_t::STATE_FINISHED; }, milliseconds(3000)));
+  EXPECT_EQ(echo.waitExit(milliseconds(3000)), 0);
+  EXPECT_EQ(bus.echoStatus().frames_processed, 2);
+  EXPECT_EQ(bus.echoStatus().errors, 5);
+}
+
+class TransportUdpmSignal : public ::testing::TestWithParam<int> {};
+
+TEST_P(TransportUdpmSignal, StopsAnIdleNodeCleanly) {
+  Bus bus;
+  ChildProcess echo(bus.echoCommand());
+  ASSERT_TRUE(bus.waitForEcho());
+  // The node now waits in poll() for messages that never come.
+  const int64_t sent = monotonicMicros();
+  echo.signal(GetParam());
+  EXPECT_EQ(echo.waitExit(milliseconds(2000)), 0) << "signal " << GetParam() << " did not stop the node cleanly";
+  EXPECT_LT(monotonicMicros() - sent, 1000000);
+}
+
+INSTANTIATE_TEST_SUITE_P(SigtermAndSigint, TransportUdpmSignal, ::testing::Values(SIGTERM, SIGINT));
+
+}  // namespace
+}  // namespace odamot::transport
