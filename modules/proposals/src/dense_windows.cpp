@@ -7,78 +7,10 @@
 #include <string>
 #include <unordered_set>
 
-#include <opencv2/imgproc.hpp>
-
 #include "odamot/common/random.hpp"
+#include "odamot/features/fhog.hpp"
 
 namespace odamot::proposals {
-
-void LinearFilter::validate() const {
-  if (rows < 1 || cols < 1 || channels < 1) {
-    throw std::invalid_argument("linear filter: size must be positive, got " + std::to_string(rows) + "x" +
-                                std::to_string(cols) + "x" + std::to_string(channels));
-  }
-  const size_t expected = static_cast<size_t>(rows) * cols * channels;
-  if (weights.size() != expected) {
-    throw std::invalid_argument("linear filter: " + std::to_string(rows) + "x" + std::to_string(cols) + "x" +
-                                std::to_string(channels) + " needs " + std::to_string(expected) + " weights, got " +
-                                std::to_string(weights.size()));
-  }
-  if (!std::isfinite(bias)) throw std::invalid_argument("linear filter: bias is not finite");
-  for (size_t i = 0; i < weights.size(); ++i) {
-    if (!std::isfinite(weights[i])) {
-      throw std::invalid_argument("linear filter: weight " + std::to_string(i) + " is not finite");
-    }
-  }
-}
-
-std::vector<cv::Mat> correlateFilters(const features::FeatureLevel& level, const std::vector<LinearFilter>& filters) {
-  const size_t cells = static_cast<size_t>(level.rows) * level.cols;
-  if (level.rows < 0 || level.cols < 0 || level.channels < 1 || level.data.size() != cells * level.channels) {
-    throw std::invalid_argument("correlateFilters: level of " + std::to_string(level.rows) + "x" +
-                                std::to_string(level.cols) + "x" + std::to_string(level.channels) + " holds " +
-                                std::to_string(level.data.size()) + " values");
-  }
-  for (size_t f = 0; f < filters.size(); ++f) {
-    if (filters[f].channels != level.channels) {
-      throw std::invalid_argument("correlateFilters: filter " + std::to_string(f) + " has " +
-                                  std::to_string(filters[f].channels) + " channels, the feature level " +
-                                  std::to_string(level.channels));
-    }
-  }
-  std::vector<cv::Mat> scores(filters.size());
-  const bool any_fits = std::any_of(filters.begin(), filters.end(), [&](const LinearFilter& f) {
-    return f.rows <= level.rows && f.cols <= level.cols;
-  });
-  if (!any_fits) return scores;
-
-  // Channel planes once per level; filter2D correlates (no kernel flip) and
-  // with anchor (0, 0) its output at (r, c) is the placement at (r, c).
-  const cv::Mat interleaved(level.rows, level.cols, CV_32FC(level.channels), const_cast<float*>(level.data.data()));
-  std::vector<cv::Mat> planes;
-  cv::split(interleaved, planes);
-  cv::Mat response, kernel;
-  for (size_t f = 0; f < filters.size(); ++f) {
-    const LinearFilter& filter = filters[f];
-    if (filter.rows > level.rows || filter.cols > level.cols) continue;
-    const cv::Rect valid(0, 0, level.cols - filter.cols + 1, level.rows - filter.rows + 1);
-    cv::Mat sum(valid.size(), CV_32F, cv::Scalar(filter.bias));
-    kernel.create(filter.rows, filter.cols, CV_32F);
-    for (int k = 0; k < level.channels; ++k) {
-      float* kp = kernel.ptr<float>();
-      for (int i = 0; i < filter.rows * filter.cols; ++i) kp[i] = filter.weights[static_cast<size_t>(i) * level.channels + k];
-      cv::filter2D(planes[k], response, CV_32F, kernel, cv::Point(0, 0), 0, cv::BORDER_CONSTANT);
-      sum += response(valid);
-    }
-    scores[f] = sum;
-  }
-  return scores;
-}
-
-Box placementBox(const features::FeatureLevel& level, int row, int col, int filter_rows, int filter_cols) {
-  const double s = level.cell_size;
-  return Box{col * s, row * s, filter_cols * s, filter_rows * s};
-}
 
 DenseWindowParams DenseWindowParams::fromConfig(const ConfigSection& s) {
   DenseWindowParams p;
@@ -86,6 +18,7 @@ DenseWindowParams DenseWindowParams::fromConfig(const ConfigSection& s) {
   s.read("nms_iou", p.nms_iou, Range<double>{0.0, 1.0});
   s.read("sample_ratio", p.sample_ratio, Range<double>{0.0, 100.0});
   s.read("seed", p.seed, Range<int>{0, 2147483647});
+  s.read("max_outside_fraction", p.max_outside_fraction, Range<double>{0.0, 1.0});
   s.finish();
   return p;
 }
@@ -98,22 +31,33 @@ void DenseWindowParams::validate() const {
   require(nms_iou >= 0 && nms_iou <= 1, "nms_iou must be in [0, 1], got " + std::to_string(nms_iou));
   require(sample_ratio >= 0 && std::isfinite(sample_ratio), "sample_ratio must be >= 0");
   require(seed >= 0, "seed must be >= 0");
+  require(max_outside_fraction >= 0 && max_outside_fraction <= 1, "max_outside_fraction must be in [0, 1]");
 }
 
 namespace {
 
-void validateFilters(const std::vector<LinearFilter>& filters) {
+void validateFilters(const std::vector<features::GridFilter>& filters) {
   if (filters.empty()) throw std::invalid_argument("dense windows: no filters (the category model's are needed)");
   for (size_t i = 0; i < filters.size(); ++i) {
-    try {
-      filters[i].validate();
-    } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument("dense windows: filter " + std::to_string(i) + ": " + e.what());
+    const features::GridFilter& f = filters[i];
+    const auto expected = static_cast<size_t>(std::max(f.geometry.rows, 0)) * std::max(f.geometry.cols, 0) *
+                          features::kFhogChannels;
+    if (f.geometry.rows < 1 || f.geometry.cols < 1 || f.weights.size() != expected) {
+      throw std::invalid_argument("dense windows: filter " + std::to_string(i) + " of " +
+                                  std::to_string(f.geometry.rows) + "x" + std::to_string(f.geometry.cols) +
+                                  " fhog cells needs " + std::to_string(expected) + " weights, got " +
+                                  std::to_string(f.weights.size()));
+    }
+    if (!std::isfinite(f.bias) ||
+        !std::all_of(f.weights.begin(), f.weights.end(), [](float w) { return std::isfinite(w); })) {
+      throw std::invalid_argument("dense windows: filter " + std::to_string(i) + " has a non-finite weight or bias");
     }
   }
 }
 
-// One placement of one filter on one level.
+int cellsOutside(int first, int length, int grid) { return std::max(0, -first) + std::max(0, first + length - grid); }
+
+// One placement of one filter on one level, in enumeration order.
 struct Placement {
   float score;
   int level;
@@ -122,20 +66,53 @@ struct Placement {
   int col;
 };
 
-uint64_t placementKey(const Placement& p) {
-  return (static_cast<uint64_t>(p.level) << 48) ^ (static_cast<uint64_t>(p.filter) << 40) ^
-         (static_cast<uint64_t>(p.row) << 20) ^ static_cast<uint64_t>(p.col);
+uint64_t placementKey(int level, int filter, int row, int col) {
+  return (static_cast<uint64_t>(level) << 48) ^ (static_cast<uint64_t>(filter) << 40) ^
+         (static_cast<uint64_t>(row) << 20) ^ static_cast<uint64_t>(col);
 }
+
+// Greedy NMS that compares a candidate only with kept boxes whose area could
+// give an IoU above the threshold: IoU > t needs an area ratio above t, so
+// kept boxes are binned by log-area with bins log(1/t) wide and only the
+// candidate's bin and its two neighbours are searched. Same result as
+// comparing with every kept box, at a fraction of the cost for ~1000 kept.
+class BinnedSuppressor {
+ public:
+  explicit BinnedSuppressor(double iou_threshold)
+      : threshold_(iou_threshold), bin_width_(std::max(std::log(1.0 / std::max(iou_threshold, 1e-6)), 1e-3)) {}
+
+  // Keeps `box` unless a kept box overlaps it by more than the threshold.
+  bool tryKeep(const Box& box) {
+    const int bin = static_cast<int>(std::floor(std::log(std::max(box.area(), 1e-9)) / bin_width_));
+    if (bins_.empty()) base_ = bin - kBins / 2;
+    bins_.resize(kBins);
+    const int index = std::clamp(bin - base_, 1, kBins - 2);
+    for (int b = index - 1; b <= index + 1; ++b) {
+      for (const Box& kept : bins_[b]) {
+        if (iou(box, kept) > threshold_) return false;
+      }
+    }
+    bins_[index].push_back(box);
+    return true;
+  }
+
+ private:
+  static constexpr int kBins = 256;
+  double threshold_;
+  double bin_width_;
+  int base_ = 0;
+  std::vector<std::vector<Box>> bins_;
+};
 
 }  // namespace
 
-DenseWindowProposals::DenseWindowProposals(const DenseWindowParams& params, std::vector<LinearFilter> filters)
+DenseWindowProposals::DenseWindowProposals(const DenseWindowParams& params, std::vector<features::GridFilter> filters)
     : params_(params) {
   params_.validate();
   setFilters(std::move(filters));
 }
 
-void DenseWindowProposals::setFilters(std::vector<LinearFilter> filters) {
+void DenseWindowProposals::setFilters(std::vector<features::GridFilter> filters) {
   validateFilters(filters);
   filters_ = std::move(filters);
 }
@@ -143,96 +120,78 @@ void DenseWindowProposals::setFilters(std::vector<LinearFilter> filters) {
 std::vector<Proposal> DenseWindowProposals::propose(const ProposalInput& input) const {
   if (!input.feature_map) throw std::invalid_argument("dense windows: no feature map in the input");
   const features::FeatureMap& map = *input.feature_map;
+  if (map.kind != "fhog") {
+    throw std::invalid_argument("dense windows: needs an fhog feature map, got '" + map.kind + "'");
+  }
+  int max_rows = 0, max_cols = 0;
+  for (const auto& f : filters_) {
+    max_rows = std::max(max_rows, f.geometry.rows);
+    max_cols = std::max(max_cols, f.geometry.cols);
+  }
+  const int pad_rows = static_cast<int>(std::floor(params_.max_outside_fraction * max_rows));
+  const int pad_cols = static_cast<int>(std::floor(params_.max_outside_fraction * max_cols));
+  const double outside = params_.max_outside_fraction;
 
-  std::vector<std::vector<cv::Mat>> score_maps;
-  score_maps.reserve(map.levels.size());
+  // Every allowed placement, in (level, filter, row, col) order.
+  std::vector<std::vector<features::DenseScores>> dense;
+  dense.reserve(map.levels.size());
   std::vector<Placement> all;
   for (size_t l = 0; l < map.levels.size(); ++l) {
-    score_maps.push_back(correlateFilters(map.levels[l], filters_));
+    const features::FeatureLevel& level = map.levels[l];
+    dense.push_back(features::scoreDense(level, filters_, pad_rows, pad_cols));
     for (size_t f = 0; f < filters_.size(); ++f) {
-      const cv::Mat& s = score_maps.back()[f];
+      const cv::Mat& s = dense.back()[f].scores;
+      const features::TemplateGeometry& g = filters_[f].geometry;
       for (int r = 0; r < s.rows; ++r) {
+        if (cellsOutside(r - pad_rows, g.rows, level.rows) > outside * g.rows) continue;
         const float* row = s.ptr<float>(r);
         for (int c = 0; c < s.cols; ++c) {
+          if (cellsOutside(c - pad_cols, g.cols, level.cols) > outside * g.cols) continue;
           all.push_back({row[c], static_cast<int>(l), static_cast<int>(f), r, c});
         }
       }
     }
   }
+  auto boxOf = [&](const Placement& p) {
+    return clip(dense[p.level][p.filter].placementBox(p.row, p.col), map.image_width, map.image_height);
+  };
 
-  // Greedy NMS in score order; ties keep enumeration order (level, filter,
-  // row, col) so results do not depend on the sort implementation.
+  // Greedy NMS in score order; ties keep enumeration order, so the result
+  // does not depend on the sort implementation.
   std::vector<int> order(all.size());
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return all[a].score > all[b].score; });
-  auto boxOf = [&](const Placement& p) {
-    const LinearFilter& f = filters_[p.filter];
-    return placementBox(map.levels[p.level], p.row, p.col, f.rows, f.cols);
-  };
-  // An IoU above t needs an area ratio in [t, 1/t]: kept boxes are binned by
-  // log-area so each candidate is compared only with bins that can overlap it.
-  const double t = std::max(params_.nms_iou, 1e-6);
-  const double bin_width = std::max(std::log(1.0 / t), 1e-3);
-  std::vector<std::vector<Box>> bins;
-  auto binOf = [&](const Box& b) { return static_cast<int>(std::floor(std::log(std::max(b.area(), 1e-9)) / bin_width)); };
-  int bin_base = 0;
-  bool bins_started = false;
-
+  BinnedSuppressor suppressor(params_.nms_iou);
   std::vector<Proposal> out;
   std::unordered_set<uint64_t> taken;
   for (int i : order) {
     if (static_cast<int>(out.size()) >= params_.top_k) break;
     const Placement& p = all[i];
     const Box box = boxOf(p);
-    const int bin = binOf(box);
-    if (!bins_started) {
-      bin_base = bin - 64;
-      bins.assign(128, {});
-      bins_started = true;
-    }
-    const int index = std::clamp(bin - bin_base, 1, static_cast<int>(bins.size()) - 2);
-    bool suppressed = false;
-    for (int b = index - 1; b <= index + 1 && !suppressed; ++b) {
-      for (const Box& k : bins[b]) {
-        if (iou(box, k) > params_.nms_iou) {
-          suppressed = true;
-          break;
-        }
-      }
-    }
-    if (suppressed) continue;
-    bins[index].push_back(box);
-    taken.insert(placementKey(p));
+    if (box.area() <= 0 || !suppressor.tryKeep(box)) continue;
+    taken.insert(placementKey(p.level, p.filter, p.row, p.col));
     out.push_back({box, p.score, p.filter, false});
   }
 
   // Negatives: uniform over levels (scales) that hold a placement, then over
-  // the filters that fit there, then over positions.
-  const int samples = static_cast<int>(std::lround(params_.sample_ratio * params_.top_k));
-  std::vector<int> usable_levels;
-  for (size_t l = 0; l < score_maps.size(); ++l) {
-    if (std::any_of(score_maps[l].begin(), score_maps[l].end(), [](const cv::Mat& m) { return !m.empty(); })) {
-      usable_levels.push_back(static_cast<int>(l));
-    }
+  // the allowed placements of that level, any filter.
+  std::vector<std::vector<int>> by_level(map.levels.size());
+  for (size_t i = 0; i < all.size(); ++i) by_level[all[i].level].push_back(static_cast<int>(i));
+  std::vector<int> usable;
+  for (size_t l = 0; l < by_level.size(); ++l) {
+    if (!by_level[l].empty()) usable.push_back(static_cast<int>(l));
   }
-  if (samples == 0 || usable_levels.empty()) return out;
-  const size_t placements = all.size();
-  const int wanted = static_cast<int>(std::min<size_t>(samples, placements - std::min(placements, taken.size())));
+  const auto wanted = static_cast<size_t>(std::lround(params_.sample_ratio * params_.top_k));
+  const size_t available = all.size() - taken.size();
+  const size_t samples = std::min(wanted, available);
+  if (samples == 0) return out;
   Rng rng = Rng::forStream(static_cast<uint64_t>(params_.seed), input.frame);
-  int drawn = 0;
-  for (int attempt = 0; drawn < wanted && attempt < 20 * wanted + 100; ++attempt) {
-    const int l = usable_levels[rng.below(usable_levels.size())];
-    std::vector<int> fitting;
-    for (size_t f = 0; f < filters_.size(); ++f) {
-      if (!score_maps[l][f].empty()) fitting.push_back(static_cast<int>(f));
-    }
-    const int f = fitting[rng.below(fitting.size())];
-    const cv::Mat& s = score_maps[l][f];
-    const int r = static_cast<int>(rng.below(s.rows));
-    const int c = static_cast<int>(rng.below(s.cols));
-    const Placement p{s.at<float>(r, c), l, f, r, c};
-    if (!taken.insert(placementKey(p)).second) continue;
-    out.push_back({boxOf(p), p.score, f, true});
+  for (size_t drawn = 0, attempts = 0; drawn < samples && attempts < 20 * samples + 100; ++attempts) {
+    const std::vector<int>& level = by_level[usable[rng.below(usable.size())]];
+    const Placement& p = all[level[rng.below(level.size())]];
+    const Box box = boxOf(p);
+    if (box.area() <= 0 || !taken.insert(placementKey(p.level, p.filter, p.row, p.col)).second) continue;
+    out.push_back({box, p.score, p.filter, true});
     ++drawn;
   }
   return out;

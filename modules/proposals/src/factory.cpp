@@ -15,7 +15,7 @@ ProposalParams ProposalParams::fromConfig(const ConfigSection& s) {
 }
 
 std::unique_ptr<ProposalGenerator> createProposalGenerator(const ProposalParams& params,
-                                                           std::vector<LinearFilter> category_filters) {
+                                                           std::vector<features::GridFilter> category_filters) {
   if (params.method == "edge_boxes") return std::make_unique<EdgeBoxesProposals>(params.edge_boxes);
   if (params.method == "bing") return std::make_unique<BingProposals>(params.bing);
   if (params.method == "dense_windows") {

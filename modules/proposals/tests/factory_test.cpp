@@ -17,7 +17,7 @@ TEST(ProposalFactory, ReadsTheMethodAndItsSection) {
   EXPECT_EQ(p.method, "dense_windows");
   EXPECT_EQ(p.dense_windows.top_k, 300);
   EXPECT_EQ(p.edge_boxes.count, 4000);  // defaults stay
-  const LinearFilter filter{1, 1, 1, {1.f}, 0};
+  const features::GridFilter filter{{1, 1}, std::vector<float>(32, 1.f), 0};
   EXPECT_EQ(createProposalGenerator(p, {filter})->method(), "dense_windows");
   EXPECT_EQ(createProposalGenerator(load("proposals: {}\n"))->method(), "edge_boxes");
 }

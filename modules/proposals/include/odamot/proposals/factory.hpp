@@ -25,6 +25,6 @@ struct ProposalParams {
 // The configured generator. Dense windows score with `category_filters`
 // (std::invalid_argument when there are none); the other methods ignore them.
 std::unique_ptr<ProposalGenerator> createProposalGenerator(const ProposalParams& params,
-                                                           std::vector<LinearFilter> category_filters = {});
+                                                           std::vector<features::GridFilter> category_filters = {});
 
 }  // namespace odamot::proposals
