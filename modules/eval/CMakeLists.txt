@@ -1,2 +1,3 @@
 odamot_add_module(eval
-  PUBLIC_DEPS odamot::common odamot::io)
+  PUBLIC_DEPS odamot::common odamot::io
+  PRIVATE_DEPS yaml-cpp)

@@ -1,0 +1,200 @@
+// odamot-eval (./odamot eval): scores tracker output against ground truth
+// with the KITTI devkit's CLEAR MOT or the MOTChallenge convention, plus HOTA
+// and IDF1, and prints the paper-style table. See --help.
+
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "odamot/common/error.hpp"
+#include "odamot/eval.hpp"
+#include "track_log.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace odamot::eval;
+
+const char* const kUsage = R"(usage: odamot-eval --gt PATH (--results PATH | --log FILE) [options]
+       odamot-eval --compare A.json B.json ... [--markdown]
+
+Scores one tracker's output. KITTI ground truth is scored with the KITTI
+devkit's CLEAR MOT rules, MOTChallenge ground truth with TrackEval's; HOTA and
+IDF1 are computed as TrackEval computes them. Combined figures come from counts
+summed over the sequences.
+
+  --gt PATH        KITTI label folder (label_02, <seq>.txt) or one label file;
+                   MOTChallenge folder of <seq>/gt/gt.txt or one gt.txt
+  --results PATH   folder of <seq>.txt result files, or one file for one sequence
+  --log FILE       an lcm-logger log of odamot::track_list_t messages instead of files
+  --channel NAME   the log's track channel (default TRACKS)
+  --format F       kitti, mot or auto (default: auto, from the ground truth)
+  --class C        car or pedestrian (KITTI; default car)
+  --seqmap FILE    KITTI devkit seqmap ("0000 empty 000000 000154"): the sequences and
+                   their frame counts (default: every label file, counted to its last
+                   labelled frame)
+  --sequences L    comma-separated sequences to score (default: all)
+  --name NAME      the method's row label (default: the results folder or log name)
+  --json FILE      write every count and figure, per sequence and combined
+  --markdown       print the table as Markdown
+  --per-sequence   add a row per sequence
+  --compare F...   print the combined rows of JSON files side by side
+)";
+
+struct Options {
+  std::string gt, results, log, channel = "TRACKS", format = "auto", cls = "car", seqmap, name, json;
+  std::vector<std::string> sequences, compare;
+  bool markdown = false, per_sequence = false;
+};
+
+std::vector<std::string> splitCommas(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream in(s);
+  for (std::string item; std::getline(in, item, ',');) {
+    if (!item.empty()) out.push_back(item);
+  }
+  return out;
+}
+
+Options parseArgs(int argc, char** argv) {
+  Options o;
+  auto value = [&](int& i) -> std::string {
+    if (i + 1 >= argc) throw std::invalid_argument(std::string(argv[i]) + " needs a value");
+    return argv[++i];
+  };
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--help" || a == "-h") {
+      std::cout << kUsage;
+      std::exit(0);
+    } else if (a == "--gt") {
+      o.gt = value(i);
+    } else if (a == "--results") {
+      o.results = value(i);
+    } else if (a == "--log") {
+      o.log = value(i);
+    } else if (a == "--channel") {
+      o.channel = value(i);
+    } else if (a == "--format") {
+      o.format = value(i);
+    } else if (a == "--class") {
+      o.cls = value(i);
+    } else if (a == "--seqmap") {
+      o.seqmap = value(i);
+    } else if (a == "--sequences") {
+      o.sequences = splitCommas(value(i));
+    } else if (a == "--name") {
+      o.name = value(i);
+    } else if (a == "--json") {
+      o.json = value(i);
+    } else if (a == "--markdown") {
+      o.markdown = true;
+    } else if (a == "--per-sequence") {
+      o.per_sequence = true;
+    } else if (a == "--compare") {
+      while (i + 1 < argc && std::string(argv[i + 1]).rfind("--", 0) != 0) o.compare.emplace_back(argv[++i]);
+      if (o.compare.empty()) throw std::invalid_argument("--compare needs JSON files");
+    } else {
+      throw std::invalid_argument("unknown argument '" + a + "' (see --help)");
+    }
+  }
+  if (!o.compare.empty()) return o;
+  if (o.gt.empty()) throw std::invalid_argument("--gt is required (see --help)");
+  if (o.results.empty() == o.log.empty()) throw std::invalid_argument("give exactly one of --results and --log");
+  if (o.format != "auto" && o.format != "kitti" && o.format != "mot") {
+    throw std::invalid_argument("--format must be kitti, mot or auto, got '" + o.format + "'");
+  }
+  return o;
+}
+
+std::string defaultName(const Options& o) {
+  if (!o.name.empty()) return o.name;
+  const fs::path p = fs::absolute(o.log.empty() ? o.results : o.log).lexically_normal();
+  const fs::path named = p.filename().empty() ? p.parent_path() : p;
+  return fs::is_directory(named) || !o.log.empty() ? named.filename().string() : named.stem().string();
+}
+
+MethodScores evaluate(const Options& o) {
+  const FileFormat format = o.format == "auto" ? detectFormat(o.gt)
+                            : o.format == "kitti" ? FileFormat::Kitti
+                                                  : FileFormat::Mot;
+  if (!o.seqmap.empty() && format != FileFormat::Kitti) throw std::invalid_argument("--seqmap is for KITTI ground truth");
+  MethodScores scores;
+  scores.method = defaultName(o);
+  scores.options.convention = conventionFor(format);
+  scores.options.kitti_class = kittiClassFromName(o.cls);
+  const KittiClass cls = scores.options.kitti_class;
+  GroundTruthSet set = findGroundTruth(o.gt, format, o.seqmap, o.sequences);
+
+  odamot::eval_app::TrackLog log;
+  if (!o.log.empty()) {
+    std::vector<SequenceRange> ranges;
+    for (const auto& s : set.sequences) ranges.push_back(s.range);
+    log = odamot::eval_app::readTrackLog(o.log, o.channel, ranges, format == FileFormat::Kitti ? kittiClassName(cls) : "");
+    for (const auto& other : log.other_sequences) {
+      std::cerr << "odamot-eval: " << o.log << ": sequence " << other << " has no ground truth; not scored\n";
+    }
+    if (o.sequences.empty()) {  // without a selection, score the sequences the log has
+      std::vector<GroundTruthSequence> present;
+      for (const auto& s : set.sequences) {
+        if (log.sequences.count(s.range.name)) present.push_back(s);
+      }
+      if (present.empty()) throw odamot::InputError(o.log, 0, "no track list for any ground truth sequence");
+      set.sequences = present;
+    }
+  }
+  std::cerr << "odamot-eval: " << (format == FileFormat::Kitti ? "KITTI devkit rules, class " + kittiClassName(cls)
+                                                               : std::string("MOTChallenge rules"))
+            << ", " << set.sequences.size() << " sequence(s), frame counts from " << set.frame_counts_from << "\n";
+
+  for (const auto& seq : set.sequences) {
+    const SequenceBoxes gt = loadGroundTruth(set, seq, cls);
+    if (o.log.empty()) {
+      const std::string file = resultFileFor(o.results, seq.range.name, set.sequences.size());
+      const SequenceBoxes results = loadResults(set, seq, file, cls);
+      for (const auto& w : results.warnings) std::cerr << "odamot-eval: warning: " << w << "\n";
+      scores.sequences.push_back(evaluateSequence(gt, results, scores.options));
+    } else {
+      const auto it = log.sequences.find(seq.range.name);
+      const SequenceBoxes empty(seq.range, o.log);
+      scores.sequences.push_back(evaluateSequence(gt, it == log.sequences.end() ? empty : it->second, scores.options));
+    }
+  }
+  scores.combined = combineScores(scores.sequences, "combined");
+  return scores;
+}
+
+int run(const Options& o) {
+  const TableStyle style = o.markdown ? TableStyle::Markdown : TableStyle::Terminal;
+  std::vector<SummaryRow> rows;
+  if (!o.compare.empty()) {
+    for (const auto& file : o.compare) rows.push_back(readSummaryRow(file));
+    std::cout << formatTable(rows, style);
+    return 0;
+  }
+  const MethodScores scores = evaluate(o);
+  if (o.per_sequence) {
+    for (const auto& s : scores.sequences) rows.push_back(summaryRow(scores.method + " " + s.name, s));
+  }
+  rows.push_back(summaryRow(scores.method, scores.combined));
+  std::cout << formatTable(rows, style);
+  if (!o.json.empty()) writeJson(o.json, scores);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(parseArgs(argc, argv));
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "odamot-eval: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "odamot-eval: " << e.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,52 @@
+#pragma once
+
+// Scoring one tracker against ground truth: CLEAR MOT in the chosen
+// convention plus HOTA and IDF1, per sequence and combined.
+
+#include <string>
+#include <vector>
+
+#include "odamot/eval/clear_mot.hpp"
+#include "odamot/eval/hota.hpp"
+#include "odamot/eval/kitti.hpp"
+#include "odamot/eval/sequence.hpp"
+
+namespace odamot::eval {
+
+enum class Convention {
+  Kitti,        // CLEAR MOT by the KITTI devkit; HOTA and IDF1 on TrackEval's Kitti2DBox preprocessing
+  MotChallenge  // everything as TrackEval's MOTChallenge (MOT15) mode
+};
+
+std::string conventionName(Convention c);  // "kitti" or "mot"
+
+struct EvaluationOptions {
+  Convention convention = Convention::Kitti;
+  KittiClass kitti_class = KittiClass::Car;  // KITTI only
+};
+
+// The counts of one sequence, or summed over several.
+struct SequenceScores {
+  std::string name;
+  ClearMotCounts clear;
+  HotaCounts hota;
+  IdentityCounts identity;
+};
+
+struct Figures {
+  ClearMotFigures clear;
+  HotaFigures hota;
+  IdentityFigures identity;
+};
+
+// Scores `results` against `gt`, which must cover the same frames (an
+// std::invalid_argument otherwise).
+SequenceScores evaluateSequence(const SequenceBoxes& gt, const SequenceBoxes& results,
+                                const EvaluationOptions& options);
+
+// Counts summed over the sequences, as the devkit and TrackEval combine them.
+SequenceScores combineScores(const std::vector<SequenceScores>& sequences, const std::string& name);
+
+Figures computeFigures(const SequenceScores& scores);
+
+}  // namespace odamot::eval
