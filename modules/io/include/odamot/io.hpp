@@ -4,3 +4,4 @@
 #include "odamot/io/kitti_labels.hpp"
 #include "odamot/io/mot_format.hpp"
 #include "odamot/io/sequence_source.hpp"
+#include "odamot/io/synthetic.hpp"
