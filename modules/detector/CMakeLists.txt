@@ -1,3 +1,4 @@
 odamot_add_module(detector
   PUBLIC_DEPS odamot::common odamot::features Eigen3::Eigen
-  TEST_LIBS odamot::io)
+  PRIVATE_DEPS yaml-cpp
+  TEST_LIBS odamot::io opencv_imgcodecs)

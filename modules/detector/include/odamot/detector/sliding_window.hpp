@@ -1,0 +1,41 @@
+#pragma once
+
+// The sliding-window detector: every component's filter correlated with every
+// fhog pyramid level (features::scoreDense), then non-maximum suppression.
+
+#include <vector>
+
+#include "odamot/common/config.hpp"
+#include "odamot/detector/linear_model.hpp"
+#include "odamot/features/feature_map.hpp"
+
+namespace odamot::detector {
+
+struct SlidingWindowParams {
+  // Windows scoring below this are dropped (raw score, before calibration).
+  double score_threshold = -1.5;
+  // Greedy NMS overlap (IoU) across components and levels.
+  double nms_iou = 0.5;
+  // Kept after NMS, best first.
+  int max_detections = 500;
+  // Windows kept per level before NMS, best first (bounds the NMS cost).
+  int max_candidates_per_level = 2000;
+  // A filter may hang outside the image by up to this share of its size,
+  // over truncation cells (DPM's padding), to find truncated objects.
+  double max_outside_fraction = 0.5;
+
+  static SlidingWindowParams fromConfig(const ConfigSection& section);
+};
+
+struct Detection {
+  Box box;           // clipped to the image
+  double score = 0;  // raw linear score
+  int component = 0;
+};
+
+// Throws std::invalid_argument when the model is not fhog or the map is not
+// an fhog map.
+std::vector<Detection> detectSlidingWindow(const features::FeatureMap& map, const CategoryModel& model,
+                                           const SlidingWindowParams& params);
+
+}  // namespace odamot::detector
