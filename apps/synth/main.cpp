@@ -13,6 +13,7 @@ namespace {
 const char* const kUsage =
     "usage: odamot-synth --out DIR [--config FILE.yaml [--section NAME]] [--style source|target]\n"
     "                    [--seed N] [--sequence N] [--frames N] [--width W] [--height H] [--fps F]\n"
+    "                    [--threads N]\n"
     "Writes DIR/image_02/SSSS/NNNNNN.png and DIR/label_02/SSSS.txt (KITTI tracking format).\n"
     "Parameters come from the params defaults, then the YAML section (default 'synth'), then the flags.\n";
 
@@ -70,6 +71,7 @@ int main(int argc, char** argv) {
       else if (name == "--width") params.width = toInt(name, value);
       else if (name == "--height") params.height = toInt(name, value);
       else if (name == "--fps") params.fps = toDouble(name, value);
+      else if (name == "--threads") params.threads = toInt(name, value);
       else throw std::invalid_argument("unknown flag " + name);
     }
     params.validate();

@@ -1,2 +1,3 @@
 odamot_add_module(io
-  PUBLIC_DEPS odamot::common ${OpenCV_LIBS})
+  PUBLIC_DEPS odamot::common ${OpenCV_LIBS}
+  PRIVATE_DEPS Threads::Threads)

@@ -81,6 +81,7 @@ SyntheticSceneParams SyntheticSceneParams::fromConfig(const ConfigSection& secti
   section.read("pan_speed", p.pan_speed, Range<double>{-10000.0, 10000.0});
   section.read("zoom_rate", p.zoom_rate, Range<double>{0.0, 1.0});
   section.read("min_visible_fraction", p.min_visible_fraction, Range<double>{0.0, 1.0});
+  section.read("threads", p.threads, Range<int>{1, 64});
   std::string style = p.style.name;
   section.read("style", style, {"source", "target"});
   p.style = SyntheticStyle::named(style);
@@ -110,6 +111,7 @@ void SyntheticSceneParams::validate() const {
   if (!(min_aspect <= max_aspect) || !(min_aspect > 0)) fail("need 0 < min_aspect <= max_aspect");
   if (!(horizon < far_bottom && far_bottom <= near_bottom)) fail("need horizon < far_bottom <= near_bottom");
   if (!(zoom_rate >= 0)) fail("zoom_rate must be >= 0 (the camera zooms in)");
+  if (threads < 1) fail("threads must be >= 1");
   if (style.body_colors.empty()) fail("the style needs at least one body colour");
 }
 

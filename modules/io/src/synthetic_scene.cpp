@@ -1,9 +1,12 @@
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <mutex>
 #include <set>
 #include <stdexcept>
+#include <thread>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -303,11 +306,11 @@ struct SyntheticScene::Impl {
     }
     // A row of buildings with windows along the horizon.
     const int ground_top = horizon_row + static_cast<int>(0.03 * p.height);
+    const cv::Rect world_rect(0, 0, world_width, p.height);
     for (int x = 0; x < world_width;) {
       const int w = 50 + static_cast<int>(rng.below(140));
       const int h = static_cast<int>((0.12 + 0.3 * rng.uniform()) * p.height);
-      const cv::Rect building =
-          cv::Rect(x, std::max(0, ground_top - h), w - 4, std::min(h, ground_top)) & cv::Rect(0, 0, world_width, p.height);
+      const cv::Rect building = cv::Rect(x, std::max(0, ground_top - h), w - 4, std::min(h, ground_top)) & world_rect;
       world(building).setTo(toScalar(jitter(s.building_color, 40, rng)));
       const cv::Scalar window = toScalar(jitter(s.window_color, 30, rng));
       for (int wy = building.y + 8; wy + 10 < building.br().y - 6; wy += 18) {
@@ -478,27 +481,48 @@ SyntheticSequenceOutput generateSyntheticSequence(const SyntheticSceneParams& pa
   std::error_code ec;
   std::filesystem::create_directories(paths.image_dir, ec);
   if (ec) throw InputError(paths.image_dir, 0, "cannot create folder: " + ec.message());
-  SyntheticSequenceOutput out{paths.image_dir, paths.label_file, scene.frameCount(), 0, 0};
-  std::vector<KittiObject> rows;
-  std::set<int> ids;
   // Sensor noise makes images hardly compressible: favour speed.
   const std::vector<int> png_params{cv::IMWRITE_PNG_COMPRESSION, 1, cv::IMWRITE_PNG_STRATEGY,
                                     cv::IMWRITE_PNG_STRATEGY_HUFFMAN_ONLY};
-  for (int frame = 0; frame < scene.frameCount(); ++frame) {
-    const SyntheticFrame f = scene.render(frame);
-    char name[16];
-    std::snprintf(name, sizeof name, "%06d.png", frame);
-    const std::string file = (std::filesystem::path(paths.image_dir) / name).string();
-    if (!cv::imwrite(file, f.image, png_params)) throw InputError(file, 0, "cannot write image");
-    for (auto& row : f.labels()) {
+  // Frames are independent, so workers render and write them in any order; each
+  // file and each frame's labels depend on the frame alone.
+  std::vector<std::vector<KittiObject>> labels(static_cast<std::size_t>(scene.frameCount()));
+  std::atomic<int> next_frame{0};
+  std::mutex error_mutex;
+  std::exception_ptr error;
+  auto work = [&] {
+    for (int frame = next_frame++; frame < scene.frameCount(); frame = next_frame++) {
+      try {
+        const SyntheticFrame f = scene.render(frame);
+        char name[16];
+        std::snprintf(name, sizeof name, "%06d.png", frame);
+        const std::string file = (std::filesystem::path(paths.image_dir) / name).string();
+        if (!cv::imwrite(file, f.image, png_params)) throw InputError(file, 0, "cannot write image");
+        labels[static_cast<std::size_t>(frame)] = f.labels();
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(error_mutex);
+        if (!error) error = std::current_exception();
+        next_frame = scene.frameCount();
+      }
+    }
+  };
+  std::vector<std::thread> workers;
+  for (int i = 1; i < params.threads; ++i) workers.emplace_back(work);
+  work();
+  for (auto& w : workers) w.join();
+  if (error) std::rethrow_exception(error);
+
+  std::vector<KittiObject> rows;
+  std::set<int> ids;
+  for (auto& frame_rows : labels) {
+    for (auto& row : frame_rows) {
       ids.insert(row.id);
       rows.push_back(std::move(row));
     }
   }
   writeKittiLabels(paths.label_file, rows);
-  out.labels = static_cast<int>(rows.size());
-  out.tracks = static_cast<int>(ids.size());
-  return out;
+  return {paths.image_dir, paths.label_file, scene.frameCount(), static_cast<int>(rows.size()),
+          static_cast<int>(ids.size())};
 }
 
 }  // namespace odamot::io

@@ -28,10 +28,13 @@ SyntheticSceneParams smallScene(int seed) {
   return p;
 }
 
-TEST(Synthetic, SameSeedGivesByteIdenticalFiles) {
+TEST(Synthetic, SameSeedGivesByteIdenticalFilesWhateverTheThreadCount) {
   const auto dir = freshTestDir();
-  const auto a = generateSyntheticSequence(smallScene(7), (dir / "a").string());
-  const auto b = generateSyntheticSequence(smallScene(7), (dir / "b").string());
+  SyntheticSceneParams one_thread = smallScene(7), three_threads = smallScene(7);
+  one_thread.threads = 1;
+  three_threads.threads = 3;
+  const auto a = generateSyntheticSequence(one_thread, (dir / "a").string());
+  const auto b = generateSyntheticSequence(three_threads, (dir / "b").string());
   const auto c = generateSyntheticSequence(smallScene(8), (dir / "c").string());
   ASSERT_EQ(a.frames, 12);
   EXPECT_GT(a.labels, 0);

@@ -95,6 +95,9 @@ struct SyntheticSceneParams {
   // The appearance; `style: source|target` in YAML picks a preset, and the
   // optional `appearance` mapping overrides its numeric fields.
   SyntheticStyle style = SyntheticStyle::source();
+  // Threads that render and write frames in generateSyntheticSequence; the
+  // output does not depend on it.
+  int threads = 2;
 
   static SyntheticSceneParams fromConfig(const ConfigSection& section);
   // std::invalid_argument naming the first inconsistent value.
