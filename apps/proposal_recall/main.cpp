@@ -1,8 +1,10 @@
 // odamot-proposal-recall: recall of ground-truth boxes by object proposals
 // (IoU 0.5 and 0.7 against the number of proposals) on the real frames in
-// ../shared/data, per method; prints the docs/results.md table.
+// ../shared/data, per method; prints the docs/results.md table. Dense windows
+// use the category's DPM root filters: INRIA person (opencv-doc) for the
+// pedestrian sets, the VOC 2007 car model (../shared/models) for cars.
 //
-//   odamot proposal-recall [--shared DIR] [--config FILE] [--methods edge_boxes,bing]
+//   odamot proposal-recall [--shared DIR] [--config FILE] [--methods edge_boxes,bing,dense_windows]
 //                          [--datasets kitti17,tud,cars]
 //                          [--counts 100,500,1000,2000,4000] [--frame-step N]
 
@@ -20,6 +22,8 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "odamot/common/config.hpp"
+#include "odamot/detector/dpm_import.hpp"
+#include "odamot/features/fhog.hpp"
 #include "odamot/io/kitti_labels.hpp"
 #include "odamot/io/mot_format.hpp"
 #include "odamot/proposals.hpp"
@@ -40,7 +44,28 @@ struct Dataset {
   std::string name;
   std::string objects;
   std::vector<Frame> frames;
+  fs::path dpm_model;  // the category's DPM, whose root filters drive dense windows
 };
+
+// The root filters of a DPM as dense-window filters, and its pyramid interval.
+struct DenseModel {
+  std::vector<odamot::features::GridFilter> filters;
+  int interval = 10;
+};
+
+DenseModel loadDenseModel(const fs::path& path, const std::string& category) {
+  const auto imported = odamot::detector::importDpmModel(path.string(), category);
+  DenseModel m;
+  m.interval = imported.interval;
+  for (const auto& c : imported.model.components) {
+    odamot::features::GridFilter f;
+    f.geometry = c.geometry;
+    f.weights.assign(c.weights.data(), c.weights.data() + c.weights.size());
+    f.bias = static_cast<float>(c.bias);
+    m.filters.push_back(std::move(f));
+  }
+  return m;
+}
 
 std::string frameName(int frame, const char* ext) {
   char buf[32];
@@ -63,18 +88,21 @@ std::vector<Frame> kittiFrames(const fs::path& label_file, const std::string& ty
   return frames;
 }
 
+const fs::path kInriaPerson = "/usr/share/doc/opencv-doc/examples/dpm/data/inriaperson.xml";
+
 std::vector<Dataset> loadDatasets(const fs::path& shared, int step) {
   std::vector<Dataset> sets;
   const fs::path kitti = shared / "data/kitti_tracking/training";
   {
     std::vector<std::pair<int, fs::path>> images;
     for (int f = 0; f < 145; f += step) images.push_back({f, kitti / "image_02/0017" / frameName(f, ".jpg")});
-    sets.push_back({"kitti17", "KITTI 0017", "Pedestrian", kittiFrames(kitti / "label_02/0017.txt", "Pedestrian", images)});
+    sets.push_back({"kitti17", "KITTI 0017", "Pedestrian", kittiFrames(kitti / "label_02/0017.txt", "Pedestrian", images),
+                    kInriaPerson});
   }
   {
     const fs::path seq = shared / "data/mot15/TUD-Campus";
     const auto rows = odamot::io::readMotFile((seq / "gt/gt.txt").string());
-    Dataset d{"tud", "TUD-Campus", "pedestrian", {}};
+    Dataset d{"tud", "TUD-Campus", "pedestrian", {}, kInriaPerson};
     for (int f = 1; f <= 71; f += step) {
       Frame fr{(seq / "img1" / frameName(f, ".jpg")).string(), {}};
       for (const auto& r : rows) {
@@ -86,7 +114,7 @@ std::vector<Dataset> loadDatasets(const fs::path& shared, int step) {
     sets.push_back(d);
   }
   {
-    Dataset d{"cars", "KITTI car frames", "Car", {}};
+    Dataset d{"cars", "KITTI car frames", "Car", {}, shared / "models/dpm-voc2007/car.xml"};
     for (const auto& [seq, frames] : std::vector<std::pair<std::string, std::vector<int>>>{
              {"0001", {10, 15, 20}}, {"0016", {2, 7, 12}}}) {
       std::vector<std::pair<int, fs::path>> images;
@@ -170,16 +198,35 @@ int main(int argc, char** argv) {
     for (const auto& method : methods) {
       ProposalParams p = params;
       p.method = method;
-      const auto generator = createProposalGenerator(p);
       for (const auto& d : datasets) {
+        // Dense windows score the category's DPM root filters on an fhog
+        // pyramid with the model's interval; the map is timed separately.
+        std::unique_ptr<ProposalGenerator> generator;
+        std::unique_ptr<odamot::features::FhogExtractor> fhog;
+        if (method == "dense_windows") {
+          const DenseModel model = loadDenseModel(d.dpm_model, d.objects);
+          odamot::features::FhogParams fp;
+          fp.levels_per_octave = model.interval;
+          fhog = std::make_unique<odamot::features::FhogExtractor>(fp);
+          p.dense_windows.top_k = *std::max_element(counts.begin(), counts.end());
+          generator = createProposalGenerator(p, model.filters);
+        } else {
+          generator = createProposalGenerator(p);
+        }
         std::map<double, std::vector<size_t>> hits;  // IoU -> first hit per truth box
-        double seconds = 0;
+        double seconds = 0, map_seconds = 0;
         size_t boxes = 0;
         for (const auto& f : d.frames) {
           const cv::Mat image = cv::imread(f.image_path, cv::IMREAD_COLOR);
           if (image.empty()) throw odamot::InputError(f.image_path, 0, "cannot read image");
+          odamot::features::FeatureMap map;
+          if (fhog) {
+            const auto m0 = std::chrono::steady_clock::now();
+            map = fhog->computeMap(image);
+            map_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - m0).count();
+          }
           const auto t0 = std::chrono::steady_clock::now();
-          const auto proposals = generator->propose({image, nullptr, 0});
+          const auto proposals = generator->propose({image, fhog ? &map : nullptr, 0});
           seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
           boxes += proposals.size();
           for (double t : {0.5, 0.7}) {
@@ -200,7 +247,9 @@ int main(int argc, char** argv) {
           std::cout << "\n";
         }
         std::cerr << d.name << " " << method << ": " << boxes / std::max<size_t>(1, d.frames.size())
-                  << " proposals/frame\n";
+                  << " proposals/frame";
+        if (fhog) std::cerr << ", fhog map " << map_seconds / d.frames.size() << " s/frame";
+        std::cerr << "\n";
       }
     }
   } catch (const std::exception& e) {

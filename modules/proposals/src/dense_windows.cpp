@@ -74,8 +74,9 @@ uint64_t placementKey(int level, int filter, int row, int col) {
 // Greedy NMS that compares a candidate only with kept boxes whose area could
 // give an IoU above the threshold: IoU > t needs an area ratio above t, so
 // kept boxes are binned by log-area with bins log(1/t) wide and only the
-// candidate's bin and its two neighbours are searched. Same result as
-// comparing with every kept box, at a fraction of the cost for ~1000 kept.
+// candidate's bin and its two neighbours are searched: the same greedy
+// result as comparing with every kept box (common's nonMaximumSuppression),
+// at a fraction of the cost for thousands of kept windows.
 class BinnedSuppressor {
  public:
   explicit BinnedSuppressor(double iou_threshold)
@@ -84,24 +85,36 @@ class BinnedSuppressor {
   // Keeps `box` unless a kept box overlaps it by more than the threshold.
   bool tryKeep(const Box& box) {
     const int bin = static_cast<int>(std::floor(std::log(std::max(box.area(), 1e-9)) / bin_width_));
-    if (bins_.empty()) base_ = bin - kBins / 2;
-    bins_.resize(kBins);
+    if (bins_.empty()) {
+      base_ = bin - kBins / 2;
+      bins_.resize(kBins);
+    }
     const int index = std::clamp(bin - base_, 1, kBins - 2);
+    const Corners c{box.x, box.y, box.x2(), box.y2(), box.area()};
     for (int b = index - 1; b <= index + 1; ++b) {
-      for (const Box& kept : bins_[b]) {
-        if (iou(box, kept) > threshold_) return false;
+      for (const Corners& k : bins_[b]) {
+        // The IoU of common/box.hpp, inlined with an early exit on disjoint boxes.
+        const double w = std::min(c.x2, k.x2) - std::max(c.x1, k.x1);
+        if (w <= 0) continue;
+        const double h = std::min(c.y2, k.y2) - std::max(c.y1, k.y1);
+        if (h <= 0) continue;
+        const double inter = w * h;
+        if (inter > threshold_ * (c.area + k.area - inter)) return false;
       }
     }
-    bins_[index].push_back(box);
+    bins_[index].push_back(c);
     return true;
   }
 
  private:
+  struct Corners {
+    double x1, y1, x2, y2, area;
+  };
   static constexpr int kBins = 256;
   double threshold_;
   double bin_width_;
   int base_ = 0;
-  std::vector<std::vector<Box>> bins_;
+  std::vector<std::vector<Corners>> bins_;
 };
 
 }  // namespace
@@ -156,21 +169,28 @@ std::vector<Proposal> DenseWindowProposals::propose(const ProposalInput& input) 
     return clip(dense[p.level][p.filter].placementBox(p.row, p.col), map.image_width, map.image_height);
   };
 
-  // Greedy NMS in score order; ties keep enumeration order, so the result
-  // does not depend on the sort implementation.
+  // Greedy NMS in score order; ties keep enumeration order (a total order, so
+  // the result does not depend on the sort implementation). Only a prefix of
+  // the order is sorted at a time: NMS usually stops long before the end.
   std::vector<int> order(all.size());
   std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return all[a].score > all[b].score; });
+  const auto better = [&](int a, int b) { return all[a].score != all[b].score ? all[a].score > all[b].score : a < b; };
   BinnedSuppressor suppressor(params_.nms_iou);
   std::vector<Proposal> out;
   std::unordered_set<uint64_t> taken;
-  for (int i : order) {
-    if (static_cast<int>(out.size()) >= params_.top_k) break;
-    const Placement& p = all[i];
-    const Box box = boxOf(p);
-    if (box.area() <= 0 || !suppressor.tryKeep(box)) continue;
-    taken.insert(placementKey(p.level, p.filter, p.row, p.col));
-    out.push_back({box, p.score, p.filter, false});
+  const size_t chunk = std::max<size_t>(4096, 16 * static_cast<size_t>(params_.top_k));
+  for (size_t begin = 0; begin < order.size() && static_cast<int>(out.size()) < params_.top_k; begin += chunk) {
+    const auto first = order.begin() + static_cast<std::ptrdiff_t>(begin);
+    const auto last = order.begin() + static_cast<std::ptrdiff_t>(std::min(order.size(), begin + chunk));
+    std::nth_element(first, last - 1, order.end(), better);
+    std::sort(first, last, better);
+    for (auto it = first; it != last && static_cast<int>(out.size()) < params_.top_k; ++it) {
+      const Placement& p = all[*it];
+      const Box box = boxOf(p);
+      if (box.area() <= 0 || !suppressor.tryKeep(box)) continue;
+      taken.insert(placementKey(p.level, p.filter, p.row, p.col));
+      out.push_back({box, p.score, p.filter, false});
+    }
   }
 
   // Negatives: uniform over levels (scales) that hold a placement, then over
