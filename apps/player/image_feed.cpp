@@ -1,0 +1,162 @@
+#include "image_feed.hpp"
+
+#include <fstream>
+#include <optional>
+#include <utility>
+#include <vector>
+
+#include <lcm/lcm-cpp.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "odamot/common/error.hpp"
+#include "odamot/transport/message_codec.hpp"
+#include "odamot/transport/validate.hpp"
+
+namespace odamot::player {
+
+ImageEncodingParams ImageEncodingParams::fromConfig(const ConfigSection& section) {
+  ImageEncodingParams p;
+  section.read("format", p.format, {"png", "jpeg", "raw"});
+  section.read("png_compression", p.png_compression, Range<int>{0, 9});
+  section.read("jpeg_quality", p.jpeg_quality, Range<int>{1, 100});
+  section.finish();
+  return p;
+}
+
+void encodeImage(const cv::Mat& bgr, const ImageEncodingParams& params, image_t& msg) {
+  msg.width = bgr.cols;
+  msg.height = bgr.rows;
+  if (params.format == "raw") {
+    const cv::Mat packed = bgr.isContinuous() ? bgr : bgr.clone();
+    msg.encoding = image_t::ENCODING_BGR;
+    msg.data.assign(packed.data, packed.data + packed.total() * packed.elemSize());
+  } else {
+    const bool png = params.format == "png";
+    const std::vector<int> options = png ? std::vector<int>{cv::IMWRITE_PNG_COMPRESSION, params.png_compression}
+                                         : std::vector<int>{cv::IMWRITE_JPEG_QUALITY, params.jpeg_quality};
+    if (!cv::imencode(png ? ".png" : ".jpg", bgr, msg.data, options)) {
+      throw InputError("cannot encode a " + std::to_string(bgr.cols) + "x" + std::to_string(bgr.rows) + " frame as " +
+                       params.format);
+    }
+    msg.encoding = png ? image_t::ENCODING_PNG : image_t::ENCODING_JPEG;
+  }
+  msg.size = static_cast<int32_t>(msg.data.size());
+}
+
+namespace {
+
+class SequenceFeed : public ImageFeed {
+ public:
+  SequenceFeed(std::unique_ptr<io::SequenceSource> source, ImageEncodingParams encoding)
+      : source_(std::move(source)), encoding_(std::move(encoding)) {}
+
+  const std::string& sequence() const override { return source_->name(); }
+  int frameCount() const override { return source_->frameCount(); }
+
+  bool next(image_t& msg) override {
+    io::Frame frame;
+    if (!source_->next(frame)) {
+      return false;
+    }
+    msg.header.sequence = source_->name();
+    msg.header.frame = frame.index;
+    msg.header.utime = frame.utime;
+    encodeImage(frame.image, encoding_, msg);
+    return true;
+  }
+
+ private:
+  std::unique_ptr<io::SequenceSource> source_;
+  ImageEncodingParams encoding_;
+};
+
+// Replays a recorded camera: the image_t messages of one channel, as logged.
+class LogFeed : public ImageFeed {
+ public:
+  LogFeed(const std::string& path, std::string channel, int max_frames)
+      : path_(path), channel_(std::move(channel)), max_frames_(max_frames), log_(path, "r") {
+    if (!log_.good()) {
+      throw InputError(path, 0, "cannot open the LCM log");
+    }
+    // The sequence name comes from the first image.
+    if (!readNext(first_)) {
+      throw InputError(path, 0, "the log holds no image_t messages on channel '" + channel_ + "'");
+    }
+    have_first_ = true;
+  }
+
+  const std::string& sequence() const override { return sequence_; }
+  int frameCount() const override { return -1; }
+
+  bool next(image_t& msg) override {
+    if (max_frames_ >= 0 && delivered_ >= max_frames_) {
+      return false;
+    }
+    if (have_first_) {
+      have_first_ = false;
+      msg = std::move(first_);
+    } else if (!readNext(msg)) {
+      return false;
+    }
+    ++delivered_;
+    return true;
+  }
+
+ private:
+  bool readNext(image_t& msg) {
+    while (const lcm::LogEvent* event = log_.readNextEvent()) {
+      if (event->channel != channel_) {
+        continue;
+      }
+      try {
+        msg = transport::decodeMessage<image_t>(event->data, static_cast<std::size_t>(event->datalen));
+        transport::validate(msg);
+      } catch (const std::exception& e) {
+        throw InputError(path_, 0, "event " + std::to_string(event->eventnum) + " on '" + channel_ + "': " + e.what());
+      }
+      if (!sequence_.empty() && msg.header.sequence != sequence_) {
+        throw InputError(path_, 0, "event " + std::to_string(event->eventnum) + ": frame of sequence '" +
+                                       msg.header.sequence + "' in a log of sequence '" + sequence_ +
+                                       "' (replay one sequence at a time)");
+      }
+      sequence_ = msg.header.sequence;
+      // A recorded lockstep run holds re-sent frames: each is replayed once.
+      if (last_frame_ && msg.header.frame <= *last_frame_) {
+        continue;
+      }
+      last_frame_ = msg.header.frame;
+      return true;
+    }
+    return false;
+  }
+
+  std::string path_;
+  std::string channel_;
+  int max_frames_;
+  int delivered_ = 0;
+  lcm::LogFile log_;
+  image_t first_;
+  bool have_first_ = false;
+  std::string sequence_;
+  std::optional<int> last_frame_;
+};
+
+}  // namespace
+
+bool isLcmLog(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  unsigned char magic[4] = {0, 0, 0, 0};
+  in.read(reinterpret_cast<char*>(magic), 4);
+  // LCM's event sync word, big-endian.
+  return in.gcount() == 4 && magic[0] == 0xED && magic[1] == 0xA1 && magic[2] == 0xDA && magic[3] == 0x01;
+}
+
+std::unique_ptr<ImageFeed> openImageFeed(const std::string& path, const io::SequenceSourceParams& source,
+                                         const ImageEncodingParams& encoding, const std::string& log_channel) {
+  if (isLcmLog(path)) {
+    return std::make_unique<LogFeed>(path, log_channel, source.max_frames);
+  }
+  return std::make_unique<SequenceFeed>(io::openSequence(path, source), encoding);
+}
+
+}  // namespace odamot::player
