@@ -171,8 +171,8 @@ DescriptorMatrix MiniFvExtractor::pool(const MiniFvIntegral& integral, const std
   }
   const size_t stride = (static_cast<size_t>(integral.cols) + 1) * ch;
   const double inverse_sqrt2 = 1 / std::sqrt(2.0);
+  const size_t half = static_cast<size_t>(k);
   DescriptorMatrix out = DescriptorMatrix::Zero(static_cast<Eigen::Index>(boxes.size()), dimension());
-  std::vector<double> region(ch);
   for (size_t b = 0; b < boxes.size(); ++b) {
     const Box& box = boxes[b];
     if (!std::isfinite(box.x) || !std::isfinite(box.y) || !std::isfinite(box.w) || !std::isfinite(box.h)) {
@@ -190,23 +190,35 @@ DescriptorMatrix MiniFvExtractor::pool(const MiniFvIntegral& integral, const std
     auto addRegion = [&](int region_index, int r0, int r1, int c0, int c1) {
       const double n = static_cast<double>(r1 - r0) * (c1 - c0);
       if (n <= 0) return;
-      const double* a = &integral.sums[static_cast<size_t>(r0) * stride];
-      const double* z = &integral.sums[static_cast<size_t>(r1) * stride];
-      const size_t left = static_cast<size_t>(c0) * ch, right = static_cast<size_t>(c1) * ch;
+      const double* top = &integral.sums[static_cast<size_t>(r0) * stride];
+      const double* bottom = &integral.sums[static_cast<size_t>(r1) * stride];
+      const double* tl = top + static_cast<size_t>(c0) * ch;
+      const double* tr = top + static_cast<size_t>(c1) * ch;
+      const double* bl = bottom + static_cast<size_t>(c0) * ch;
+      const double* br = bottom + static_cast<size_t>(c1) * ch;
       float* fv = row + static_cast<size_t>(region_index) * ch;
-      for (size_t j = 0; j < ch; ++j) {
-        const double sum = z[right + j] - z[left + j] - a[right + j] + a[left + j];
-        fv[j] = static_cast<float>(j < static_cast<size_t>(k) ? sum / n : sum * inverse_sqrt2 / n);
+      // Mean gradient: sum z / N; variance gradient: sum (z^2 - 1) / (N sqrt 2).
+      const double mean_factor = 1 / n, variance_factor = inverse_sqrt2 / n;
+      for (size_t j = 0; j < half; ++j) fv[j] = static_cast<float>((br[j] - bl[j] - tr[j] + tl[j]) * mean_factor);
+      for (size_t j = half; j < ch; ++j) {
+        fv[j] = static_cast<float>((br[j] - bl[j] - tr[j] + tl[j]) * variance_factor);
       }
     };
     addRegion(0, ys[0], ys[kGrid], xs[0], xs[kGrid]);
     for (int i = 0; i < kGrid; ++i)
       for (int j = 0; j < kGrid; ++j) addRegion(1 + i * kGrid + j, ys[i], ys[i + 1], xs[j], xs[j + 1]);
     // Power then L2 normalisation (Perronnin et al. 2010).
-    Eigen::Map<Eigen::RowVectorXf> v(row, dimension());
-    v = v.array().sign() * v.array().abs().sqrt();
-    const float norm = v.norm();
-    if (norm > 0) v /= norm;
+    const int d = dimension();
+    float squared_norm = 0;
+    for (int j = 0; j < d; ++j) {
+      const float magnitude = std::abs(row[j]);
+      squared_norm += magnitude;  // (sqrt |x|)^2
+      row[j] = std::copysign(std::sqrt(magnitude), row[j]);
+    }
+    if (squared_norm > 0) {
+      const float inverse_norm = 1 / std::sqrt(squared_norm);
+      for (int j = 0; j < d; ++j) row[j] *= inverse_norm;
+    }
   }
   return out;
 }
