@@ -110,7 +110,11 @@ HotaCounts hotaCounts(const MatchSequence& seq) {
     }
   }
 
-  for (const auto& [key, per_alpha] : matches) {
+  // Summed in (gt, tracker) id order, as TrackEval sums its dense matrix, so
+  // the result does not depend on the hash map's iteration order.
+  std::vector<std::pair<std::uint64_t, HotaCounts::PerAlpha>> ordered(matches.begin(), matches.end());
+  std::sort(ordered.begin(), ordered.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (const auto& [key, per_alpha] : ordered) {
     const double gc = gt_count[keyGt(key)], tc = tracker_count[keyTracker(key)];
     for (int a = 0; a < kNumHotaAlphas; ++a) {
       const double m = per_alpha[a];
