@@ -60,11 +60,12 @@ TrackLog readTrackLog(const std::string& path, const std::string& channel,
       slot->second.add(msg.header.frame, std::move(box));
     }
   }
+  if (channels.empty()) throw InputError(path, 0, "no event in the log (empty, or not an lcm-logger log)");
   if (on_channel == 0) {
     std::string present;
     for (const auto& c : channels) present += (present.empty() ? "" : ", ") + c;
     throw InputError(path, 0, "no event on channel '" + channel + "'; channels in the log: " +
-                                  (present.empty() ? "none" : present));
+                                  present);
   }
   for (const auto& [name, boxes] : out.sequences) boxes.requireUniqueIds();
   out.other_sequences.assign(others.begin(), others.end());

@@ -1,5 +1,6 @@
 #include <cstdint>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -170,6 +171,12 @@ TEST(TrackLog, NonFiniteBoxIsAnError) {
   const fs::path log = freshDir() / "run.lcm";
   writeLog(log, {{"TRACKS", trackList("0007", 0, {track(1, std::nanf(""), 0, 10, 10)})}});
   expectInputError(log, "non-finite");
+}
+
+TEST(TrackLog, FileThatIsNotALogIsAnError) {
+  const fs::path file = freshDir() / "labels.txt";
+  { std::ofstream(file) << "0 1 Car 0 0 -10 1 2 3 4 -1 -1 -1 -1 -1 -1 -1\n"; }
+  expectInputError(file, "no event in the log (empty, or not an lcm-logger log)");
 }
 
 TEST(TrackLog, MissingLogIsAnError) {
