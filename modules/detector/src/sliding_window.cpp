@@ -12,6 +12,7 @@ namespace {
 
 struct Candidate {
   float score;
+  float log_odds;
   int component;
   Box box;
 };
@@ -64,12 +65,14 @@ std::vector<Detection> detectSlidingWindow(const features::FeatureMap& map, cons
         for (int j = 0; j < s.scores.cols; ++j) {
           if (row[j] < params.score_threshold) continue;
           if (cellsOutside(j - pad_cols, g.cols, level.cols) > params.max_outside_fraction * g.cols) continue;
-          here.push_back({row[j], static_cast<int>(c), s.placementBox(i, j)});
+          const std::optional<Calibration>& cal = model.components[c].calibration;
+          const float log_odds = cal ? static_cast<float>(cal->a * row[j] + cal->b) : row[j];
+          here.push_back({row[j], log_odds, static_cast<int>(c), s.placementBox(i, j)});
         }
       }
     }
     const auto better = [](const Candidate& a, const Candidate& b) {
-      return a.score != b.score ? a.score > b.score : a.component < b.component;
+      return a.log_odds != b.log_odds ? a.log_odds > b.log_odds : a.component < b.component;
     };
     if (static_cast<int>(here.size()) > params.max_candidates_per_level) {
       std::nth_element(here.begin(), here.begin() + params.max_candidates_per_level, here.end(), better);
@@ -84,12 +87,12 @@ std::vector<Detection> detectSlidingWindow(const features::FeatureMap& map, cons
   scores.reserve(candidates.size());
   for (const Candidate& c : candidates) {
     boxes.push_back(clip(c.box, map.image_width, map.image_height));
-    scores.push_back(c.score);
+    scores.push_back(c.log_odds);
   }
   std::vector<Detection> out;
   for (const int k : nonMaximumSuppression(boxes, scores, params.nms_iou, params.max_detections)) {
     if (boxes[k].area() <= 0) continue;
-    out.push_back({boxes[k], scores[k], candidates[k].component});
+    out.push_back({boxes[k], candidates[k].score, scores[k], candidates[k].component});
   }
   return out;
 }

@@ -136,3 +136,37 @@ TEST(AveragePrecision, HandComputedCase) {
 
 }  // namespace
 }  // namespace odamot::detector
+
+namespace odamot::detector {
+namespace {
+
+TEST(LogisticRegression, SeparatesTwoGaussiansAndIsDeterministic) {
+  const int n = 400, d = 6;
+  features::DescriptorMatrix x(n, d);
+  std::vector<bool> labels(n);
+  cv::RNG rng(5);
+  for (int i = 0; i < n; ++i) {
+    labels[i] = i % 3 == 0;  // unbalanced classes
+    for (int k = 0; k < d; ++k) x(i, k) = static_cast<float>(rng.gaussian(1.0) + (labels[i] && k < 2 ? 2.0 : 0.0));
+  }
+  LogisticRegressionParams p;
+  p.lambda = 0.1;
+  const LogisticRegressionResult r = trainLogisticRegression(x, labels, p);
+  // Only the first two dimensions carry the class.
+  EXPECT_GT(r.weights(0), 1.0);
+  EXPECT_GT(r.weights(1), 1.0);
+  for (int k = 2; k < d; ++k) EXPECT_LT(std::abs(r.weights(k)), 0.5) << k;
+  int correct = 0;
+  for (int i = 0; i < n; ++i) {
+    const double s = x.row(i).cast<double>().dot(r.weights) + r.bias;
+    correct += (s > 0) == labels[i];
+  }
+  EXPECT_GT(correct, 0.9 * n);
+  const LogisticRegressionResult again = trainLogisticRegression(x, labels, p);
+  EXPECT_EQ(again.weights, r.weights);
+  EXPECT_EQ(again.bias, r.bias);
+  EXPECT_THROW(trainLogisticRegression(x, std::vector<bool>(n, true), p), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace odamot::detector

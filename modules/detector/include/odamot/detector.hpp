@@ -6,6 +6,7 @@
 #include "odamot/detector/calibration.hpp"
 #include "odamot/detector/dpm_import.hpp"
 #include "odamot/detector/linear_model.hpp"
+#include "odamot/detector/logistic_regression.hpp"
 #include "odamot/detector/model_file.hpp"
 #include "odamot/detector/scoring.hpp"
 #include "odamot/detector/sliding_window.hpp"

@@ -28,12 +28,15 @@ struct SlidingWindowParams {
 };
 
 struct Detection {
-  Box box;           // clipped to the image
-  double score = 0;  // raw linear score
+  Box box;             // clipped to the image
+  double score = 0;    // raw linear score of its component
+  double log_odds = 0; // a * score + b with the component's calibration, else the score
   int component = 0;
 };
 
-// Throws std::invalid_argument when the model is not fhog or the map is not
+// Detections are ranked (for NMS and output) by log-odds, so the components
+// of a calibrated model compete on a common scale; without calibration this
+// is the raw score, as in DPM. Throws std::invalid_argument when the model is not fhog or the map is not
 // an fhog map.
 std::vector<Detection> detectSlidingWindow(const features::FeatureMap& map, const CategoryModel& model,
                                            const SlidingWindowParams& params);
