@@ -14,3 +14,5 @@ add_subdirectory(eval)
 #   floor 3: tracking, learning
 add_subdirectory(tracking)
 add_subdirectory(learning)
+#   floor 4: pipeline (the stages of the process graph, shared by the nodes and the runner)
+add_subdirectory(pipeline)

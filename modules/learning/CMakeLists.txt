@@ -1,2 +1,2 @@
 odamot_add_module(learning
-  PUBLIC_DEPS odamot::common odamot::features Eigen3::Eigen)
+  PUBLIC_DEPS odamot::common odamot::features odamot::detector Eigen3::Eigen)

@@ -1,2 +1,2 @@
 odamot_add_module(tracking
-  PUBLIC_DEPS odamot::common odamot::features odamot::flow)
+  PUBLIC_DEPS odamot::common odamot::features odamot::flow odamot::detector)

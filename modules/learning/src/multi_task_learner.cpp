@@ -52,13 +52,19 @@ LearnerParams LearnerParams::fromConfig(const ConfigSection& s) {
   return p;
 }
 
-MultiTaskLearner::MultiTaskLearner(LearnerParams params, std::vector<LinearParameters> category_components)
+MultiTaskLearner::MultiTaskLearner(LearnerParams params, std::vector<LinearModel> category_components)
     : params_(params), category_(std::move(category_components)) {
   if (category_.empty()) throw std::invalid_argument("MultiTaskLearner: the category model has no component");
   category_count_.assign(category_.size(), params_.category_prior_count);
-  for (const auto& c : category_) {
-    LinearParameters zero;
-    zero.weights = Eigen::VectorXd::Zero(c.weights.size());
+  for (LinearModel& c : category_) {
+    if (c.calibration) {
+      c.weights *= c.calibration->a;
+      c.bias = c.calibration->a * c.bias + c.calibration->b;
+      c.calibration.reset();
+    }
+    LinearModel zero = c;
+    zero.weights.setZero();
+    zero.bias = 0;
     zero_anchors_.push_back(std::move(zero));
   }
 }
@@ -75,26 +81,26 @@ std::vector<MultiTaskLearner::WeightedSample> MultiTaskLearner::weightedSamples(
   return out;
 }
 
-double MultiTaskLearner::targetObjective(const LinearParameters& model, const TargetSamples& samples,
-                                         const LinearParameters& anchor) const {
+double MultiTaskLearner::targetObjective(const LinearModel& model, const TargetSamples& samples,
+                                         const LinearModel& anchor) const {
   const auto data = weightedSamples(samples);
   const int dim = static_cast<int>(model.weights.size());
   double loss = 0;
-  for (const auto& d : data) loss += d.weight * logisticLoss(model.score(Eigen::Map<const Eigen::VectorXf>(d.x, dim)), d.label);
+  for (const auto& d : data) loss += d.weight * logisticLoss(model.score(Eigen::Map<const Eigen::RowVectorXf>(d.x, dim)), d.label);
   if (!data.empty()) loss /= static_cast<double>(data.size());
   return loss + 0.5 * params_.lambda * (model.weights - anchor.weights).squaredNorm();
 }
 
-LinearParameters MultiTaskLearner::targetGradient(const LinearParameters& model, const TargetSamples& samples,
-                                                  const LinearParameters& anchor) const {
+LinearModel MultiTaskLearner::targetGradient(const LinearModel& model, const TargetSamples& samples,
+                                                  const LinearModel& anchor) const {
   const auto data = weightedSamples(samples);
   const int dim = static_cast<int>(model.weights.size());
-  LinearParameters g;
+  LinearModel g;
   g.weights = Eigen::VectorXd::Zero(dim);
   for (const auto& d : data) {
-    const Eigen::Map<const Eigen::VectorXf> x(d.x, dim);
+    const Eigen::Map<const Eigen::RowVectorXf> x(d.x, dim);
     const double dl = d.weight * logisticLossDerivative(model.score(x), d.label);
-    g.weights += dl * x.cast<double>();
+    g.weights += dl * x.cast<double>().transpose();
     g.bias += dl;
   }
   if (!data.empty()) {
@@ -105,7 +111,7 @@ LinearParameters MultiTaskLearner::targetGradient(const LinearParameters& model,
   return g;
 }
 
-void MultiTaskLearner::runSgd(LinearParameters& model, const TargetSamples& samples, const LinearParameters& anchor,
+void MultiTaskLearner::runSgd(LinearModel& model, const TargetSamples& samples, const LinearModel& anchor,
                               uint64_t stream) const {
   const auto data = weightedSamples(samples);
   if (data.empty()) return;
@@ -117,10 +123,10 @@ void MultiTaskLearner::runSgd(LinearParameters& model, const TargetSamples& samp
     std::iota(order.begin(), order.end(), 0);
     for (std::size_t i = order.size(); i > 1; --i) std::swap(order[i - 1], order[rng.below(i)]);
     for (std::size_t k : order) {
-      const Eigen::Map<const Eigen::VectorXf> x(data[k].x, dim);
+      const Eigen::Map<const Eigen::RowVectorXf> x(data[k].x, dim);
       const double dl = data[k].weight * logisticLossDerivative(model.score(x), data[k].label);
       // Gradient of w_k l_k + (lambda/2)||w - anchor||^2, whose mean over k is the target's term.
-      model.weights -= eta * (dl * x.cast<double>() + params_.lambda * (model.weights - anchor.weights));
+      model.weights -= eta * (dl * x.cast<double>().transpose() + params_.lambda * (model.weights - anchor.weights));
       model.bias -= eta * dl;
     }
   }
@@ -142,7 +148,7 @@ void MultiTaskLearner::update(const std::vector<TargetSamples>& frame_samples) {
         throw std::invalid_argument("MultiTaskLearner: target " + std::to_string(s.target_id) +
                                     " is announced as new but already exists");
       }
-      LinearParameters init;
+      LinearModel init;
       if (params_.warm_start) {
         init = category_[s.component];
       } else {
@@ -160,15 +166,15 @@ void MultiTaskLearner::update(const std::vector<TargetSamples>& frame_samples) {
   }
 
   // w_bar(t-1) stays fixed while the targets move (Eq. 2).
-  const std::vector<LinearParameters> previous_category = category_;
+  const std::vector<LinearModel> previous_category = category_;
   std::vector<Eigen::VectorXd> weight_sums;
   for (const auto& c : category_) weight_sums.push_back(Eigen::VectorXd::Zero(c.weights.size()));
   std::vector<double> bias_sums(components, 0.0);
   std::vector<int> updated(components, 0);
   for (const auto& s : frame_samples) {
     if (s.positives.rows() + s.negatives.rows() == 0) continue;
-    LinearParameters& model = targets_.at(s.target_id);
-    const LinearParameters& anchor = params_.multi_task ? previous_category[s.component] : zero_anchors_[s.component];
+    LinearModel& model = targets_.at(s.target_id);
+    const LinearModel& anchor = params_.multi_task ? previous_category[s.component] : zero_anchors_[s.component];
     runSgd(model, s, anchor, static_cast<uint64_t>(frames_));
     weight_sums[s.component] += model.weights;
     bias_sums[s.component] += model.bias;

@@ -27,8 +27,8 @@ TargetSamples samplesFor(int id, Rng& rng, bool is_new = false, int component = 
   return s;
 }
 
-LinearParameters categoryModel() {
-  LinearParameters w;
+LinearModel categoryModel() {
+  LinearModel w;
   w.weights = Eigen::VectorXd::LinSpaced(kDim, 0.5, -0.5);
   w.bias = -0.25;
   return w;
@@ -46,20 +46,20 @@ TEST(MultiTaskLearner, GradientMatchesFiniteDifferences) {
   Rng rng(3);
   MultiTaskLearner learner(fastParams(), {categoryModel()});
   const TargetSamples s = samplesFor(1, rng);
-  LinearParameters model = categoryModel();
+  LinearModel model = categoryModel();
   model.weights += Eigen::VectorXd::Constant(kDim, 0.3);
   model.bias = 0.4;
-  LinearParameters anchor = categoryModel();
-  const LinearParameters g = learner.targetGradient(model, s, anchor);
+  LinearModel anchor = categoryModel();
+  const LinearModel g = learner.targetGradient(model, s, anchor);
   const double h = 1e-6;
   for (int i = 0; i < kDim; ++i) {
-    LinearParameters plus = model, minus = model;
+    LinearModel plus = model, minus = model;
     plus.weights[i] += h;
     minus.weights[i] -= h;
     const double numeric = (learner.targetObjective(plus, s, anchor) - learner.targetObjective(minus, s, anchor)) / (2 * h);
     EXPECT_NEAR(g.weights[i], numeric, 1e-6) << "weight " << i;
   }
-  LinearParameters plus = model, minus = model;
+  LinearModel plus = model, minus = model;
   plus.bias += h;
   minus.bias -= h;
   EXPECT_NEAR(g.bias, (learner.targetObjective(plus, s, anchor) - learner.targetObjective(minus, s, anchor)) / (2 * h),
@@ -117,7 +117,7 @@ TEST(MultiTaskLearner, CategoryIsTheRunningMeanOfAllTargetModels) {
 TEST(MultiTaskLearner, WarmStartCopiesTheComponentThatDetectedTheTarget) {
   LearnerParams p = fastParams();
   p.learning_rate = 0;  // look at the initialisation alone
-  LinearParameters other = categoryModel();
+  LinearModel other = categoryModel();
   other.weights *= -2;
   other.bias = 3;
   MultiTaskLearner learner(p, {categoryModel(), other});
@@ -200,7 +200,7 @@ TEST(MultiTaskLearner, RejectsInconsistentInput) {
 
 TEST(MultiTaskLearner, ComponentsMayHaveDifferentDimensions) {
   Rng rng(10);
-  LinearParameters wide;
+  LinearModel wide;
   wide.weights = Eigen::VectorXd::Ones(kDim + 2);
   MultiTaskLearner learner(fastParams(), {categoryModel(), wide});
   TargetSamples a = samplesFor(1, rng, true, 0);
@@ -217,6 +217,18 @@ TEST(MultiTaskLearner, ComponentsMayHaveDifferentDimensions) {
   TargetSamples moved = samplesFor(2, rng, false, 0);
   EXPECT_THAT([&] { learner.update({moved}); },
               ::testing::ThrowsMessage<std::invalid_argument>(::testing::HasSubstr("changed component")));
+}
+
+TEST(MultiTaskLearner, FoldsTheCalibrationOfImportedModels) {
+  LinearModel calibrated = categoryModel();
+  calibrated.calibration = detector::Calibration{2.0, -1.0};
+  MultiTaskLearner learner(fastParams(), {calibrated});
+  const LinearModel& folded = learner.categoryModels()[0];
+  EXPECT_FALSE(folded.calibration.has_value());
+  Rng rng(11);
+  const auto x = randomRows(rng, 1, 0.5f);
+  const double s = calibrated.score(x.row(0));
+  EXPECT_NEAR(folded.probability(folded.score(x.row(0))), calibrated.probability(s), 1e-12);
 }
 
 TEST(LearnerParams, ReadsItsSection) {

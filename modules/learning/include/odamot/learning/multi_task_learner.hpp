@@ -7,17 +7,12 @@
 #include <Eigen/Core>
 
 #include "odamot/common/config.hpp"
+#include "odamot/detector/linear_model.hpp"
 #include "odamot/features/extractor.hpp"
 
 namespace odamot::learning {
 
-// The parameters of one linear detector: score(x) = weights . x + bias.
-struct LinearParameters {
-  Eigen::VectorXd weights;
-  double bias = 0;
-
-  double score(const Eigen::Ref<const Eigen::VectorXf>& x) const { return weights.dot(x.cast<double>()) + bias; }
-};
+using detector::LinearModel;
 
 struct LearnerParams {
   // Paper §3.2: a new target starts from the category model (CIT, ODAMOT) or
@@ -76,31 +71,35 @@ struct TargetSamples {
 // pulled towards the category bias (a target's operating point is its own);
 // the category bias is the running mean of the target biases, like the weights.
 //
+// Models are logistic: P = sigma(w . x + b). A calibrated component
+// (P = sigma(a s + b'), e.g. an imported DPM root filter) is folded on
+// construction, w <- a w and b <- a b + b', which keeps its probabilities.
+//
 // Multi-component category models (e.g. DPM components of different aspect
 // ratios and sizes) keep one running mean and count per component; a target
 // is warm-started from, regularised towards and averaged into its own.
 class MultiTaskLearner {
  public:
-  MultiTaskLearner(LearnerParams params, std::vector<LinearParameters> category_components);
+  MultiTaskLearner(LearnerParams params, std::vector<LinearModel> category_components);
 
   // One frame's update: initialise new targets, run SGD on all targets with
   // samples, update the category model (Eq. 4), drop ended targets.
   void update(const std::vector<TargetSamples>& frame_samples);
 
-  const std::vector<LinearParameters>& categoryModels() const { return category_; }
+  const std::vector<LinearModel>& categoryModels() const { return category_; }
   // N_bar(t) of component c: instance models averaged into w_bar so far.
   double categoryCount(int component) const { return category_count_.at(component); }
-  const std::map<int, LinearParameters>& targetModels() const { return targets_; }
+  const std::map<int, LinearModel>& targetModels() const { return targets_; }
   int targetComponent(int target_id) const { return target_component_.at(target_id); }
   const LearnerParams& params() const { return params_; }
   int framesUpdated() const { return frames_; }
 
   // The frame objective of one target (Eq. 1-2 without the 1/N_t factor),
   // and its gradient w.r.t. (weights, bias); exposed for tests.
-  double targetObjective(const LinearParameters& model, const TargetSamples& samples,
-                         const LinearParameters& anchor) const;
-  LinearParameters targetGradient(const LinearParameters& model, const TargetSamples& samples,
-                                  const LinearParameters& anchor) const;
+  double targetObjective(const LinearModel& model, const TargetSamples& samples,
+                         const LinearModel& anchor) const;
+  LinearModel targetGradient(const LinearModel& model, const TargetSamples& samples,
+                                  const LinearModel& anchor) const;
 
  private:
   struct WeightedSample {
@@ -109,15 +108,15 @@ class MultiTaskLearner {
     double weight;
   };
   std::vector<WeightedSample> weightedSamples(const TargetSamples& samples) const;
-  void runSgd(LinearParameters& model, const TargetSamples& samples, const LinearParameters& anchor,
+  void runSgd(LinearModel& model, const TargetSamples& samples, const LinearModel& anchor,
               uint64_t stream) const;
 
   LearnerParams params_;
-  std::vector<LinearParameters> category_;
+  std::vector<LinearModel> category_;
   std::vector<double> category_count_;
-  std::map<int, LinearParameters> targets_;
+  std::map<int, LinearModel> targets_;
   std::map<int, int> target_component_;
-  std::vector<LinearParameters> zero_anchors_;  // per component, for CIT/CFT
+  std::vector<LinearModel> zero_anchors_;  // per component, for CIT/CFT
   int frames_ = 0;
 };
 

@@ -1,0 +1,3 @@
+odamot_add_app(odamot-run
+  SOURCES main.cpp
+  LIBS odamot::pipeline odamot::io odamot::eval)

@@ -1,0 +1,152 @@
+// odamot-run: the whole process graph in one process, in memory (debugging,
+// experiments, and the equivalence test against the multi-process run).
+//
+//   odamot-run --config config/fast.yaml --source <KITTI seq dir | MOT seq dir | video>
+//              [--mode odamot|cit|cft|sort] [--out DIR] [--max-frames N]
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <string>
+
+#include <opencv2/core.hpp>
+
+#include "odamot/common/error.hpp"
+#include "odamot/io/kitti_labels.hpp"
+#include "odamot/io/mot_format.hpp"
+#include "odamot/io/sequence_source.hpp"
+#include "odamot/pipeline/sequential_pipeline.hpp"
+#include "run_evaluation.hpp"
+
+namespace {
+
+struct Options {
+  std::string config = "config/fast.yaml";
+  std::string source;
+  std::string mode;
+  std::string out = "logs/run";
+  int max_frames = -1;
+};
+
+void usage(std::ostream& os) {
+  os << "usage: odamot-run --source <KITTI image_02/SSSS dir | MOT sequence dir | video> [--config FILE]\n"
+        "                  [--mode odamot|cit|cft|sort] [--out DIR] [--max-frames N]\n"
+        "Runs features, flow, tracker and learner in memory; writes <out>/<sequence>.txt (KITTI result\n"
+        "format, or MOTChallenge format for MOT sources) and, when ground truth is found next to the\n"
+        "source, <out>/<sequence>.json with the evaluation, printed as a table.\n";
+}
+
+Options parse(int argc, char** argv) {
+  Options o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
+      return argv[++i];
+    };
+    if (a == "--config") o.config = value();
+    else if (a == "--source") o.source = value();
+    else if (a == "--mode") o.mode = value();
+    else if (a == "--out") o.out = value();
+    else if (a == "--max-frames") o.max_frames = std::stoi(value());
+    else if (a == "-h" || a == "--help") {
+      usage(std::cout);
+      std::exit(0);
+    } else {
+      throw std::invalid_argument("unknown argument '" + a + "'");
+    }
+  }
+  if (o.source.empty()) throw std::invalid_argument("--source is required");
+  return o;
+}
+
+// A progress line: rewritten in place on a terminal, one line every 10 frames otherwise.
+class Progress {
+ public:
+  explicit Progress(int total) : total_(total), tty_(isatty(STDERR_FILENO)), start_(Clock::now()) {}
+  void update(int done, int live) {
+    const double seconds = std::chrono::duration<double>(Clock::now() - start_).count();
+    const double fps = seconds > 0 ? done / seconds : 0;
+    const double eta = fps > 0 && total_ > 0 ? (total_ - done) / fps : 0;
+    if (!tty_ && done % 10 != 0 && done != total_) return;
+    std::fprintf(stderr, "%sframe %d/%d  %.2f frames/s  ETA %.0f s  live targets %d%s", tty_ ? "\r" : "", done,
+                 total_, fps, eta, live, tty_ ? "   " : "\n");
+  }
+  void finish() {
+    if (tty_) std::fprintf(stderr, "\n");
+  }
+  double fps(int done) const {
+    const double s = std::chrono::duration<double>(Clock::now() - start_).count();
+    return s > 0 ? done / s : 0;
+  }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  int total_;
+  bool tty_;
+  Clock::time_point start_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace odamot;
+  try {
+    const Options opt = parse(argc, argv);
+    pipeline::PipelineParams params = pipeline::PipelineParams::load(opt.config);
+    if (!opt.mode.empty()) params.setMode(pipeline::parseMode(opt.mode));
+    cv::setNumThreads(params.runtime.opencv_threads);
+
+    io::SequenceSourceParams source_params;
+    source_params.max_frames = opt.max_frames;
+    const io::SourceKind kind = io::detectSourceKind(opt.source);
+    auto source = io::openSequence(opt.source, source_params);
+    std::filesystem::create_directories(opt.out);
+    const std::string result_file = (std::filesystem::path(opt.out) / (source->name() + ".txt")).string();
+
+    pipeline::SequentialPipeline pipe(params);
+    Progress progress(source->frameCount());
+    std::vector<io::KittiObject> kitti_rows;
+    std::vector<io::MotObject> mot_rows;
+    const std::string type = params.detector.category == "car" ? "Car" : "Pedestrian";
+    int done = 0;
+    pipe.run(*source, [&](const pipeline::FeatureFrame&, const pipeline::TrackFrame& tracks,
+                          const pipeline::ModelFrame& models) {
+      for (const auto& t : tracks.tracks) {
+        if (t.state != tracking::TrackState::kTracked) continue;
+        if (kind == io::SourceKind::kMot) {
+          io::MotObject row;
+          row.frame = tracks.header.frame + 1;
+          row.id = t.id;
+          row.box = t.box;
+          row.confidence = t.score;
+          mot_rows.push_back(row);
+        } else {
+          io::KittiObject row;
+          row.frame = tracks.header.frame;
+          row.id = t.id;
+          row.type = type;
+          row.box = t.box;
+          row.score = t.score;
+          kitti_rows.push_back(row);
+        }
+      }
+      progress.update(++done, static_cast<int>(models.models.targets.size()));
+    });
+    progress.finish();
+    if (kind == io::SourceKind::kMot) {
+      io::writeMotResults(result_file, mot_rows);
+    } else {
+      io::writeKittiResults(result_file, kitti_rows);
+    }
+    std::cout << "odamot-run: " << pipeline::modeName(params.mode) << " on " << source->name() << ", " << done
+              << " frames at " << progress.fps(done) << " frames/s; results in " << result_file << "\n";
+    return tools::evaluateRun(opt.source, kind, result_file, source->name(), params, done, opt.out);
+  } catch (const std::exception& e) {
+    std::cerr << "odamot-run: " << e.what() << "\n";
+    return 1;
+  }
+}

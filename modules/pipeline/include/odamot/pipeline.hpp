@@ -1,0 +1,8 @@
+#pragma once
+
+// Umbrella header of odamot::pipeline: the process graph's stages as plain
+// C++ (no LCM), shared by the LCM nodes and the single-process runner.
+#include "odamot/pipeline/frames.hpp"
+#include "odamot/pipeline/params.hpp"
+#include "odamot/pipeline/sequential_pipeline.hpp"
+#include "odamot/pipeline/stages.hpp"

@@ -1,0 +1,85 @@
+#pragma once
+
+#include <string>
+
+#include "odamot/common/config.hpp"
+#include "odamot/features/fhog.hpp"
+#include "odamot/features/minifv.hpp"
+#include "odamot/flow/optical_flow.hpp"
+#include "odamot/learning/multi_task_learner.hpp"
+#include "odamot/proposals/factory.hpp"
+#include "odamot/tracking/sort_tracker.hpp"
+#include "odamot/tracking/tracker.hpp"
+
+namespace odamot::pipeline {
+
+// The tracker variants of the paper's Table 2, plus the SORT-style baseline.
+enum class Mode { kOdamot, kCit, kCft, kSort };
+Mode parseMode(const std::string& name);  // "odamot", "cit", "cft", "sort"
+std::string modeName(Mode mode);
+
+// Section `detector`: the generic pre-trained category detector w(t0).
+struct DetectorParams {
+  // A DPM model in OpenCV's cv::dpm XML format (root filters are used), or a
+  // model file of odamot-pretrain (.yaml). Relative to the config file.
+  std::string model = "/usr/share/doc/opencv-doc/examples/dpm/data/inriaperson.xml";
+  // The category the model detects (KITTI class name: "pedestrian", "car").
+  std::string category = "pedestrian";
+  // Platt calibration (a, b) applied to imported DPM margins, P = sigma(a s + b),
+  // when the model file carries none; fitted by odamot-pretrain --calibrate.
+  std::vector<double> calibration{1.0, 0.0};
+
+  static DetectorParams fromConfig(const ConfigSection& section);
+};
+
+// Section `features`: the proposals+features process.
+struct FeatureStageParams {
+  // "fhog" (DPM-compatible HOG) or "minifv" (the paper's mini Fisher vector).
+  std::string extractor = "fhog";
+  features::FhogParams fhog;
+  features::MiniFvParams minifv;
+  proposals::ProposalParams proposals;
+
+  static FeatureStageParams fromConfig(const ConfigSection& section);
+};
+
+// Section `tracker`.
+struct TrackerStageParams {
+  tracking::TrackerParams odamot;
+  tracking::SortParams sort;
+  // SORT-style baseline: the generic detector's detections on the proposals.
+  double sort_detection_threshold = 0.6;
+  double sort_detection_nms_iou = 0.3;
+
+  static TrackerStageParams fromConfig(const ConfigSection& section);
+};
+
+// Section `runtime`: what every process shares.
+struct RuntimeParams {
+  // OpenCV's worker threads (cv::setNumThreads); fixed so results never
+  // depend on the machine.
+  int opencv_threads = 1;
+
+  static RuntimeParams fromConfig(const ConfigSection& section);
+};
+
+// A whole profile (config/<profile>.yaml). Every process reads the same file
+// and uses its own sections.
+struct PipelineParams {
+  Mode mode = Mode::kOdamot;
+  RuntimeParams runtime;
+  DetectorParams detector;
+  FeatureStageParams features;
+  flow::FlowParams flow;
+  TrackerStageParams tracker;
+  learning::LearnerParams learner;
+
+  // Reads every section; `mode:` at the top level selects the variant.
+  static PipelineParams load(const std::string& path);
+  static PipelineParams fromConfig(const ConfigSection& root);
+  // Switches the learner for a variant (CIT: warm start only; CFT: none;
+  // ODAMOT: all three), overriding the file's switches.
+  void setMode(Mode m);
+};
+
+}  // namespace odamot::pipeline

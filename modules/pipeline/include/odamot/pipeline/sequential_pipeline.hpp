@@ -1,0 +1,30 @@
+#pragma once
+
+#include <functional>
+
+#include "odamot/io/sequence_source.hpp"
+#include "odamot/pipeline/stages.hpp"
+
+namespace odamot::pipeline {
+
+// Every stage of the process graph, run in memory, frame by frame, in the
+// order the multi-process lockstep run uses: features and flow of frame t,
+// the tracker with MODELS(t-1), then the learner. Its output equals the
+// multi-process output on the same input and config.
+class SequentialPipeline {
+ public:
+  explicit SequentialPipeline(const PipelineParams& params);
+
+  // Called after each frame with its stage outputs.
+  using FrameCallback = std::function<void(const FeatureFrame&, const TrackFrame&, const ModelFrame&)>;
+  // Runs the whole source; returns the number of frames.
+  int run(io::SequenceSource& source, const FrameCallback& on_frame);
+
+ private:
+  FeatureStage features_;
+  FlowStage flow_;
+  TrackerStage tracker_;
+  LearnerStage learner_;
+};
+
+}  // namespace odamot::pipeline

@@ -1,0 +1,95 @@
+#include "odamot/pipeline/params.hpp"
+
+#include <stdexcept>
+
+namespace odamot::pipeline {
+
+Mode parseMode(const std::string& name) {
+  if (name == "odamot") return Mode::kOdamot;
+  if (name == "cit") return Mode::kCit;
+  if (name == "cft") return Mode::kCft;
+  if (name == "sort") return Mode::kSort;
+  throw std::invalid_argument("unknown tracker mode '" + name + "' (expected odamot, cit, cft or sort)");
+}
+
+std::string modeName(Mode mode) {
+  switch (mode) {
+    case Mode::kOdamot: return "odamot";
+    case Mode::kCit: return "cit";
+    case Mode::kCft: return "cft";
+    case Mode::kSort: return "sort";
+  }
+  return "?";
+}
+
+DetectorParams DetectorParams::fromConfig(const ConfigSection& s) {
+  DetectorParams p;
+  s.read("model", p.model);
+  p.model = s.resolvePath(p.model);
+  s.read("category", p.category, {"pedestrian", "car"});
+  s.read("calibration", p.calibration);
+  if (p.calibration.size() != 2) {
+    throw ConfigError(s.where("calibration") + ": expected two numbers [a, b], got " +
+                      std::to_string(p.calibration.size()));
+  }
+  s.finish();
+  return p;
+}
+
+FeatureStageParams FeatureStageParams::fromConfig(const ConfigSection& s) {
+  FeatureStageParams p;
+  s.read("extractor", p.extractor, {"fhog", "minifv"});
+  p.fhog = features::FhogParams::fromConfig(s.section("fhog", true));
+  // minifv needs its model file; its section is read only when it is used.
+  if (p.extractor == "minifv") {
+    p.minifv = features::MiniFvParams::fromConfig(s.section("minifv"));
+  } else if (s.has("minifv")) {
+    s.section("minifv");
+  }
+  p.proposals = proposals::ProposalParams::fromConfig(s.section("proposals", true));
+  s.finish();
+  return p;
+}
+
+TrackerStageParams TrackerStageParams::fromConfig(const ConfigSection& s) {
+  TrackerStageParams p;
+  p.odamot = tracking::TrackerParams::fromConfig(s.section("odamot", true));
+  p.sort = tracking::SortParams::fromConfig(s.section("sort", true));
+  s.read("sort_detection_threshold", p.sort_detection_threshold, Range<double>{0.0, 1.0});
+  s.read("sort_detection_nms_iou", p.sort_detection_nms_iou, Range<double>{0.0, 1.0});
+  s.finish();
+  return p;
+}
+
+RuntimeParams RuntimeParams::fromConfig(const ConfigSection& s) {
+  RuntimeParams p;
+  s.read("opencv_threads", p.opencv_threads, Range<int>{1, 256});
+  s.finish();
+  return p;
+}
+
+PipelineParams PipelineParams::load(const std::string& path) { return fromConfig(ConfigSection::loadFile(path)); }
+
+PipelineParams PipelineParams::fromConfig(const ConfigSection& root) {
+  PipelineParams p;
+  std::string mode = modeName(p.mode);
+  root.read("mode", mode, {"odamot", "cit", "cft", "sort"});
+  p.runtime = RuntimeParams::fromConfig(root.section("runtime", true));
+  p.detector = DetectorParams::fromConfig(root.section("detector", true));
+  p.features = FeatureStageParams::fromConfig(root.section("features", true));
+  p.flow = flow::FlowParams::fromConfig(root.section("flow", true));
+  p.tracker = TrackerStageParams::fromConfig(root.section("tracker", true));
+  p.learner = learning::LearnerParams::fromConfig(root.section("learner", true));
+  root.finish();
+  p.setMode(parseMode(mode));
+  return p;
+}
+
+void PipelineParams::setMode(Mode m) {
+  mode = m;
+  learner.warm_start = m == Mode::kOdamot || m == Mode::kCit;
+  learner.multi_task = m == Mode::kOdamot;
+  learner.adapt_category = m == Mode::kOdamot;
+}
+
+}  // namespace odamot::pipeline

@@ -1,0 +1,24 @@
+#include "odamot/pipeline/sequential_pipeline.hpp"
+
+namespace odamot::pipeline {
+
+SequentialPipeline::SequentialPipeline(const PipelineParams& params)
+    : features_(params.features, params.detector), flow_(params.flow), tracker_(params), learner_(params) {}
+
+int SequentialPipeline::run(io::SequenceSource& source, const FrameCallback& on_frame) {
+  ModelFrame models = learner_.initialModels(source.name());
+  io::Frame frame;
+  int count = 0;
+  while (source.next(frame)) {
+    const FrameHeader header{frame.utime, source.name(), frame.index};
+    const FeatureFrame features = features_.process(header, frame.image);
+    const FlowFrame flow = flow_.process(header, frame.image);
+    const TrackFrame tracks = tracker_.process(features, flow, models);
+    models = learner_.process(features, tracks);
+    on_frame(features, tracks, models);
+    ++count;
+  }
+  return count;
+}
+
+}  // namespace odamot::pipeline

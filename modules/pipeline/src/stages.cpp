@@ -1,0 +1,172 @@
+#include "odamot/pipeline/stages.hpp"
+
+#include <stdexcept>
+
+#include "odamot/common/error.hpp"
+#include "odamot/detector/dpm_import.hpp"
+#include "odamot/detector/model_file.hpp"
+#include "odamot/features/fhog.hpp"
+#include "odamot/features/minifv.hpp"
+#include "odamot/proposals/factory.hpp"
+#include "odamot/tracking/linear_appearance_scorer.hpp"
+
+namespace odamot::pipeline {
+namespace {
+
+bool endsWith(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+std::vector<features::GridFilter> gridFilters(const detector::CategoryModel& model) {
+  std::vector<features::GridFilter> filters;
+  for (const auto& c : model.components) {
+    features::GridFilter f;
+    f.geometry = c.geometry;
+    f.weights.assign(c.weights.data(), c.weights.data() + c.weights.size());
+    f.bias = static_cast<float>(c.bias);
+    filters.push_back(std::move(f));
+  }
+  return filters;
+}
+
+features::DescriptorMatrix poolOrEmpty(const features::FeatureExtractor& extractor, const features::FeatureMap& map,
+                                       const std::vector<Box>& boxes, const features::TemplateGeometry& geometry) {
+  if (boxes.empty()) return features::DescriptorMatrix(0, extractor.dimension(geometry));
+  return extractor.pool(map, boxes, geometry);
+}
+
+}  // namespace
+
+detector::CategoryModel loadGenericDetector(const DetectorParams& params, const features::FeatureExtractor& extractor) {
+  detector::CategoryModel model;
+  if (endsWith(params.model, ".xml")) {
+    model = detector::importDpmModel(params.model, params.category).model;
+    for (auto& c : model.components) {
+      if (!c.calibration) c.calibration = detector::Calibration{params.calibration[0], params.calibration[1]};
+    }
+  } else {
+    model = detector::loadModelFile(params.model);
+  }
+  try {
+    model.validate(extractor);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(params.model, 0, e.what());
+  }
+  return model;
+}
+
+std::unique_ptr<features::FeatureExtractor> createExtractor(const FeatureStageParams& params) {
+  if (params.extractor == "minifv") return std::make_unique<features::MiniFvExtractor>(params.minifv);
+  return std::make_unique<features::FhogExtractor>(params.fhog);
+}
+
+FeatureStage::FeatureStage(const FeatureStageParams& params, const DetectorParams& detector)
+    : extractor_(createExtractor(params)) {
+  std::vector<features::GridFilter> filters;
+  if (params.proposals.method == "dense_windows") filters = gridFilters(loadGenericDetector(detector, *extractor_));
+  proposer_ = proposals::createProposalGenerator(params.proposals, std::move(filters));
+}
+
+FeatureFrame FeatureStage::process(const FrameHeader& header, const cv::Mat& image) const {
+  FeatureFrame out;
+  out.header = header;
+  out.image_width = image.cols;
+  out.image_height = image.rows;
+  const features::FeatureMap raw = extractor_->computeMap(image);
+  out.proposals = proposer_->propose({image, &raw, static_cast<uint64_t>(header.frame)});
+  out.quantized = features::quantize(raw);
+  out.decode();
+  return out;
+}
+
+FlowStage::FlowStage(const flow::FlowParams& params) : flow_(params) {}
+
+FlowFrame FlowStage::process(const FrameHeader& header, const cv::Mat& image) {
+  FlowFrame out;
+  out.header = header;
+  if (!previous_.empty() && previous_frame_ == header.frame - 1) {
+    out.previous_frame = previous_frame_;
+    out.quantized = flow::quantize(flow_.compute(previous_, image), flow_.params().message_step,
+                                   static_cast<float>(flow_.params().message_scale));
+  }
+  out.decode();
+  previous_ = image.clone();
+  previous_frame_ = header.frame;
+  return out;
+}
+
+TrackerStage::TrackerStage(const PipelineParams& params)
+    : mode_(params.mode), params_(params.tracker), extractor_(createExtractor(params.features)),
+      tracker_(params.tracker.odamot), sort_(params.tracker.sort) {}
+
+TrackFrame TrackerStage::process(const FeatureFrame& features, const FlowFrame& flow, const ModelFrame& models) {
+  TrackFrame out;
+  out.header = features.header;
+  const tracking::LinearAppearanceScorer scorer(*extractor_, features.map, models.models);
+  const std::vector<Box> boxes = features.proposalBoxes();
+  if (mode_ == Mode::kSort) {
+    const auto scores = scorer.scoreCategory(boxes);
+    std::vector<Box> candidates;
+    std::vector<double> probabilities;
+    for (std::size_t i = 0; i < boxes.size(); ++i) {
+      if (scores[i].probability > params_.sort_detection_threshold) {
+        candidates.push_back(boxes[i]);
+        probabilities.push_back(scores[i].probability);
+      }
+    }
+    std::vector<tracking::Detection> detections;
+    for (int i : nonMaximumSuppression(candidates, probabilities, params_.sort_detection_nms_iou)) {
+      detections.push_back({candidates[i], probabilities[i]});
+    }
+    out.tracks = sort_.update(detections);
+    return out;
+  }
+  const tracking::FrameInput input{features.header.frame, features.image_width, features.image_height, boxes,
+                                   flow.previous_frame >= 0 ? &flow.field : nullptr};
+  tracking::FrameOutput result = tracker_.update(input, scorer);
+  out.tracks = std::move(result.tracks);
+  out.samples = std::move(result.samples);
+  return out;
+}
+
+LearnerStage::LearnerStage(const PipelineParams& params)
+    : extractor_(createExtractor(params.features)),
+      learner_(params.learner, loadGenericDetector(params.detector, *extractor_).components) {}
+
+ModelFrame LearnerStage::snapshot(const FrameHeader& header) const {
+  ModelFrame out;
+  out.header = header;
+  out.models.category = learner_.categoryModels();
+  out.models.targets = learner_.targetModels();
+  for (std::size_t c = 0; c < out.models.category.size(); ++c) {
+    out.category_counts.push_back(learner_.categoryCount(static_cast<int>(c)));
+  }
+  return out;
+}
+
+ModelFrame LearnerStage::initialModels(const std::string& sequence) const {
+  return snapshot({0, sequence, -1});
+}
+
+ModelFrame LearnerStage::process(const FeatureFrame& features, const TrackFrame& tracks) {
+  std::vector<learning::TargetSamples> samples;
+  for (const tracking::SampleBoxes& s : tracks.samples) {
+    if (s.component < 0 || s.component >= static_cast<int>(learner_.categoryModels().size())) {
+      throw std::invalid_argument("LearnerStage: target " + std::to_string(s.target_id) + " has component " +
+                                  std::to_string(s.component));
+    }
+    const features::TemplateGeometry& g = learner_.categoryModels()[s.component].geometry;
+    learning::TargetSamples t;
+    t.target_id = s.target_id;
+    t.is_new = s.is_new;
+    t.has_ended = s.has_ended;
+    t.component = s.component;
+    t.positives = poolOrEmpty(*extractor_, features.map, s.positives, g);
+    t.negatives = poolOrEmpty(*extractor_, features.map, s.negatives, g);
+    samples.push_back(std::move(t));
+  }
+  learner_.update(samples);
+  return snapshot(features.header);
+}
+
+}  // namespace odamot::pipeline

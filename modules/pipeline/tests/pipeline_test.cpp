@@ -1,0 +1,139 @@
+#include <filesystem>
+#include <fstream>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "odamot/detector/model_file.hpp"
+#include "odamot/features/fhog.hpp"
+#include "odamot/io/kitti_labels.hpp"
+#include "odamot/io/synthetic.hpp"
+#include "odamot/pipeline/sequential_pipeline.hpp"
+
+namespace odamot::pipeline {
+namespace {
+
+std::string writeConfig(const std::string& name, const std::string& body) {
+  const std::string path = ::testing::TempDir() + "/" + name;
+  std::ofstream(path) << body;
+  return path;
+}
+
+io::SyntheticSequenceOutput syntheticSequence() {
+  static const io::SyntheticSequenceOutput out = [] {
+    io::SyntheticSceneParams p;
+    p.width = 480;
+    p.height = 160;
+    p.frames = 8;
+    p.seed = 3;
+    return io::generateSyntheticSequence(p, ::testing::TempDir() + "/pipeline_synth");
+  }();
+  return out;
+}
+
+// A one-component car detector: the fhog template of the first labelled car
+// of frame 0, so that it fires on the synthetic cars (the point here is the
+// plumbing of the stages, not accuracy).
+std::string templateModel() {
+  static const std::string path = [] {
+    const auto seq = syntheticSequence();
+    const features::FhogExtractor fhog;
+    const auto map = fhog.computeMap(cv::imread(seq.image_dir + "/000000.png"));
+    const auto labels = io::readKittiFile(seq.label_file);
+    const auto car = std::find_if(labels.begin(), labels.end(), [](const io::KittiObject& o) {
+      return o.frame == 0 && o.truncated == 0 && o.box.h > 30;
+    });
+    EXPECT_NE(car, labels.end());
+    detector::LinearModel m;
+    m.feature_kind = "fhog";
+    m.geometry = {4, 10};
+    m.weights = fhog.pool(map, {car->box}, m.geometry).row(0).transpose().cast<double>();
+    m.weights.array() -= m.weights.mean();
+    const double self = m.weights.dot(fhog.pool(map, {car->box}, m.geometry).row(0).transpose().cast<double>());
+    m.bias = -0.5 * self;
+    detector::CategoryModel model;
+    model.category = "car";
+    model.feature_kind = "fhog";
+    model.source = "pipeline_test template";
+    model.components = {m};
+    const std::string file = ::testing::TempDir() + "/template_car.yaml";
+    detector::saveModelFile(file, model);
+    return file;
+  }();
+  return path;
+}
+
+std::string fastProfile() {
+  return writeConfig("fast.yaml", "detector:\n  model: " + templateModel() +
+                                      "\n  category: car\n"
+                                      "features:\n  fhog:\n    levels_per_octave: 3\n"
+                                      "  proposals:\n    method: dense_windows\n    dense_windows:\n      top_k: 100\n"
+                                      "flow:\n  method: dis\n  dis_preset: ultrafast\n");
+}
+
+struct Recorded {
+  std::vector<std::vector<tracking::TrackedObject>> tracks;
+  std::vector<Eigen::VectorXd> category;
+  int frames = 0;
+};
+
+Recorded runOnce(Mode mode) {
+  PipelineParams params = PipelineParams::load(fastProfile());
+  params.setMode(mode);
+  SequentialPipeline pipe(params);
+  auto source = io::openSequence(syntheticSequence().image_dir);
+  Recorded r;
+  r.frames = pipe.run(*source, [&](const FeatureFrame& f, const TrackFrame& t, const ModelFrame& m) {
+    EXPECT_EQ(t.header.frame, f.header.frame);
+    EXPECT_EQ(m.header.frame, f.header.frame);
+    r.tracks.push_back(t.tracks);
+    r.category.push_back(m.models.category[0].weights);
+  });
+  return r;
+}
+
+TEST(SequentialPipeline, RunsEveryStageAndIsDeterministic) {
+  const Recorded a = runOnce(Mode::kOdamot), b = runOnce(Mode::kOdamot);
+  ASSERT_EQ(a.frames, 8);
+  EXPECT_EQ(a.tracks, b.tracks);
+  EXPECT_EQ(a.category, b.category);
+  std::size_t tracked = 0;
+  for (const auto& f : a.tracks) tracked += f.size();
+  EXPECT_GT(tracked, 0u) << "the detector never fired; the test no longer exercises the tracker";
+  // ODAMOT adapts the category model; CFT keeps the generic one.
+  EXPECT_NE(a.category.front(), a.category.back());
+  const Recorded cft = runOnce(Mode::kCft);
+  EXPECT_EQ(cft.category.front(), cft.category.back());
+}
+
+TEST(PipelineParams, ModesSetTheLearnerSwitches) {
+  PipelineParams p;
+  p.setMode(Mode::kCit);
+  EXPECT_TRUE(p.learner.warm_start);
+  EXPECT_FALSE(p.learner.multi_task);
+  EXPECT_FALSE(p.learner.adapt_category);
+  p.setMode(Mode::kOdamot);
+  EXPECT_TRUE(p.learner.multi_task && p.learner.adapt_category && p.learner.warm_start);
+  EXPECT_THROW(parseMode("fast"), std::invalid_argument);
+}
+
+TEST(PipelineParams, ProfilesInConfigLoad) {
+  for (const char* profile : {"fast.yaml", "paper.yaml"}) {
+    const std::string path = std::string(ODAMOT_SOURCE_DIR) + "/config/" + profile;
+    EXPECT_NO_THROW(PipelineParams::load(path)) << path;
+  }
+}
+
+TEST(PipelineParams, UnknownKeysAnywhereAreErrors) {
+  EXPECT_THAT([] { PipelineParams::load(writeConfig("bad1.yaml", "tracker:\n  odamot:\n    particels: 3\n")); },
+              ::testing::ThrowsMessage<ConfigError>(::testing::HasSubstr("unknown key 'tracker.odamot.particels'")));
+  EXPECT_THAT([] { PipelineParams::load(writeConfig("bad2.yaml", "trackr: {}\n")); },
+              ::testing::ThrowsMessage<ConfigError>(::testing::HasSubstr("unknown key 'trackr'")));
+  EXPECT_THAT([] { PipelineParams::load(writeConfig("bad3.yaml", "detector:\n  calibration: [1]\n")); },
+              ::testing::ThrowsMessage<ConfigError>(::testing::HasSubstr("expected two numbers")));
+}
+
+}  // namespace
+}  // namespace odamot::pipeline

@@ -1,0 +1,38 @@
+#pragma once
+
+#include <map>
+#include <vector>
+
+#include "odamot/detector/linear_model.hpp"
+#include "odamot/features/extractor.hpp"
+#include "odamot/tracking/appearance_scorer.hpp"
+
+namespace odamot::tracking {
+
+// The appearance models of frame t-1, as the learner publishes them (MODELS).
+// Probabilities are sigma(score) or the model's calibration.
+struct AppearanceModels {
+  std::vector<detector::LinearModel> category;    // w_bar(t-1), one per component
+  std::map<int, detector::LinearModel> targets;   // w_i(t-1), by target id
+};
+
+// AppearanceScorer over one frame's feature map: windows are pooled once per
+// component geometry, and each geometry's windows are scored under its
+// category component and all requested target models in one matrix product
+// (detector::ModelStack).
+class LinearAppearanceScorer : public AppearanceScorer {
+ public:
+  // Keeps references: the extractor, map and models must outlive the scorer.
+  LinearAppearanceScorer(const features::FeatureExtractor& extractor, const features::FeatureMap& map,
+                         const AppearanceModels& models);
+
+  std::vector<CategoryScore> scoreCategory(const std::vector<Box>& boxes) const override;
+  std::vector<TargetScores> scoreTargets(const std::vector<ScoringRequest>& requests) const override;
+
+ private:
+  const features::FeatureExtractor& extractor_;
+  const features::FeatureMap& map_;
+  const AppearanceModels& models_;
+};
+
+}  // namespace odamot::tracking

@@ -1,0 +1,72 @@
+#include "odamot/tracking/linear_appearance_scorer.hpp"
+
+#include <stdexcept>
+#include <string>
+
+#include "odamot/detector/scoring.hpp"
+
+namespace odamot::tracking {
+
+LinearAppearanceScorer::LinearAppearanceScorer(const features::FeatureExtractor& extractor,
+                                               const features::FeatureMap& map, const AppearanceModels& models)
+    : extractor_(extractor), map_(map), models_(models) {
+  if (models_.category.empty()) throw std::invalid_argument("LinearAppearanceScorer: no category model");
+}
+
+std::vector<CategoryScore> LinearAppearanceScorer::scoreCategory(const std::vector<Box>& boxes) const {
+  std::vector<const detector::LinearModel*> components;
+  for (const auto& c : models_.category) components.push_back(&c);
+  const detector::ScoreMatrix scores = detector::scoreWindows(extractor_, map_, boxes, components);
+  std::vector<CategoryScore> out(boxes.size());
+  for (std::size_t b = 0; b < boxes.size(); ++b) {
+    for (std::size_t c = 0; c < components.size(); ++c) {
+      const double p = components[c]->probability(scores(static_cast<Eigen::Index>(b), static_cast<Eigen::Index>(c)));
+      if (c == 0 || p > out[b].probability) out[b] = {p, static_cast<int>(c)};
+    }
+  }
+  return out;
+}
+
+std::vector<TargetScores> LinearAppearanceScorer::scoreTargets(const std::vector<ScoringRequest>& requests) const {
+  for (std::size_t r = 0; r < requests.size(); ++r) {
+    if (requests[r].component < 0 || requests[r].component >= static_cast<int>(models_.category.size())) {
+      throw std::invalid_argument("LinearAppearanceScorer: target " + std::to_string(requests[r].target_id) +
+                                  " has component " + std::to_string(requests[r].component) + " of " +
+                                  std::to_string(models_.category.size()));
+    }
+  }
+  // One batch per component: every box of every target of that component,
+  // under the component and all those targets' models.
+  std::vector<TargetScores> out(requests.size());
+  for (std::size_t c = 0; c < models_.category.size(); ++c) {
+    std::vector<Box> boxes;
+    std::vector<const detector::LinearModel*> models{&models_.category[c]};
+    std::vector<std::size_t> members;
+    for (std::size_t r = 0; r < requests.size(); ++r) {
+      if (requests[r].component != static_cast<int>(c)) continue;
+      const auto it = models_.targets.find(requests[r].target_id);
+      if (it == models_.targets.end()) {
+        throw std::invalid_argument("LinearAppearanceScorer: no model for target " +
+                                    std::to_string(requests[r].target_id));
+      }
+      members.push_back(r);
+      models.push_back(&it->second);
+      boxes.insert(boxes.end(), requests[r].boxes.begin(), requests[r].boxes.end());
+    }
+    if (members.empty()) continue;
+    const detector::ScoreMatrix scores = detector::scoreWindows(extractor_, map_, boxes, models);
+    Eigen::Index row = 0;
+    for (std::size_t k = 0; k < members.size(); ++k) {
+      const ScoringRequest& r = requests[members[k]];
+      const Eigen::Index column = static_cast<Eigen::Index>(k + 1);
+      TargetScores& s = out[members[k]];
+      for (std::size_t b = 0; b < r.boxes.size(); ++b, ++row) {
+        s.category.push_back(models[0]->probability(scores(row, 0)));
+        s.target.push_back(models[k + 1]->probability(scores(row, column)));
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace odamot::tracking

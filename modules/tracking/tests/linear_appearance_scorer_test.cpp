@@ -1,0 +1,77 @@
+#include <gtest/gtest.h>
+
+#include <opencv2/imgproc.hpp>
+
+#include "odamot/detector/scoring.hpp"
+#include "odamot/features/fhog.hpp"
+#include "odamot/tracking/linear_appearance_scorer.hpp"
+
+namespace odamot::tracking {
+namespace {
+
+// A textured frame with a bright object at `object`.
+cv::Mat frameWithObject(const Box& object) {
+  cv::Mat img(160, 320, CV_8UC3);
+  cv::randu(img, cv::Scalar::all(0), cv::Scalar::all(60));
+  cv::rectangle(img, cv::Rect(static_cast<int>(object.x), static_cast<int>(object.y), static_cast<int>(object.w),
+                              static_cast<int>(object.h)),
+                cv::Scalar(220, 200, 180), cv::FILLED);
+  cv::circle(img, cv::Point(static_cast<int>(object.cx()), static_cast<int>(object.cy())), 8, cv::Scalar(10, 10, 10),
+             cv::FILLED);
+  return img;
+}
+
+detector::LinearModel templateOf(const features::FhogExtractor& fhog, const features::FeatureMap& map, const Box& box,
+                                 features::TemplateGeometry g, double bias) {
+  const features::DescriptorMatrix d = fhog.pool(map, {box}, g);
+  detector::LinearModel m;
+  m.feature_kind = "fhog";
+  m.geometry = g;
+  m.weights = d.row(0).transpose().cast<double>();
+  m.weights -= Eigen::VectorXd::Constant(m.weights.size(), m.weights.mean());
+  m.bias = bias;
+  return m;
+}
+
+TEST(LinearAppearanceScorer, MatchesDirectScoringAndPrefersTheObject) {
+  const Box object{100, 40, 48, 64};
+  const features::FhogExtractor fhog;
+  const features::FeatureMap map = fhog.computeMap(frameWithObject(object));
+  AppearanceModels models;
+  models.category.push_back(templateOf(fhog, map, object, {8, 6}, -1.0));
+  models.category.push_back(templateOf(fhog, map, object, {6, 6}, -2.0));
+  models.targets[7] = templateOf(fhog, map, object, {6, 6}, 0.5);
+  const LinearAppearanceScorer scorer(fhog, map, models);
+
+  const std::vector<Box> boxes{object, {220, 60, 48, 64}, {10, 90, 48, 64}};
+  const auto category = scorer.scoreCategory(boxes);
+  ASSERT_EQ(category.size(), 3u);
+  EXPECT_GT(category[0].probability, category[1].probability);
+  EXPECT_GT(category[0].probability, category[2].probability);
+
+  const auto targets = scorer.scoreTargets({{7, 1, boxes}});
+  ASSERT_EQ(targets.size(), 1u);
+  const auto direct = detector::scoreWindows(fhog, map, boxes, {&models.category[1], &models.targets[7]});
+  for (int b = 0; b < 3; ++b) {
+    EXPECT_DOUBLE_EQ(targets[0].category[b], models.category[1].probability(direct(b, 0)));
+    EXPECT_DOUBLE_EQ(targets[0].target[b], models.targets[7].probability(direct(b, 1)));
+  }
+  // The best component for the object is reported with its probability (a
+  // one-row product may round differently from a batched one: float GEMM).
+  const int c = category[0].component;
+  const auto alone = detector::scoreWindows(fhog, map, {object}, {&models.category[c]});
+  EXPECT_NEAR(category[0].probability, models.category[c].probability(alone(0, 0)), 1e-6);
+}
+
+TEST(LinearAppearanceScorer, RejectsUnknownTargetsAndComponents) {
+  const features::FhogExtractor fhog;
+  const features::FeatureMap map = fhog.computeMap(frameWithObject({10, 10, 40, 40}));
+  AppearanceModels models;
+  models.category.push_back(templateOf(fhog, map, {10, 10, 40, 40}, {5, 5}, 0));
+  const LinearAppearanceScorer scorer(fhog, map, models);
+  EXPECT_THROW(scorer.scoreTargets({{3, 0, {{10, 10, 40, 40}}}}), std::invalid_argument);
+  EXPECT_THROW(scorer.scoreTargets({{3, 2, {{10, 10, 40, 40}}}}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace odamot::tracking
