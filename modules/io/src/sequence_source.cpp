@@ -39,6 +39,12 @@ bool isNumberedImage(const fs::path& p, const std::string& required_ext) {
                               : lower(p.extension().string()) == lower(required_ext);
 }
 
+// The folder itself, normalised, with a trailing '/' dropped.
+fs::path folderPath(const std::string& dir) {
+  const fs::path p = fs::path(dir).lexically_normal();
+  return p.has_filename() ? p : p.parent_path();
+}
+
 std::string sizeText(cv::Size s) { return std::to_string(s.width) + "x" + std::to_string(s.height); }
 
 // "000003, 000007-000009" for the numbers in [first, last] missing from `present`.
@@ -244,8 +250,7 @@ KittiSequencePaths kittiSequencePaths(const std::string& root, int sequence) {
 }
 
 KittiSequencePaths kittiSequencePaths(const std::string& image_dir) {
-  const fs::path dir = fs::path(image_dir).lexically_normal();
-  const fs::path seq = dir.has_filename() ? dir : dir.parent_path();  // tolerate a trailing '/'
+  const fs::path seq = folderPath(image_dir);
   const std::string name = seq.filename().string();
   return {name, seq.string(), (seq.parent_path().parent_path() / "label_02" / (name + ".txt")).string()};
 }
@@ -261,8 +266,7 @@ SourceKind detectSourceKind(const std::string& path) {
     throw InputError(path, 0, "a KITTI split folder: name one sequence, e.g. " + (p / "image_02" / "0000").string());
   }
   if (hasNumberedImages(p)) {
-    const fs::path seq = p.has_filename() ? p : p.parent_path();
-    return seq.parent_path().filename() == "image_02" ? SourceKind::kKitti : SourceKind::kImageFolder;
+    return folderPath(path).parent_path().filename() == "image_02" ? SourceKind::kKitti : SourceKind::kImageFolder;
   }
   throw InputError(path, 0, "not a sequence: expected a video file, a KITTI image_02/SSSS folder, a MOTChallenge "
                             "sequence folder (seqinfo.ini, img1/) or a folder of numbered .png/.jpg images");
@@ -292,12 +296,12 @@ std::unique_ptr<SequenceSource> openKittiSequence(const std::string& root, int s
 
 std::unique_ptr<SequenceSource> openMotSequence(const std::string& sequence_dir, const SequenceSourceParams& params) {
   requireFolder(sequence_dir, "MOTChallenge sequence folder");
-  const fs::path dir = fs::path(sequence_dir).lexically_normal();
+  const fs::path dir = folderPath(sequence_dir);
   const fs::path ini = dir / "seqinfo.ini";
   if (!fs::exists(ini)) {
     // MOT15 downloads may lack seqinfo.ini: everything but the rate comes from img1/.
-    const std::string name = (dir.has_filename() ? dir : dir.parent_path()).filename().string();
-    return std::make_unique<ImageFolderSource>(name, checkedFps(params.fps, ini.string() + " (absent)"),
+    const double fps = checkedFps(params.fps, ini.string() + " (absent)");
+    return std::make_unique<ImageFolderSource>(dir.filename().string(), fps,
                                                listNumberedImages((dir / "img1").string(), 1, ""), params);
   }
   const MotSequenceInfo info = readMotSequenceInfo(ini.string());
@@ -318,8 +322,7 @@ std::unique_ptr<SequenceSource> openMotSequence(const std::string& sequence_dir,
 std::unique_ptr<SequenceSource> openImageFolder(const std::string& dir, const SequenceSourceParams& params) {
   requireFolder(dir, "image folder");
   const double fps = checkedFps(params.fps, dir);
-  const fs::path p = fs::path(dir).lexically_normal();
-  const std::string name = (p.has_filename() ? p : p.parent_path()).filename().string();
+  const fs::path p = folderPath(dir);
   // The first number present decides between 0-based (KITTI-like) and 1-based (MOT-like) numbering.
   int first = 1;
   for (const auto& entry : fs::directory_iterator(p)) {
@@ -327,7 +330,7 @@ std::unique_ptr<SequenceSource> openImageFolder(const std::string& dir, const Se
       first = 0;
     }
   }
-  return std::make_unique<ImageFolderSource>(name, fps, listNumberedImages(dir, first, ""), params);
+  return std::make_unique<ImageFolderSource>(p.filename().string(), fps, listNumberedImages(dir, first, ""), params);
 }
 
 std::unique_ptr<SequenceSource> openVideoFile(const std::string& path, const SequenceSourceParams& params) {

@@ -12,6 +12,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "odamot/common/error.hpp"
+#include "odamot/common/header.hpp"
 #include "odamot/common/random.hpp"
 #include "odamot/io/sequence_source.hpp"
 #include "odamot/io/synthetic.hpp"
@@ -474,6 +475,39 @@ SyntheticScene& SyntheticScene::operator=(SyntheticScene&&) noexcept = default;
 const SyntheticSceneParams& SyntheticScene::params() const { return impl_->p; }
 int SyntheticScene::frameCount() const { return impl_->p.frames; }
 SyntheticFrame SyntheticScene::render(int frame) const { return impl_->render(frame); }
+
+namespace {
+
+class SyntheticSource : public SequenceSource {
+ public:
+  explicit SyntheticSource(const SyntheticSceneParams& params)
+      : scene_(params), name_(kittiSequencePaths("", params.sequence).name) {}
+
+  const std::string& name() const override { return name_; }
+  double fps() const override { return scene_.params().fps; }
+  cv::Size size() const override { return {scene_.params().width, scene_.params().height}; }
+  int frameCount() const override { return scene_.frameCount(); }
+
+  bool next(Frame& frame) override {
+    if (next_ >= scene_.frameCount()) return false;
+    frame.index = next_;
+    frame.utime = frameTimestampUs(next_, fps());
+    frame.image = scene_.render(next_).image;
+    ++next_;
+    return true;
+  }
+
+ private:
+  SyntheticScene scene_;
+  std::string name_;
+  int next_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<SequenceSource> openSyntheticSource(const SyntheticSceneParams& params) {
+  return std::make_unique<SyntheticSource>(params);
+}
 
 SyntheticSequenceOutput generateSyntheticSequence(const SyntheticSceneParams& params, const std::string& out_dir) {
   const SyntheticScene scene(params);

@@ -70,6 +70,20 @@ TEST(Synthetic, WrittenSequenceReadsBackAsKitti) {
     for (auto& row : rendered.labels()) expected.push_back(row);
   }
   ASSERT_EQ(rows.size(), expected.size());
+  // The in-memory source gives the same frames as the files.
+  auto in_memory = openSyntheticSource(p);
+  auto files = openKittiSequence(dir.string(), 12);
+  EXPECT_EQ(in_memory->name(), "0012");
+  EXPECT_EQ(in_memory->size(), files->size());
+  EXPECT_EQ(in_memory->frameCount(), files->frameCount());
+  for (Frame a, b; files->next(b);) {
+    ASSERT_TRUE(in_memory->next(a));
+    EXPECT_EQ(a.index, b.index);
+    EXPECT_EQ(a.utime, b.utime);
+    EXPECT_EQ(cv::norm(a.image, b.image, cv::NORM_INF), 0);
+  }
+  Frame end;
+  EXPECT_FALSE(in_memory->next(end));
   for (std::size_t i = 0; i < rows.size(); ++i) {
     EXPECT_EQ(rows[i].frame, expected[i].frame);
     EXPECT_EQ(rows[i].id, expected[i].id);

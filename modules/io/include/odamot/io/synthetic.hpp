@@ -16,6 +16,7 @@
 
 #include "odamot/common/box.hpp"
 #include "odamot/io/kitti_labels.hpp"
+#include "odamot/io/sequence_source.hpp"
 
 namespace odamot {
 class ConfigSection;
@@ -141,6 +142,11 @@ class SyntheticScene {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+// The scene as a sequence source, rendered on demand without files: the same
+// frames, at params.fps, as the PNGs generateSyntheticSequence writes; named
+// like the KITTI sequence ("0000").
+std::unique_ptr<SequenceSource> openSyntheticSource(const SyntheticSceneParams& params);
 
 // What generateSyntheticSequence wrote.
 struct SyntheticSequenceOutput {
