@@ -90,7 +90,9 @@ TEST_P(KnownMotion, TranslationBySubPixelShift) {
   const FlowField flow = OpticalFlow(paramsFor(k.method, k.preset)).compute(previous, m.next);
   ASSERT_EQ(flow.vectors.type(), CV_32FC2);
   ASSERT_EQ(flow.vectors.size(), previous.size());
-  EXPECT_LT(meanEndPointError(flow, m.truth), k.max_translation_epe);
+  const double epe = meanEndPointError(flow, m.truth);
+  RecordProperty("mean_epe", std::to_string(epe));
+  EXPECT_LT(epe, k.max_translation_epe);
   // The robust velocity of a central box is the shift.
   const auto v = medianFlow(flow, Box{40, 30, 80, 60});
   ASSERT_TRUE(v.has_value());
@@ -104,7 +106,9 @@ TEST_P(KnownMotion, ScalingAboutTheCentre) {
   const double s = 1.05, cx = kWidth / 2.0, cy = kHeight / 2.0;
   const Motion m = warp(previous, cv::Matx23d(s, 0, (1 - s) * cx, 0, s, (1 - s) * cy));
   const FlowField flow = OpticalFlow(paramsFor(k.method, k.preset)).compute(previous, m.next);
-  EXPECT_LT(meanEndPointError(flow, m.truth), k.max_scaling_epe);
+  const double epe = meanEndPointError(flow, m.truth);
+  RecordProperty("mean_epe", std::to_string(epe));
+  EXPECT_LT(epe, k.max_scaling_epe);
 }
 
 INSTANTIATE_TEST_SUITE_P(Methods, KnownMotion,
