@@ -32,7 +32,7 @@ class SequenceSource {
   // The size of every frame (sources check each frame against it).
   virtual cv::Size size() const = 0;
   // The number of frames (after max_frames); a video's container may state it
-  // only approximately.
+  // only approximately, or not at all (0).
   virtual int frameCount() const = 0;
   // Decodes the next frame into `frame`; false after the last one. Throws
   // InputError naming the file for an unreadable or corrupt image, or a frame
