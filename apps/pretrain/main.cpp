@@ -11,8 +11,9 @@
 //     Fits Platt scaling per component on source-domain detections and saves
 //     our model file (DPM root filters + bias + calibration).
 //   odamot-pretrain ap --model <dpm.xml|model.yaml> --category <name>
-//       --source <spec> [--source ...] [--every N]
-//     Sliding-window AP (VOC, IoU 0.5 and 0.7) of a model on labelled images.
+//       --source <spec> [--source ...] [--every N] [--outside 0]
+//     Sliding-window AP (VOC, IoU 0.5 and 0.7) of a model on labelled images;
+//     --outside is how far (share of the filter) windows may hang outside.
 //
 // Source specs: see datasets.hpp (uiuc-test:, uiuc-scale:, kitti:, mot:).
 // Deterministic: the only randomness is odamot::Rng with a fixed seed.
@@ -75,7 +76,8 @@ struct Options {
 Options parse(int argc, char** argv) {
   static const std::set<std::string> kFlags{"eval"};
   static const std::set<std::string> kKeys{"uiuc", "out", "rows", "cols", "rounds", "lambda", "features", "model",
-                                           "category", "source", "every", "levels-per-octave"};
+                                           "category", "source", "every", "levels-per-octave",
+                                           "outside"};
   Options o;
   if (argc < 2) throw std::invalid_argument("expected a command: train, calibrate or ap");
   o.command = argv[1];
@@ -142,8 +144,10 @@ std::vector<Box> windowGrid(int width, int height, const TemplateGeometry& g, do
 }
 
 // Detections of a category model on one image.
-std::vector<Detection> detect(const FeatureExtractor& extractor, const FeatureMap& map, const CategoryModel& model) {
+std::vector<Detection> detect(const FeatureExtractor& extractor, const FeatureMap& map, const CategoryModel& model,
+                              double max_outside_fraction) {
   detector::SlidingWindowParams params;
+  params.max_outside_fraction = max_outside_fraction;
   params.score_threshold = -1e9;  // AP needs the whole ranking
   params.max_detections = 300;
   if (model.feature_kind == "fhog") return detector::detectSlidingWindow(map, model, params);
@@ -177,13 +181,13 @@ struct Evaluated {
 };
 
 Evaluated runDetector(const FeatureExtractor& extractor, const CategoryModel& model,
-                      const std::vector<LabeledImage>& images) {
+                      const std::vector<LabeledImage>& images, const Options& o) {
   Evaluated e;
   const auto start = std::chrono::steady_clock::now();
   for (size_t i = 0; i < images.size(); ++i) {
     const FeatureMap map = extractor.computeMap(readImage(images[i].path));
     e.truth.push_back({images[i].objects, images[i].ignored});
-    for (const Detection& d : detect(extractor, map, model)) {
+    for (const Detection& d : detect(extractor, map, model, o.real("outside", 0.0))) {
       e.detections.push_back({static_cast<int>(i), d.box, d.log_odds});
       e.raw_scores.push_back(d.score);
       e.components.push_back(d.component);
@@ -217,7 +221,7 @@ int commandAp(const Options& o) {
   std::printf("| source | images | objects | AP@0.5 | AP@0.7 | recall@0.5 | s/image |\n|---|---|---|---|---|---|---|\n");
   for (const std::string& spec : o.all("source")) {
     const std::vector<LabeledImage> images = loadLabeledImages(spec, GroundTruthRules{}, o.integer("every", 1));
-    printAp(spec, runDetector(*extractor, model, images), images.size());
+    printAp(spec, runDetector(*extractor, model, images, o), images.size());
   }
   return 0;
 }
@@ -230,7 +234,7 @@ int commandCalibrate(const Options& o) {
   const auto extractor = makeExtractor(model.feature_kind, o);
   model.validate(*extractor);
   const std::vector<LabeledImage> images = sources(o);
-  const Evaluated e = runDetector(*extractor, model, images);
+  const Evaluated e = runDetector(*extractor, model, images, o);
   const size_t components = model.components.size();
   std::vector<std::vector<double>> scores(components + 1);
   std::vector<std::vector<bool>> labels(components + 1);
@@ -414,7 +418,7 @@ int commandTrain(const Options& o) {
     std::printf("| source | images | objects | AP@0.5 | AP@0.7 | recall@0.5 | s/image |\n|---|---|---|---|---|---|---|\n");
     for (const std::string& spec : {"uiuc-test:" + o.required("uiuc"), "uiuc-scale:" + o.required("uiuc")}) {
       const std::vector<LabeledImage> test = loadLabeledImages(spec, GroundTruthRules{}, 1);
-      printAp(spec, runDetector(*extractor, category, test), test.size());
+      printAp(spec, runDetector(*extractor, category, test, o), test.size());
     }
   }
   return 0;

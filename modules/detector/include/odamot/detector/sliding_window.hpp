@@ -21,8 +21,11 @@ struct SlidingWindowParams {
   // Windows kept per level before NMS, best first (bounds the NMS cost).
   int max_candidates_per_level = 2000;
   // A filter may hang outside the image by up to this share of its size,
-  // over truncation cells (DPM's padding), to find truncated objects.
-  double max_outside_fraction = 0.5;
+  // over truncation cells (DPM's padding), to find truncated objects. 0 by
+  // default: without their parts, DPM root filters over-score windows on the
+  // padding (VOC car root filters on kitti_car_frames 0001: AP 0.37 at 0,
+  // 0.08 at 0.25, 0.05 at 0.5; docs/results.md).
+  double max_outside_fraction = 0.0;
 
   static SlidingWindowParams fromConfig(const ConfigSection& section);
 };
