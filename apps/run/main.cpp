@@ -2,7 +2,7 @@
 // experiments, and the equivalence test against the multi-process run).
 //
 //   odamot-run --config config/fast.yaml --source <KITTI seq dir | MOT seq dir | video>
-//              [--mode odamot|cit|cft|sort] [--out DIR] [--max-frames N]
+//              [--mode odamot|cit|cft|sort] [--out DIR] [--max-frames N] [--set key=value ...]
 
 #include <unistd.h>
 
@@ -29,14 +29,16 @@ struct Options {
   std::string mode;
   std::string out = "logs/run";
   int max_frames = -1;
+  std::vector<std::string> overrides;
 };
 
 void usage(std::ostream& os) {
   os << "usage: odamot-run --source <KITTI image_02/SSSS dir | MOT sequence dir | video> [--config FILE]\n"
-        "                  [--mode odamot|cit|cft|sort] [--out DIR] [--max-frames N]\n"
+        "                  [--mode odamot|cit|cft|sort] [--out DIR] [--max-frames N] [--set key=value]...\n"
         "Runs features, flow, tracker and learner in memory; writes <out>/<sequence>.txt (KITTI result\n"
         "format, or MOTChallenge format for MOT sources) and, when ground truth is found next to the\n"
-        "source, <out>/<sequence>.json with the evaluation, printed as a table.\n";
+        "source, <out>/<sequence>.json with the evaluation, printed as a table.\n"
+        "--set overrides one config key, e.g. --set detector.model=car.yaml --set tracker.odamot.seed=2.\n";
 }
 
 Options parse(int argc, char** argv) {
@@ -52,6 +54,7 @@ Options parse(int argc, char** argv) {
     else if (a == "--mode") o.mode = value();
     else if (a == "--out") o.out = value();
     else if (a == "--max-frames") o.max_frames = std::stoi(value());
+    else if (a == "--set") o.overrides.push_back(value());
     else if (a == "-h" || a == "--help") {
       usage(std::cout);
       std::exit(0);
@@ -96,7 +99,7 @@ int main(int argc, char** argv) {
   using namespace odamot;
   try {
     const Options opt = parse(argc, argv);
-    pipeline::PipelineParams params = pipeline::PipelineParams::load(opt.config);
+    pipeline::PipelineParams params = pipeline::PipelineParams::load(opt.config, opt.overrides);
     if (!opt.mode.empty()) params.setMode(pipeline::parseMode(opt.mode));
     cv::setNumThreads(params.runtime.opencv_threads);
 

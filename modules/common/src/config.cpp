@@ -23,6 +23,44 @@ std::string describe(const YAML::Node& n) {
   }
 }
 
+// Sets root[a][b][c] = value for "a.b.c=value", creating mappings on the way.
+void applyOverride(YAML::Node& root, const std::string& override_text) {
+  const auto eq = override_text.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    throw ConfigError("override '" + override_text + "': expected dotted.key=value");
+  }
+  std::vector<std::string> keys;
+  std::string key = override_text.substr(0, eq);
+  for (std::size_t start = 0;;) {
+    const auto dot = key.find('.', start);
+    keys.push_back(key.substr(start, dot - start));
+    if (keys.back().empty()) throw ConfigError("override '" + override_text + "': empty key in '" + key + "'");
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
+  YAML::Node value;
+  try {
+    value = YAML::Load(override_text.substr(eq + 1));
+  } catch (const YAML::Exception& e) {
+    throw ConfigError("override '" + override_text + "': invalid YAML value: " + e.msg);
+  }
+  // Walk with fresh handles: yaml-cpp's operator= on a node handle would
+  // replace the node it refers to instead of re-pointing the handle.
+  std::vector<YAML::Node> path{root};
+  for (std::size_t i = 0; i + 1 < keys.size(); ++i) {
+    YAML::Node next = path.back()[keys[i]];
+    if (!next.IsDefined() || next.IsNull()) {
+      path.back()[keys[i]] = YAML::Node(YAML::NodeType::Map);
+      next = path.back()[keys[i]];
+    }
+    if (!next.IsMap()) {
+      throw ConfigError("override '" + override_text + "': '" + keys[i] + "' is not a section");
+    }
+    path.push_back(next);
+  }
+  path.back()[keys.back()] = value;
+}
+
 }  // namespace
 
 ConfigSection::ConfigSection(std::shared_ptr<const std::string> file, std::string path,
@@ -45,7 +83,9 @@ ConfigSection& ConfigSection::operator=(const ConfigSection& o) {
 
 ConfigSection::~ConfigSection() = default;
 
-ConfigSection ConfigSection::loadFile(const std::string& path) {
+ConfigSection ConfigSection::loadFile(const std::string& path) { return loadFile(path, {}); }
+
+ConfigSection ConfigSection::loadFile(const std::string& path, const std::vector<std::string>& overrides) {
   if (!std::filesystem::exists(path)) throw ConfigError(path + ": config file not found");
   YAML::Node root;
   try {
@@ -55,6 +95,7 @@ ConfigSection ConfigSection::loadFile(const std::string& path) {
   }
   if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
   if (!root.IsMap()) throw ConfigError(path + ": the top level must be a mapping of sections");
+  for (const std::string& o : overrides) applyOverride(root, o);
   return ConfigSection(std::make_shared<const std::string>(path), "", std::make_unique<YAML::Node>(root));
 }
 

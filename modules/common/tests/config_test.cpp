@@ -103,6 +103,22 @@ TEST(Config, FileErrors) {
   EXPECT_EQ(ConfigSection::loadFile("/dev/null").path(), "");
 }
 
+TEST(Config, CommandLineOverridesReplaceAndAddKeys) {
+  const std::string path = ::testing::TempDir() + "/over.yaml";
+  std::ofstream(path) << "tracker:\n  particles: 5\n  mode: cit\n";
+  const auto root = ConfigSection::loadFile(path, {"tracker.particles=7", "tracker.scales=[0.5, 2]", "learner.x=1"});
+  const auto p = ExampleParams::fromConfig(root.section("tracker"));
+  EXPECT_EQ(p.particles, 7);
+  EXPECT_EQ(p.mode, "cit");
+  EXPECT_EQ(p.scales, (std::vector<double>{0.5, 2.0}));
+  // An overridden key is checked like any other.
+  EXPECT_THROW(ExampleParams::fromConfig(ConfigSection::loadFile(path, {"tracker.particles=many"}).section("tracker")),
+               ConfigError);
+  EXPECT_THROW(ConfigSection::loadFile(path, {"tracker.particles"}), ConfigError);
+  EXPECT_THROW(ConfigSection::loadFile(path, {"tracker..particles=3"}), ConfigError);
+  EXPECT_THROW(ConfigSection::loadFile(path, {"tracker.particles.n=3"}), ConfigError);
+}
+
 TEST(Config, ResolvesPathsRelativeToTheFile) {
   const auto root = ConfigSection::loadString("a: 1\n", "/etc/odamot/x.yaml");
   EXPECT_EQ(root.resolvePath("models/a.xml"), "/etc/odamot/models/a.xml");

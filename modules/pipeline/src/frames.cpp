@@ -2,6 +2,12 @@
 
 namespace odamot::pipeline {
 
+double toWirePrecision(double value) { return static_cast<float>(value); }
+
+Box toWirePrecision(const Box& box) {
+  return {toWirePrecision(box.x), toWirePrecision(box.y), toWirePrecision(box.w), toWirePrecision(box.h)};
+}
+
 void FeatureFrame::decode() { map = features::dequantize(quantized); }
 
 std::vector<Box> FeatureFrame::proposalBoxes() const {

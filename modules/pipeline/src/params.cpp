@@ -68,7 +68,9 @@ RuntimeParams RuntimeParams::fromConfig(const ConfigSection& s) {
   return p;
 }
 
-PipelineParams PipelineParams::load(const std::string& path) { return fromConfig(ConfigSection::loadFile(path)); }
+PipelineParams PipelineParams::load(const std::string& path, const std::vector<std::string>& overrides) {
+  return fromConfig(ConfigSection::loadFile(path, overrides));
+}
 
 PipelineParams PipelineParams::fromConfig(const ConfigSection& root) {
   PipelineParams p;

@@ -35,6 +35,18 @@ features::DescriptorMatrix poolOrEmpty(const features::FeatureExtractor& extract
   return extractor.pool(map, boxes, geometry);
 }
 
+// TRACKS and SAMPLES as they travel: the tracker's own state keeps full precision.
+void roundToWirePrecision(TrackFrame& frame) {
+  for (tracking::TrackedObject& t : frame.tracks) {
+    t.box = toWirePrecision(t.box);
+    t.score = toWirePrecision(t.score);
+  }
+  for (tracking::SampleBoxes& s : frame.samples) {
+    for (Box& b : s.positives) b = toWirePrecision(b);
+    for (Box& b : s.negatives) b = toWirePrecision(b);
+  }
+}
+
 }  // namespace
 
 detector::CategoryModel loadGenericDetector(const DetectorParams& params, const features::FeatureExtractor& extractor) {
@@ -74,6 +86,10 @@ FeatureFrame FeatureStage::process(const FrameHeader& header, const cv::Mat& ima
   out.image_height = image.rows;
   const features::FeatureMap raw = extractor_->computeMap(image);
   out.proposals = proposer_->propose({image, &raw, static_cast<uint64_t>(header.frame)});
+  for (proposals::Proposal& p : out.proposals) {
+    p.box = toWirePrecision(p.box);
+    p.objectness = toWirePrecision(p.objectness);
+  }
   out.quantized = features::quantize(raw);
   out.decode();
   return out;
@@ -119,6 +135,7 @@ TrackFrame TrackerStage::process(const FeatureFrame& features, const FlowFrame& 
       detections.push_back({candidates[i], probabilities[i]});
     }
     out.tracks = sort_.update(detections);
+    roundToWirePrecision(out);
     return out;
   }
   const tracking::FrameInput input{features.header.frame, features.image_width, features.image_height, boxes,
@@ -126,6 +143,7 @@ TrackFrame TrackerStage::process(const FeatureFrame& features, const FlowFrame& 
   tracking::FrameOutput result = tracker_.update(input, scorer);
   out.tracks = std::move(result.tracks);
   out.samples = std::move(result.samples);
+  roundToWirePrecision(out);
   return out;
 }
 

@@ -34,6 +34,10 @@ class ConfigSection {
   // The root mapping of a YAML file. Throws ConfigError for a missing or
   // unparsable file, or a root that is not a mapping.
   static ConfigSection loadFile(const std::string& path);
+  // The same, with command-line overrides "dotted.key=value" applied first
+  // (value parsed as YAML: 3, 0.5, true, [1, 2], text). Overridden keys are
+  // checked like the file's own; a malformed override is a ConfigError.
+  static ConfigSection loadFile(const std::string& path, const std::vector<std::string>& overrides);
   // The root mapping of a YAML string; `origin` stands for the file name in errors.
   static ConfigSection loadString(const std::string& yaml, const std::string& origin = "<string>");
 

@@ -19,6 +19,12 @@ namespace odamot::pipeline {
 // LCM messages field by field; the single-process runner passes them in
 // memory. Both go through the same quantisation, so both see identical data.
 
+// Boxes and scores travel as float32 (features_t, track_t, target_samples_t).
+// The stages round what they output to it once, so that the in-memory and the
+// multi-process runs compute on the same values (docs/architecture.md §5).
+double toWirePrecision(double value);
+Box toWirePrecision(const Box& box);
+
 // FEATURES(t).
 struct FeatureFrame {
   FrameHeader header;

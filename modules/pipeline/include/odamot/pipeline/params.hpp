@@ -75,7 +75,8 @@ struct PipelineParams {
   learning::LearnerParams learner;
 
   // Reads every section; `mode:` at the top level selects the variant.
-  static PipelineParams load(const std::string& path);
+  // `overrides` are "dotted.key=value" settings applied over the file.
+  static PipelineParams load(const std::string& path, const std::vector<std::string>& overrides = {});
   static PipelineParams fromConfig(const ConfigSection& root);
   // Switches the learner for a variant (CIT: warm start only; CFT: none;
   // ODAMOT: all three), overriding the file's switches.
