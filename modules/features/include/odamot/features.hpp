@@ -5,4 +5,5 @@
 #include "odamot/features/extractor.hpp"
 #include "odamot/features/feature_map.hpp"
 #include "odamot/features/fhog.hpp"
+#include "odamot/features/minifv.hpp"
 #include "odamot/features/quantization.hpp"
