@@ -38,35 +38,30 @@ const cv::Mat& kittiFrame() {
   return image;
 }
 
-// The root filters of a DPM and its fhog pyramid of the frame.
+// The root filters of a DPM and the fhog pyramid of the frame.
 struct DenseSetup {
   std::vector<odamot::features::GridFilter> filters;
   odamot::features::FeatureMap map;
 };
 
-const DenseSetup& denseSetup(bool car, bool upsampled) {
-  auto load = [](const std::string& path, const std::string& category, bool with_upsampled) {
-    const auto imported = odamot::detector::importDpmModel(path, category);
-    DenseSetup s;
-    for (const auto& c : imported.model.components) {
-      odamot::features::GridFilter f;
-      f.geometry = c.geometry;
-      f.weights.assign(c.weights.data(), c.weights.data() + c.weights.size());
-      f.bias = static_cast<float>(c.bias);
-      s.filters.push_back(std::move(f));
-    }
-    odamot::features::FhogParams p;
-    p.levels_per_octave = imported.interval;
-    p.upsampled_octave = with_upsampled;
-    s.map = odamot::features::FhogExtractor(p).computeMap(kittiFrame());
-    return s;
-  };
-  const std::string car_model = sharedDir() + "/models/dpm-voc2007/car.xml";
-  const std::string person_model = "/usr/share/doc/opencv-doc/examples/dpm/data/inriaperson.xml";
-  static const DenseSetup setups[2][2] = {
-      {load(person_model, "pedestrian", false), load(person_model, "pedestrian", true)},
-      {load(car_model, "car", false), load(car_model, "car", true)}};
-  return setups[car][upsampled];
+// per_octave 0: the model's own interval (INRIA person 5, VOC car 10).
+DenseSetup denseSetup(bool car, bool upsampled, int per_octave) {
+  const std::string path = car ? sharedDir() + "/models/dpm-voc2007/car.xml"
+                               : "/usr/share/doc/opencv-doc/examples/dpm/data/inriaperson.xml";
+  const auto imported = odamot::detector::importDpmModel(path, car ? "car" : "pedestrian");
+  DenseSetup s;
+  for (const auto& c : imported.model.components) {
+    odamot::features::GridFilter f;
+    f.geometry = c.geometry;
+    f.weights.assign(c.weights.data(), c.weights.data() + c.weights.size());
+    f.bias = static_cast<float>(c.bias);
+    s.filters.push_back(std::move(f));
+  }
+  odamot::features::FhogParams p;
+  p.levels_per_octave = per_octave > 0 ? per_octave : imported.interval;
+  p.upsampled_octave = upsampled;
+  s.map = odamot::features::FhogExtractor(p).computeMap(kittiFrame());
+  return s;
 }
 
 EdgeBoxesParams edgeBoxesParams(int count) {
@@ -87,10 +82,27 @@ void BM_GradientEdges(benchmark::State& state) {
 }
 BENCHMARK(BM_GradientEdges)->Unit(benchmark::kMillisecond);
 
-// cv::ximgproc::EdgeBoxes alone, on the precomputed gradient edge map.
+// Edge maps of increasing sparsity: 0 thin (NMS) edges of a lightly smoothed
+// gradient, every pixel above 0.1 kept (close to Canny-thinned Sobel); 1 the
+// same with hysteresis and chains of >= 15 pixels; 2 the defaults (smoother
+// gradient, sigma 2, hysteresis, chains of >= 15 pixels).
+GradientEdgeParams edgePreset(int preset) {
+  GradientEdgeParams p;
+  if (preset < 2) {
+    p.blur_sigma = 1.0;
+    p.low_threshold = 0.1;
+  }
+  if (preset == 0) {
+    p.high_threshold = 0.1;
+    p.min_pixels = 1;
+  }
+  return p;
+}
+
+// cv::ximgproc::EdgeBoxes alone, on a precomputed gradient edge map.
 void BM_EdgeBoxesSearch(benchmark::State& state) {
   const EdgeBoxesParams params = edgeBoxesParams(static_cast<int>(state.range(0)));
-  const EdgeMap edges = computeGradientEdges(kittiFrame(), params.edges);
+  const EdgeMap edges = computeGradientEdges(kittiFrame(), edgePreset(static_cast<int>(state.range(1))));
   auto search = cv::ximgproc::createEdgeBoxes(static_cast<float>(params.alpha), static_cast<float>(params.beta),
                                               static_cast<float>(params.eta), static_cast<float>(params.min_score),
                                               params.count);
@@ -101,8 +113,10 @@ void BM_EdgeBoxesSearch(benchmark::State& state) {
     benchmark::DoNotOptimize(boxes.data());
   }
   state.counters["boxes"] = static_cast<double>(boxes.size());
+  state.counters["edge_pixels"] = cv::countNonZero(edges.magnitude);
 }
-BENCHMARK(BM_EdgeBoxesSearch)->ArgName("count")->Arg(1000)->Arg(4000)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_EdgeBoxesSearch)->ArgNames({"count", "edges"})->Args({1000, 2})->Args({4000, 0})->Args({4000, 1})
+    ->Args({4000, 2})->Unit(benchmark::kMillisecond)->Iterations(3);
 
 // The whole Edge Boxes generator (edges + search), at full and half resolution.
 void BM_EdgeBoxes(benchmark::State& state) {
@@ -131,11 +145,12 @@ void BM_Bing(benchmark::State& state) {
 BENCHMARK(BM_Bing)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 // Dense windows on a precomputed fhog pyramid (the map is timed by
-// odamot-bench-fhog) with the model's levels per octave (INRIA person 5, VOC
-// car 10), with or without the upsampled octave: scoring every root filter at
-// every placement of every level, NMS to top_k, sampling 25% more.
+// odamot-bench-fhog), with or without the upsampled octave and with the
+// model's levels per octave or fewer: scoring every root filter at every
+// placement of every level, NMS to top_k, sampling 25% more.
 void BM_DenseWindows(benchmark::State& state) {
-  const DenseSetup& setup = denseSetup(state.range(0) != 0, state.range(2) != 0);
+  const DenseSetup setup =
+      denseSetup(state.range(0) != 0, state.range(2) != 0, static_cast<int>(state.range(3)));
   DenseWindowParams params;
   params.top_k = static_cast<int>(state.range(1));
   const DenseWindowProposals generator(params, setup.filters);
@@ -148,9 +163,10 @@ void BM_DenseWindows(benchmark::State& state) {
   state.counters["filters"] = static_cast<double>(setup.filters.size());
   state.counters["levels"] = static_cast<double>(setup.map.levels.size());
 }
-BENCHMARK(BM_DenseWindows)->ArgNames({"car", "top_k", "upsampled"})
-    ->Args({0, 500, 1})->Args({0, 500, 0})->Args({0, 1000, 0})->Args({0, 4000, 0})
-    ->Args({1, 500, 1})->Args({1, 500, 0})->Args({1, 1000, 0})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DenseWindows)->ArgNames({"car", "top_k", "upsampled", "per_octave"})
+    ->Args({0, 500, 1, 0})->Args({0, 500, 0, 0})->Args({0, 1000, 0, 0})->Args({0, 4000, 0, 0})->Args({0, 500, 0, 3})
+    ->Args({1, 500, 1, 0})->Args({1, 500, 0, 0})->Args({1, 1000, 0, 0})->Args({1, 500, 0, 5})->Args({1, 500, 0, 3})
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -7,9 +7,10 @@
 //   odamot proposal-recall [--shared DIR] [--config FILE] [--methods edge_boxes,bing,dense_windows]
 //                          [--datasets kitti17,tud,cars]
 //                          [--counts 100,500,1000,2000,4000] [--frame-step N]
+//                          [--dense-upsampled 0|1]   (fhog pyramid with the upsampled octave; default 1)
 
 #include <algorithm>
-#include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -152,6 +153,7 @@ int main(int argc, char** argv) {
   std::vector<int> counts{100, 500, 1000, 2000, 4000};
   std::vector<std::string> only;
   int step = 5;
+  bool dense_upsampled = true;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     auto value = [&]() -> std::string {
@@ -166,9 +168,10 @@ int main(int argc, char** argv) {
       counts.clear();
       for (const auto& c : splitList(value())) counts.push_back(std::stoi(c));
     } else if (arg == "--frame-step") step = std::stoi(value());
+    else if (arg == "--dense-upsampled") dense_upsampled = std::stoi(value()) != 0;
     else {
-      std::cerr << "usage: odamot-proposal-recall [--shared DIR] [--config FILE] [--methods edge_boxes,bing] "
-                   "[--datasets kitti17,tud,cars] [--counts 100,500,...] [--frame-step N]\n";
+      std::cerr << "usage: odamot-proposal-recall [--shared DIR] [--config FILE] [--methods edge_boxes,bing,dense_windows] "
+                   "[--datasets kitti17,tud,cars] [--counts 100,500,...] [--frame-step N] [--dense-upsampled 0|1]\n";
       return 2;
     }
   }
@@ -186,7 +189,7 @@ int main(int argc, char** argv) {
                                     }),
                      datasets.end());
     }
-    std::cout << "| data | objects | frames | boxes | method | time/frame | IoU | "
+    std::cout << "| data | objects | frames | boxes | method | CPU/frame | IoU | "
               << [&] {
                    std::string h;
                    for (int c : counts) h += "@" + std::to_string(c) + " | ";
@@ -207,6 +210,7 @@ int main(int argc, char** argv) {
           const DenseModel model = loadDenseModel(d.dpm_model, d.objects);
           odamot::features::FhogParams fp;
           fp.levels_per_octave = model.interval;
+          fp.upsampled_octave = dense_upsampled;
           fhog = std::make_unique<odamot::features::FhogExtractor>(fp);
           p.dense_windows.top_k = *std::max_element(counts.begin(), counts.end());
           generator = createProposalGenerator(p, model.filters);
@@ -221,13 +225,15 @@ int main(int argc, char** argv) {
           if (image.empty()) throw odamot::InputError(f.image_path, 0, "cannot read image");
           odamot::features::FeatureMap map;
           if (fhog) {
-            const auto m0 = std::chrono::steady_clock::now();
+            const std::clock_t m0 = std::clock();
             map = fhog->computeMap(image);
-            map_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - m0).count();
+            map_seconds += static_cast<double>(std::clock() - m0) / CLOCKS_PER_SEC;
           }
-          const auto t0 = std::chrono::steady_clock::now();
+          // Process CPU time: one OpenCV thread, so it is the single-core cost
+          // whatever else the machine runs.
+          const std::clock_t t0 = std::clock();
           const auto proposals = generator->propose({image, fhog ? &map : nullptr, 0});
-          seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+          seconds += static_cast<double>(std::clock() - t0) / CLOCKS_PER_SEC;
           boxes += proposals.size();
           for (double t : {0.5, 0.7}) {
             for (const Box& b : f.truth) hits[t].push_back(firstHit(b, proposals, t));
@@ -248,7 +254,7 @@ int main(int argc, char** argv) {
         }
         std::cerr << d.name << " " << method << ": " << boxes / std::max<size_t>(1, d.frames.size())
                   << " proposals/frame";
-        if (fhog) std::cerr << ", fhog map " << map_seconds / d.frames.size() << " s/frame";
+        if (fhog) std::cerr << ", fhog map " << map_seconds / d.frames.size() << " s CPU/frame";
         std::cerr << "\n";
       }
     }

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <numeric>
 #include <stdexcept>
 
 #include <opencv2/saliency.hpp>
@@ -54,6 +53,9 @@ std::vector<Proposal> BingProposals::propose(const ProposalInput& input) const {
   }
   cv::saliency::ObjectnessBING bing;
   bing.setTrainingPath(params_.model_dir);
+  // ObjectnessBING writes every result to <results dir>/bb.txt (by default
+  // relative to the working directory); a folder that cannot exist disables that.
+  bing.setBBResDir("/dev/null/");
   std::vector<cv::Vec4i> corners;
   if (!bing.computeSaliency(image, corners)) {
     throw InputError(params_.model_dir, 0, "ObjectnessBING failed to load its models from this folder");
@@ -63,19 +65,19 @@ std::vector<Proposal> BingProposals::propose(const ProposalInput& input) const {
     throw std::runtime_error("bing: " + std::to_string(corners.size()) + " boxes but " +
                              std::to_string(values.size()) + " objectness values");
   }
-  std::vector<int> order(corners.size());
-  std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return values[a] > values[b]; });
-  order.resize(std::min<size_t>(order.size(), params_.count));
+  // The boxes come best first with ascending values: despite the header's
+  // wording, a lower value is more object-like (the implementation sorts
+  // ascending and says so). Objectness is the negated value, higher better.
   std::vector<Proposal> out;
-  out.reserve(order.size());
-  for (int i : order) {
+  const size_t n = std::min<size_t>(corners.size(), static_cast<size_t>(params_.count));
+  out.reserve(n);
+  for (size_t i = 0; i < n; ++i) {
     const cv::Vec4i& c = corners[i];
     Proposal p;
     // Vec4i holds 1-based inclusive corners (minX, minY, maxX, maxY), as in
     // the authors' Matlab-derived code.
     p.box = clip(Box::fromCorners(c[0] - 1.0, c[1] - 1.0, c[2], c[3]), image.cols, image.rows);
-    p.objectness = values[i];
+    p.objectness = -values[i];
     out.push_back(p);
   }
   return out;

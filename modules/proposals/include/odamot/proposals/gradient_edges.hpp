@@ -18,13 +18,14 @@ struct EdgeMap {
 // steps follow the post-processing that Zitnick & Dollar apply to structured
 // edges: thin edges to one pixel along the normal, then drop weak and
 // fragmented ones, because Edge Boxes' cost grows with the number of edge
-// groups crossing each window boundary (see docs/benchmarks.md).
+// groups crossing each window boundary. The defaults were chosen on the
+// recall/time trade-off measured in docs/benchmarks.md.
 struct GradientEdgeParams {
   // Gaussian smoothing of the image before differentiation, pixels.
-  double blur_sigma = 1.0;
+  double blur_sigma = 2.0;
   // Gradient magnitude (per pixel, on a [0, 1] intensity scale) that maps to
   // edge strength 1; stronger gradients saturate.
-  double saturation = 0.08;
+  double saturation = 0.1;
   // Smoothing of the gradient structure tensor that gives the orientation, pixels.
   double orientation_sigma = 2.0;
   // Non-maximum suppression compares each pixel with its neighbours up to this
@@ -32,9 +33,9 @@ struct GradientEdgeParams {
   int nms_radius = 1;
   // Hysteresis: an edge pixel survives when its strength is >= low_threshold
   // and its 8-connected chain reaches high_threshold and has >= min_pixels pixels.
-  double low_threshold = 0.1;
+  double low_threshold = 0.15;
   double high_threshold = 0.3;
-  int min_pixels = 8;
+  int min_pixels = 15;
 
   static GradientEdgeParams fromConfig(const ConfigSection& section);
   // Throws ConfigError naming the field for values out of range.
