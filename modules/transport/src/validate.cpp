@@ -97,8 +97,14 @@ void validateLevel(const std::string& field, const feature_level_t& level) {
                     " x " + std::to_string(level.channels));
   }
   requireCount(field + ".channel_scale", level.channel_scale.size(), level.channels, "channels");
+  // A channel that is zero everywhere (e.g. fhog's truncation channel inside
+  // the image) quantises with scale 0.
   for (std::size_t c = 0; c < level.channel_scale.size(); ++c) {
-    requirePositive(indexed(field + ".channel_scale", c), level.channel_scale[c]);
+    const std::string name = indexed(field + ".channel_scale", c);
+    requireFinite(name, level.channel_scale[c]);
+    if (level.channel_scale[c] < 0) {
+      fail(name, "expected >= 0, got " + std::to_string(level.channel_scale[c]));
+    }
   }
   requireGridSize(field + ".size", level.rows, level.cols, level.channels, level.size);
   requireCount(field + ".data", level.data.size(), level.size, "size");

@@ -1,0 +1,44 @@
+#pragma once
+
+// What the four pipeline nodes share around their stage: the command line,
+// the profile, the transport, OpenCV's thread count, and the exit code.
+//
+//   odamot-<node> --config <profile.yaml> [--lcm-url URL] [--prefix P]
+//                 [--delivery in_order|newest] [--set key=value ...]
+//
+// The profile is the same file odamot-run reads (pipeline::PipelineParams);
+// it may also hold the optional sections `transport` (TransportParams) and
+// `inputs` (FrameBufferParams), which the options override.
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "odamot/pipeline/params.hpp"
+#include "odamot/transport/frame_schedule.hpp"
+#include "odamot/transport/node.hpp"
+
+namespace odamot::nodes {
+
+struct NodeSetup {
+  std::string config_file;
+  pipeline::PipelineParams pipeline;
+  transport::TransportParams transport;
+  transport::FrameBufferParams inputs;
+};
+
+// Parses the options and loads the profile. Throws ConfigError (bad option,
+// bad profile) with the file, line and key.
+NodeSetup loadNodeSetup(const std::vector<std::string>& args);
+
+// The usage text of a node; `what` says what it consumes and produces.
+std::string nodeUsage(const std::string& exe, const std::string& what);
+
+// main() of a node: loads the setup, fixes OpenCV's threads, creates the
+// transport::Node named `name`, and runs `body` (which builds its stage and
+// returns node.run()). Exit codes: 2 for bad options or profile, 1 for a node
+// that failed or could not start, else `body`'s. Errors go to stderr, prefixed.
+int runNode(int argc, char** argv, const std::string& name, const std::string& what,
+            const std::function<int(transport::Node&, const NodeSetup&)>& body);
+
+}  // namespace odamot::nodes
