@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <string>
@@ -136,12 +137,14 @@ std::vector<std::string> splitList(const std::string& s) {
   return out;
 }
 
-// Index of the first proposal reaching `threshold` IoU with `truth`; size() if none.
+constexpr size_t kNoHit = std::numeric_limits<size_t>::max();
+
+// Index of the first proposal reaching `threshold` IoU with `truth`; kNoHit if none.
 size_t firstHit(const Box& truth, const std::vector<Proposal>& proposals, double threshold) {
   for (size_t i = 0; i < proposals.size(); ++i) {
     if (odamot::iou(truth, proposals[i].box) >= threshold) return i;
   }
-  return proposals.size();
+  return kNoHit;
 }
 
 }  // namespace
