@@ -25,6 +25,8 @@ features:
   fhog:
     # Pyramid levels per octave (INRIA person was trained with 5).
     levels_per_octave: 5
+    # No half-size-cell octave: it triples the map's cost and size (docs/benchmarks.md).
+    upsampled_octave: false
   proposals:
     # Best windows of the category filters over the pyramid, plus sampled ones.
     method: dense_windows

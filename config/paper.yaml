@@ -27,5 +27,8 @@ features:
     method: edge_boxes
 
 flow:
-  # DeepFlow (Weinzaepfel et al. 2013), the paper's choice.
+  # DeepFlow (Weinzaepfel et al. 2013), the paper's choice...
   method: deepflow
+  # ... on half-resolution images (about 0.4 s instead of 1.8 s at 1242x375,
+  # docs/benchmarks.md), so the profile reaches 1 frame/s.
+  resize_factor: 0.5
