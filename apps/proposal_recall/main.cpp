@@ -6,7 +6,7 @@
 //
 //   odamot proposal-recall [--shared DIR] [--config FILE] [--methods edge_boxes,bing,dense_windows]
 //                          [--datasets kitti17,tud,cars]
-//                          [--counts 100,500,1000,2000,4000] [--frame-step N]
+//                          [--counts 100,500,1000,2000,4000] [--frame-step N (default 1: every frame)]
 //                          [--dense-upsampled 0|1]   (fhog pyramid with the upsampled octave; default 1)
 
 #include <algorithm>
@@ -155,30 +155,30 @@ int main(int argc, char** argv) {
   std::vector<std::string> methods{"edge_boxes", "bing"};
   std::vector<int> counts{100, 500, 1000, 2000, 4000};
   std::vector<std::string> only;
-  int step = 5;
+  int step = 1;
   bool dense_upsampled = true;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw std::invalid_argument(arg + " needs a value");
-      return argv[++i];
-    };
-    if (arg == "--shared") shared = value();
-    else if (arg == "--config") config_path = value();
-    else if (arg == "--methods") methods = splitList(value());
-    else if (arg == "--datasets") only = splitList(value());
-    else if (arg == "--counts") {
-      counts.clear();
-      for (const auto& c : splitList(value())) counts.push_back(std::stoi(c));
-    } else if (arg == "--frame-step") step = std::stoi(value());
-    else if (arg == "--dense-upsampled") dense_upsampled = std::stoi(value()) != 0;
-    else {
-      std::cerr << "usage: odamot-proposal-recall [--shared DIR] [--config FILE] [--methods edge_boxes,bing,dense_windows] "
-                   "[--datasets kitti17,tud,cars] [--counts 100,500,...] [--frame-step N] [--dense-upsampled 0|1]\n";
-      return 2;
-    }
-  }
   try {
+    for (int i = 1; i < argc; ++i) {
+      const std::string arg = argv[i];
+      auto value = [&]() -> std::string {
+        if (i + 1 >= argc) throw std::invalid_argument(arg + " needs a value");
+        return argv[++i];
+      };
+      if (arg == "--shared") shared = value();
+      else if (arg == "--config") config_path = value();
+      else if (arg == "--methods") methods = splitList(value());
+      else if (arg == "--datasets") only = splitList(value());
+      else if (arg == "--counts") {
+        counts.clear();
+        for (const auto& c : splitList(value())) counts.push_back(std::stoi(c));
+      } else if (arg == "--frame-step") step = std::stoi(value());
+      else if (arg == "--dense-upsampled") dense_upsampled = std::stoi(value()) != 0;
+      else {
+        std::cerr << "usage: odamot-proposal-recall [--shared DIR] [--config FILE] [--methods edge_boxes,bing,dense_windows] "
+                     "[--datasets kitti17,tud,cars] [--counts 100,500,...] [--frame-step N] [--dense-upsampled 0|1]\n";
+        return 2;
+      }
+    }
     cv::setNumThreads(1);
     ProposalParams params;
     if (!config_path.empty()) {
@@ -192,15 +192,14 @@ int main(int argc, char** argv) {
                                     }),
                      datasets.end());
     }
-    std::cout << "| data | objects | frames | boxes | method | CPU/frame | IoU | "
-              << [&] {
-                   std::string h;
-                   for (int c : counts) h += "@" + std::to_string(c) + " | ";
-                   return h;
-                 }()
-              << "\n|---|---|---|---|---|---|---|";
-    for (size_t i = 0; i < counts.size(); ++i) std::cout << "---|";
-    std::cout << "\n";
+    // The table is printed at the end: ObjectnessBING prints its own timing
+    // lines on stdout while it runs.
+    std::ostringstream table;
+    table << "| data | objects | frames | boxes | method | CPU/frame | IoU |";
+    for (int c : counts) table << " @" << c << " |";
+    table << "\n|---|---|---|---|---|---|---|";
+    for (size_t i = 0; i < counts.size(); ++i) table << "---|";
+    table << "\n";
     for (const auto& method : methods) {
       ProposalParams p = params;
       p.method = method;
@@ -247,13 +246,14 @@ int main(int argc, char** argv) {
           char head[256];
           std::snprintf(head, sizeof head, "| %s | %s | %zu | %zu | %s | %.2f s | %.1f |", d.name.c_str(),
                         d.objects.c_str(), d.frames.size(), h.size(), method.c_str(), seconds / d.frames.size(), t);
-          std::cout << head;
+          table << head;
           for (int c : counts) {
             const auto n = std::count_if(h.begin(), h.end(), [&](size_t k) { return k < static_cast<size_t>(c); });
-            std::printf(" %.3f |", static_cast<double>(n) / h.size());
-            std::fflush(stdout);
+            char cell[32];
+            std::snprintf(cell, sizeof cell, " %.3f |", static_cast<double>(n) / h.size());
+            table << cell;
           }
-          std::cout << "\n";
+          table << "\n";
         }
         std::cerr << d.name << " " << method << ": " << boxes / std::max<size_t>(1, d.frames.size())
                   << " proposals/frame";
@@ -261,6 +261,7 @@ int main(int argc, char** argv) {
         std::cerr << "\n";
       }
     }
+    std::cout << table.str();
   } catch (const std::exception& e) {
     std::cerr << "odamot-proposal-recall: " << e.what() << "\n";
     return 1;
