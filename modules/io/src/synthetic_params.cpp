@@ -47,8 +47,10 @@ SyntheticStyle SyntheticStyle::target() {
   s.gamma = 1.5;
   s.illumination_gradient = -0.6;
   s.tint = {1.15, 1.0, 0.85};
-  s.blur_sigma = 1.6;
-  s.noise_sigma = 12;
+  // Moderate blur and noise: the source detector still finds some cars (as a
+  // PASCAL detector does on KITTI), so adaptation has detections to start from.
+  s.blur_sigma = 0.8;
+  s.noise_sigma = 6;
   return s;
 }
 

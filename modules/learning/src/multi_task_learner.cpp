@@ -65,7 +65,7 @@ MultiTaskLearner::MultiTaskLearner(LearnerParams params, std::vector<LinearModel
     LinearModel zero = c;
     zero.weights.setZero();
     zero.bias = 0;
-    zero_anchors_.push_back(std::move(zero));
+    zero_models_.push_back(std::move(zero));
   }
 }
 
@@ -88,7 +88,7 @@ double MultiTaskLearner::targetObjective(const LinearModel& model, const TargetS
   double loss = 0;
   for (const auto& d : data) loss += d.weight * logisticLoss(model.score(Eigen::Map<const Eigen::RowVectorXf>(d.x, dim)), d.label);
   if (!data.empty()) loss /= static_cast<double>(data.size());
-  return loss + 0.5 * params_.lambda * (model.weights - anchor.weights).squaredNorm();
+  return loss + 0.5 * regularisation() * (model.weights - anchor.weights).squaredNorm();
 }
 
 LinearModel MultiTaskLearner::targetGradient(const LinearModel& model, const TargetSamples& samples,
@@ -107,7 +107,7 @@ LinearModel MultiTaskLearner::targetGradient(const LinearModel& model, const Tar
     g.weights /= static_cast<double>(data.size());
     g.bias /= static_cast<double>(data.size());
   }
-  g.weights += params_.lambda * (model.weights - anchor.weights);
+  g.weights += regularisation() * (model.weights - anchor.weights);
   return g;
 }
 
@@ -116,7 +116,7 @@ void MultiTaskLearner::runSgd(LinearModel& model, const TargetSamples& samples, 
   const auto data = weightedSamples(samples);
   if (data.empty()) return;
   const int dim = static_cast<int>(model.weights.size());
-  const double eta = params_.learning_rate;
+  const double eta = params_.learning_rate, lambda = regularisation();
   Rng rng = Rng::forStream(params_.seed, static_cast<uint64_t>(samples.target_id), stream);
   std::vector<std::size_t> order(data.size());
   for (int epoch = 0; epoch < params_.epochs; ++epoch) {
@@ -126,7 +126,7 @@ void MultiTaskLearner::runSgd(LinearModel& model, const TargetSamples& samples, 
       const Eigen::Map<const Eigen::RowVectorXf> x(data[k].x, dim);
       const double dl = data[k].weight * logisticLossDerivative(model.score(x), data[k].label);
       // Gradient of w_k l_k + (lambda/2)||w - anchor||^2, whose mean over k is the target's term.
-      model.weights -= eta * (dl * x.cast<double>().transpose() + params_.lambda * (model.weights - anchor.weights));
+      model.weights -= eta * (dl * x.cast<double>().transpose() + lambda * (model.weights - anchor.weights));
       model.bias -= eta * dl;
     }
   }
@@ -152,7 +152,7 @@ void MultiTaskLearner::update(const std::vector<TargetSamples>& frame_samples) {
       if (params_.warm_start) {
         init = category_[s.component];
       } else {
-        init = zero_anchors_[s.component];
+        init = zero_models_[s.component];
       }
       targets_.emplace(s.target_id, std::move(init));
       target_component_[s.target_id] = s.component;
@@ -174,7 +174,7 @@ void MultiTaskLearner::update(const std::vector<TargetSamples>& frame_samples) {
   for (const auto& s : frame_samples) {
     if (s.positives.rows() + s.negatives.rows() == 0) continue;
     LinearModel& model = targets_.at(s.target_id);
-    const LinearModel& anchor = params_.multi_task ? previous_category[s.component] : zero_anchors_[s.component];
+    const LinearModel& anchor = previous_category[s.component];
     runSgd(model, s, anchor, static_cast<uint64_t>(frames_));
     weight_sums[s.component] += model.weights;
     bias_sums[s.component] += model.bias;

@@ -152,7 +152,7 @@ TEST(MultiTaskLearner, CftStartsFromZeroAndKeepsTheCategoryFixed) {
   EXPECT_FALSE(learner.targetModels().at(1).weights.isZero());
 }
 
-TEST(MultiTaskLearner, CitWarmStartsButRegularisesTowardsZero) {
+TEST(MultiTaskLearner, CitWarmStartsWithoutTheMultiTaskTerm) {
   Rng rng(7);
   LearnerParams cit = fastParams();
   cit.multi_task = false;
@@ -162,8 +162,12 @@ TEST(MultiTaskLearner, CitWarmStartsButRegularisesTowardsZero) {
   MultiTaskLearner a(cit, {categoryModel()}), b(odamot, {categoryModel()});
   a.update({s});
   b.update({s});
-  // Same data, same order: only the regulariser's anchor differs.
+  // Same data, same order: only the multi-task term differs...
   EXPECT_GT((a.targetModels().at(1).weights - b.targetModels().at(1).weights).norm(), 1e-6);
+  // ... and without it the objective is the loss alone.
+  LinearModel far = categoryModel();
+  far.weights *= 5;
+  EXPECT_NEAR(a.targetObjective(far, s, categoryModel()), a.targetObjective(far, s, far), 1e-12);
   EXPECT_EQ(a.categoryModels()[0].weights, categoryModel().weights);
   EXPECT_NE(b.categoryModels()[0].weights, categoryModel().weights);
 }

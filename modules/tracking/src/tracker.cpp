@@ -30,6 +30,7 @@ TrackerParams TrackerParams::fromConfig(const ConfigSection& s) {
   s.read("negatives_near", p.negatives_near, Range<int>{0, 10000});
   s.read("negatives_far", p.negatives_far, Range<int>{0, 10000});
   s.read("negative_max_iou", p.negative_max_iou, Range<double>{0.0, 1.0});
+  s.read("hard_negative_fraction", p.hard_negative_fraction, Range<double>{0.0, 1.0});
   s.read("seed", p.seed, Range<int>{0, 2147483647});
   s.finish();
   return p;
@@ -129,6 +130,8 @@ void Tracker::reacquireLost(const FrameInput& in, const AppearanceScorer& scorer
 
 void Tracker::detectNewTargets(const FrameInput& in, const AppearanceScorer& scorer) {
   const std::vector<CategoryScore> scores = scorer.scoreCategory(in.proposals);
+  proposal_scores_.clear();
+  for (const auto& c : scores) proposal_scores_.push_back(c.probability);
   std::vector<Box> candidates;
   std::vector<double> probabilities;
   std::vector<int> components;
@@ -229,14 +232,24 @@ FrameOutput Tracker::collectOutput(const FrameInput& in) {
                     t->box.cy() + (rng.uniform() * 2 - 1.0) * t->box.h - h / 2, w, h};
         if (acceptable(b)) s.negatives.push_back(b);
       }
-      // Windows elsewhere in the frame, from the proposals.
-      std::vector<const Box*> far;
-      for (const Box& p : in.proposals) {
-        if (acceptable(p)) far.push_back(&p);
+      // Windows elsewhere in the frame, from the proposals: first the ones
+      // the category model likes most away from every target, then random ones.
+      std::vector<int> far;
+      for (std::size_t i = 0; i < in.proposals.size(); ++i) {
+        const Box& p = in.proposals[i];
+        const bool on_target = std::any_of(positives.begin(), positives.end(),
+                                           [&](const Box& b) { return iou(p, b) >= params_.negative_max_iou; });
+        if (acceptable(p) && !on_target) far.push_back(static_cast<int>(i));
       }
-      for (int k = 0; k < params_.negatives_far && !far.empty(); ++k) {
+      std::stable_sort(far.begin(), far.end(), [&](int a, int b) { return proposal_scores_[a] > proposal_scores_[b]; });
+      const int hard = static_cast<int>(std::lround(params_.hard_negative_fraction * params_.negatives_far));
+      for (int k = 0; k < hard && !far.empty(); ++k) {
+        s.negatives.push_back(in.proposals[far.front()]);
+        far.erase(far.begin());
+      }
+      for (int k = hard; k < params_.negatives_far && !far.empty(); ++k) {
         const std::size_t pick = rng.below(far.size());
-        s.negatives.push_back(*far[pick]);
+        s.negatives.push_back(in.proposals[far[pick]]);
         far.erase(far.begin() + static_cast<std::ptrdiff_t>(pick));
       }
       // No cloning: the other targets' positives.

@@ -18,16 +18,20 @@ struct LearnerParams {
   // Paper §3.2: a new target starts from the category model (CIT, ODAMOT) or
   // from zero (CFT).
   bool warm_start = true;
-  // Paper Eq. 2: pull each target towards w_bar(t-1) (ODAMOT). Off: plain
-  // L2 towards zero, i.e. independent logistic regressions (CIT, CFT).
+  // Paper Eq. 2: the term lambda * Omega_t that pulls each target towards
+  // w_bar(t-1) (ODAMOT). Off: Eq. 1 without it, L_t alone, so each target
+  // is an independent logistic regression (CIT, CFT) whose only
+  // regularisation is the few SGD steps per frame.
   bool multi_task = true;
   // Paper Eq. 4: w_bar(t) becomes the running mean of the target models
   // (ODAMOT). Off: the category model stays the pre-trained one.
   bool adapt_category = true;
-  // lambda of Eq. 1.
+  // lambda of Eq. 1 (unused without the multi-task term).
   double lambda = 1.0;
-  // Constant SGD step (paper §5: 1e-5).
-  double learning_rate = 1e-5;
+  // Constant SGD step. The paper's 1e-5 suits its L2-normalised Fisher
+  // vectors and many steps; fhog descriptors with 5 epochs per frame need
+  // 1e-3 (tuned on synthetic validation seeds, docs/results.md).
+  double learning_rate = 1e-3;
   // Passes over the frame's samples per update.
   int epochs = 5;
   // Weight the positive and negative samples of each target so both classes
@@ -116,7 +120,9 @@ class MultiTaskLearner {
   std::vector<double> category_count_;
   std::map<int, LinearModel> targets_;
   std::map<int, int> target_component_;
-  std::vector<LinearModel> zero_anchors_;  // per component, for CIT/CFT
+  double regularisation() const { return params_.multi_task ? params_.lambda : 0.0; }
+
+  std::vector<LinearModel> zero_models_;  // per component: CFT's initial models
   int frames_ = 0;
 };
 

@@ -22,8 +22,8 @@ struct TrackerParams {
   // ... and that overlap no live or lost target by more than this IoU.
   double new_target_max_iou = 0.3;
   // A tracked target whose own probability at its estimate falls below this
-  // is lost (paper §4.3).
-  double lost_threshold = 0.4;
+  // is lost (paper §4.3): 0.5 is where its logistic model rejects the window.
+  double lost_threshold = 0.5;
   // A lost target is re-found by the best proposal within this distance of
   // its last box (in box sizes) whose own probability exceeds the threshold.
   double reacquire_threshold = 0.5;
@@ -39,6 +39,10 @@ struct TrackerParams {
   int negatives_near = 8;
   int negatives_far = 8;
   double negative_max_iou = 0.3;
+  // Share of the far negatives that are the proposals the category model
+  // scores highest away from every tracked target (its would-be false
+  // alarms, as in P-N learning); the rest are drawn at random.
+  double hard_negative_fraction = 0.5;
   // Seed of every random draw (particles, negatives).
   int seed = 1;
 
@@ -96,6 +100,7 @@ class Tracker {
   TrackerParams params_;
   std::vector<std::unique_ptr<Target>> targets_;  // by id
   std::map<std::pair<int, int>, int> overlap_frames_;
+  std::vector<double> proposal_scores_;  // this frame's category probabilities, by proposal
   int next_id_ = 1;
 };
 
