@@ -5,6 +5,7 @@
 #include <numeric>
 #include <stdexcept>
 #include <string>
+#include <unordered_map>
 #include <unordered_set>
 
 #include "odamot/common/random.hpp"
@@ -71,12 +72,15 @@ uint64_t placementKey(int level, int filter, int row, int col) {
          (static_cast<uint64_t>(row) << 20) ^ static_cast<uint64_t>(col);
 }
 
-// Greedy NMS that compares a candidate only with kept boxes whose area could
-// give an IoU above the threshold: IoU > t needs an area ratio above t, so
-// kept boxes are binned by log-area with bins log(1/t) wide and only the
-// candidate's bin and its two neighbours are searched: the same greedy
-// result as comparing with every kept box (common's nonMaximumSuppression),
-// at a fraction of the cost for thousands of kept windows.
+// Greedy NMS that compares a candidate only with kept boxes that could
+// overlap it by more than the threshold. IoU > t needs an area ratio above t,
+// so kept boxes are binned by log-area with bins log(1/t) wide and only the
+// candidate's bin and its two neighbours can hold such boxes. Within a bin,
+// boxes have similar sizes, so each bin files its boxes in a grid of cells
+// about one box wide: a box is listed in every cell it touches, and two boxes
+// that intersect share a cell. The result is the same greedy NMS as comparing
+// with every kept box (common's nonMaximumSuppression), in time about linear
+// in the number of candidates even for thousands of kept windows.
 class BinnedSuppressor {
  public:
   explicit BinnedSuppressor(double iou_threshold)
@@ -88,21 +92,31 @@ class BinnedSuppressor {
     if (bins_.empty()) {
       base_ = bin - kBins / 2;
       bins_.resize(kBins);
+      for (int b = 0; b < kBins; ++b) {
+        bins_[b].cell = std::max(1.0, std::sqrt(std::exp((b + base_ + 0.5) * bin_width_)));
+      }
     }
     const int index = std::clamp(bin - base_, 1, kBins - 2);
     const Corners c{box.x, box.y, box.x2(), box.y2(), box.area()};
     for (int b = index - 1; b <= index + 1; ++b) {
-      for (const Corners& k : bins_[b]) {
-        // The IoU of common/box.hpp, inlined with an early exit on disjoint boxes.
-        const double w = std::min(c.x2, k.x2) - std::max(c.x1, k.x1);
-        if (w <= 0) continue;
-        const double h = std::min(c.y2, k.y2) - std::max(c.y1, k.y1);
-        if (h <= 0) continue;
-        const double inter = w * h;
-        if (inter > threshold_ * (c.area + k.area - inter)) return false;
-      }
+      const Bin& grid = bins_[b];
+      if (grid.cells.empty()) continue;
+      bool suppressed = false;
+      grid.forEachCell(c, [&](uint64_t key) {
+        const auto it = grid.cells.find(key);
+        if (it == grid.cells.end()) return false;
+        for (const Corners& k : it->second) {
+          if (overlapsMore(c, k)) return suppressed = true;
+        }
+        return false;
+      });
+      if (suppressed) return false;
     }
-    bins_[index].push_back(c);
+    Bin& home = bins_[index];
+    home.forEachCell(c, [&](uint64_t key) {
+      home.cells[key].push_back(c);
+      return false;
+    });
     return true;
   }
 
@@ -110,11 +124,40 @@ class BinnedSuppressor {
   struct Corners {
     double x1, y1, x2, y2, area;
   };
+  struct Bin {
+    double cell = 1;  // grid cell side, pixels
+    std::unordered_map<uint64_t, std::vector<Corners>> cells;
+
+    // Calls visit(key) for every cell `c` touches until visit returns true.
+    template <class Visit>
+    void forEachCell(const Corners& c, Visit visit) const {
+      const auto first_col = static_cast<int64_t>(std::floor(c.x1 / cell));
+      const auto last_col = static_cast<int64_t>(std::floor(c.x2 / cell));
+      const auto first_row = static_cast<int64_t>(std::floor(c.y1 / cell));
+      const auto last_row = static_cast<int64_t>(std::floor(c.y2 / cell));
+      for (int64_t r = first_row; r <= last_row; ++r) {
+        for (int64_t col = first_col; col <= last_col; ++col) {
+          if (visit((static_cast<uint64_t>(r) << 32) ^ static_cast<uint32_t>(col))) return;
+        }
+      }
+    }
+  };
+
+  // iou(a, b) > threshold, with an early exit on disjoint boxes.
+  bool overlapsMore(const Corners& a, const Corners& b) const {
+    const double w = std::min(a.x2, b.x2) - std::max(a.x1, b.x1);
+    if (w <= 0) return false;
+    const double h = std::min(a.y2, b.y2) - std::max(a.y1, b.y1);
+    if (h <= 0) return false;
+    const double inter = w * h;
+    return inter > threshold_ * (a.area + b.area - inter);
+  }
+
   static constexpr int kBins = 256;
   double threshold_;
   double bin_width_;
   int base_ = 0;
-  std::vector<std::vector<Corners>> bins_;
+  std::vector<Bin> bins_;
 };
 
 }  // namespace

@@ -95,6 +95,37 @@ TEST(DenseWindows, RecoversThePlantedLocationAndScale) {
   }
 }
 
+TEST(DenseWindows, NmsEqualsPlainGreedyNms) {
+  Rng rng(5);
+  const FeatureMap map = pyramid(rng);
+  const std::vector<features::GridFilter> filters{randomFilter(4, 2, rng), randomFilter(2, 3, rng)};
+  DenseWindowParams params;
+  params.top_k = 150;
+  params.sample_ratio = 0;
+  params.max_outside_fraction = 0;
+  const auto proposals = DenseWindowProposals(params, filters).propose({cv::Mat(), &map, 0});
+  // Every placement, enumerated as (level, filter, row, col), through common's NMS.
+  std::vector<Box> boxes;
+  std::vector<double> scores;
+  for (const FeatureLevel& level : map.levels) {
+    const auto dense = features::scoreDense(level, filters, 0, 0);
+    for (const auto& d : dense) {
+      for (int r = 0; r < d.scores.rows; ++r) {
+        for (int c = 0; c < d.scores.cols; ++c) {
+          boxes.push_back(clip(d.placementBox(r, c), map.image_width, map.image_height));
+          scores.push_back(d.scores.at<float>(r, c));
+        }
+      }
+    }
+  }
+  const auto kept = nonMaximumSuppression(boxes, scores, params.nms_iou, params.top_k);
+  ASSERT_EQ(proposals.size(), kept.size());
+  for (size_t i = 0; i < kept.size(); ++i) {
+    EXPECT_EQ(proposals[i].box, boxes[kept[i]]) << i;
+    EXPECT_EQ(proposals[i].objectness, scores[kept[i]]) << i;
+  }
+}
+
 TEST(DenseWindows, SamplingIsSeededPerFrameAndDeterministic) {
   Rng rng(3);
   const FeatureMap map = pyramid(rng);
