@@ -316,6 +316,33 @@ pipeline::ModelFrame toModelFrame(const model_set_t& msg) {
   return frame;
 }
 
+void requireCompatible(const pipeline::FeatureFrame& frame, const features::FeatureExtractor& extractor) {
+  if (frame.map.kind != extractor.kind() || frame.map.params_hash != extractor.paramsHash()) {
+    throw MessageError("FEATURES of frame " + std::to_string(frame.header.frame) + " hold a '" + frame.map.kind +
+                       "' map with parameters " + transport::detail::hex(static_cast<int64_t>(frame.map.params_hash)) +
+                       ", but this node's profile pools '" + extractor.kind() + "' with " +
+                       transport::detail::hex(static_cast<int64_t>(extractor.paramsHash())) +
+                       " (the features process runs another profile)");
+  }
+}
+
+void requireCompatible(const pipeline::ModelFrame& frame, const features::FeatureExtractor& extractor) {
+  auto check = [&](const detector::LinearModel& m, const std::string& which) {
+    if (m.feature_kind != extractor.kind()) {
+      throw MessageError("MODELS of frame " + std::to_string(frame.header.frame) + ": " + which + " is a '" +
+                         m.feature_kind + "' model, this node pools '" + extractor.kind() + "'");
+    }
+    const int dim = extractor.dimension(m.geometry);
+    if (m.weights.size() != dim) {
+      throw MessageError("MODELS of frame " + std::to_string(frame.header.frame) + ": " + which + " has " +
+                         std::to_string(m.weights.size()) + " weights, its " + std::to_string(m.geometry.rows) +
+                         " x " + std::to_string(m.geometry.cols) + " template needs " + std::to_string(dim));
+    }
+  };
+  for (std::size_t c = 0; c < frame.models.category.size(); ++c) check(frame.models.category[c], "component " + std::to_string(c));
+  for (const auto& [id, m] : frame.models.targets) check(m, "target " + std::to_string(id));
+}
+
 cv::Mat decodeImage(const image_t& msg) {
   cv::Mat bgr;
   switch (msg.encoding) {

@@ -20,6 +20,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "odamot/features/extractor.hpp"
 #include "odamot/features_t.hpp"
 #include "odamot/flow_t.hpp"
 #include "odamot/header_t.hpp"
@@ -59,6 +60,13 @@ pipeline::TrackFrame toTrackFrame(const track_list_t& tracks, const sample_set_t
 // of several feature kinds.
 model_set_t toMessage(const pipeline::ModelFrame& frame);
 pipeline::ModelFrame toModelFrame(const model_set_t& msg);
+
+// Throw MessageError unless `extractor` (the node's own, from its profile) can
+// pool this map (same feature kind and parameters), or score with these models
+// (same kind, every model's dimension that of its template geometry): a
+// producer started with another profile.
+void requireCompatible(const pipeline::FeatureFrame& frame, const features::FeatureExtractor& extractor);
+void requireCompatible(const pipeline::ModelFrame& frame, const features::FeatureExtractor& extractor);
 
 // IMAGE(t) as 8-bit BGR (grey and BGR raw, PNG, JPEG). Throws MessageError for
 // bytes that do not decode, or decode to another size than the header says.

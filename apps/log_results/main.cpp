@@ -1,0 +1,64 @@
+// odamot-log-results: the KITTI result file of a recorded run. Reads the
+// track_list_t messages that lcm-logger recorded on TRACKS and writes
+// <out>/<sequence>.txt exactly as odamot-run writes its result file, so a
+// multi-process run and a single-process run compare byte for byte.
+//
+//   odamot-log-results --log FILE [--out DIR] [--channel TRACKS] [--prefix P]
+//                      [--class pedestrian|car]
+#include <filesystem>
+#include <iostream>
+#include <string>
+
+#include "odamot/io/kitti_labels.hpp"
+#include "odamot/nodes/track_log.hpp"
+#include "odamot/transport/channels.hpp"
+
+namespace {
+
+const char* const kUsage =
+    "usage: odamot-log-results --log FILE [--out DIR] [--channel TRACKS] [--prefix P] [--class pedestrian|car]\n"
+    "Writes DIR/<sequence>.txt (KITTI tracking results: the TRACKED boxes of every frame) from the\n"
+    "track_list_t messages of an LCM log. DIR defaults to the log's folder; --class sets the type\n"
+    "column (default pedestrian), as the profile's detector.category does for odamot-run.\n";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string log, out, channel = "TRACKS", prefix, cls = "pedestrian";
+  try {
+    for (int i = 1; i < argc; ++i) {
+      const std::string a = argv[i];
+      if (a == "-h" || a == "--help") {
+        std::cout << kUsage;
+        return 0;
+      }
+      if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
+      const std::string v = argv[++i];
+      if (a == "--log") log = v;
+      else if (a == "--out") out = v;
+      else if (a == "--channel") channel = v;
+      else if (a == "--prefix") prefix = v;
+      else if (a == "--class") cls = v;
+      else throw std::invalid_argument("unknown option " + a);
+    }
+    if (log.empty()) throw std::invalid_argument("--log FILE is required");
+    if (cls != "pedestrian" && cls != "car") throw std::invalid_argument("--class: expected pedestrian or car, got " + cls);
+  } catch (const std::exception& e) {
+    std::cerr << "odamot-log-results: " << e.what() << "\n\n" << kUsage;
+    return 2;
+  }
+  try {
+    const auto recorded = odamot::nodes::readTrackLog(log, odamot::transport::prefixedChannel(prefix, channel));
+    if (out.empty()) out = std::filesystem::path(log).parent_path().string();
+    if (out.empty()) out = ".";
+    std::filesystem::create_directories(out);
+    const std::string file = (std::filesystem::path(out) / (recorded.sequence + ".txt")).string();
+    odamot::io::writeKittiResults(file, odamot::nodes::kittiResultRows(recorded.frames, cls == "car" ? "Car" : "Pedestrian"));
+    std::cout << "odamot-log-results: " << recorded.frames.size() << " frames of " << recorded.sequence << " ("
+              << recorded.repeats << " re-sent copies skipped) -> " << file << "\n";
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "odamot-log-results: " << e.what() << "\n";
+    return 1;
+  }
+}
