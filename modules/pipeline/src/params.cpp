@@ -28,9 +28,9 @@ DetectorParams DetectorParams::fromConfig(const ConfigSection& s) {
   p.model = s.resolvePath(p.model);
   s.read("category", p.category, {"pedestrian", "car"});
   s.read("calibration", p.calibration);
-  if (p.calibration.size() != 2) {
-    throw ConfigError(s.where("calibration") + ": expected two numbers [a, b], got " +
-                      std::to_string(p.calibration.size()));
+  if (p.calibration.size() < 2 || p.calibration.size() % 2 != 0) {
+    throw ConfigError(s.where("calibration") + ": expected pairs of numbers [a, b, ...], got " +
+                      std::to_string(p.calibration.size()) + " numbers");
   }
   s.finish();
   return p;

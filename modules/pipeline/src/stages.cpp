@@ -53,8 +53,14 @@ detector::CategoryModel loadGenericDetector(const DetectorParams& params, const 
   detector::CategoryModel model;
   if (endsWith(params.model, ".xml")) {
     model = detector::importDpmModel(params.model, params.category).model;
-    for (auto& c : model.components) {
-      if (!c.calibration) c.calibration = detector::Calibration{params.calibration[0], params.calibration[1]};
+    const std::size_t pairs = params.calibration.size() / 2;
+    if (pairs != 1 && pairs != model.components.size()) {
+      throw InputError(params.model, 0, "detector.calibration has " + std::to_string(pairs) + " pairs, the model " +
+                                            std::to_string(model.components.size()) + " components");
+    }
+    for (std::size_t c = 0; c < model.components.size(); ++c) {
+      const std::size_t k = pairs == 1 ? 0 : c;
+      model.components[c].calibration = detector::Calibration{params.calibration[2 * k], params.calibration[2 * k + 1]};
     }
   } else {
     model = detector::loadModelFile(params.model);

@@ -132,7 +132,7 @@ TEST(PipelineParams, UnknownKeysAnywhereAreErrors) {
   EXPECT_THAT([] { PipelineParams::load(writeConfig("bad2.yaml", "trackr: {}\n")); },
               ::testing::ThrowsMessage<ConfigError>(::testing::HasSubstr("unknown key 'trackr'")));
   EXPECT_THAT([] { PipelineParams::load(writeConfig("bad3.yaml", "detector:\n  calibration: [1]\n")); },
-              ::testing::ThrowsMessage<ConfigError>(::testing::HasSubstr("expected two numbers")));
+              ::testing::ThrowsMessage<ConfigError>(::testing::HasSubstr("expected pairs of numbers")));
 }
 
 }  // namespace

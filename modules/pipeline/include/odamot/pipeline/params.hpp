@@ -25,8 +25,9 @@ struct DetectorParams {
   std::string model = "/usr/share/doc/opencv-doc/examples/dpm/data/inriaperson.xml";
   // The category the model detects (KITTI class name: "pedestrian", "car").
   std::string category = "pedestrian";
-  // Platt calibration (a, b) applied to imported DPM margins, P = sigma(a s + b),
-  // when the model file carries none; fitted by odamot-pretrain --calibrate.
+  // Platt calibration of imported DPM margins, P = sigma(a s + b): one pair
+  // [a, b] for every component, or [a0, b0, a1, b1, ...] one per component
+  // (fitted by `odamot-pretrain calibrate`). Model files carry their own.
   std::vector<double> calibration{1.0, 0.0};
 
   static DetectorParams fromConfig(const ConfigSection& section);
