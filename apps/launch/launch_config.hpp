@@ -1,0 +1,64 @@
+#pragma once
+
+// A launch profile (config/launch/<profile>.yaml): which processes make up a
+// run, with which arguments and environment, in which order, and which of
+// them the run needs.
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "odamot/common/config.hpp"
+
+namespace odamot::launch {
+
+struct ProcessSpec {
+  std::string name;
+  // Executable and arguments, with ${variables} expanded. A bare executable
+  // name is looked up next to odamot-launch (build/bin), then on PATH.
+  std::vector<std::string> command;
+  // Extra environment, "NAME=value" each.
+  std::vector<std::string> env;
+  // The module name this process reports on STATUS; it counts as started
+  // when that heartbeat is seen. Empty: started once spawned.
+  std::string heartbeat;
+  // A required process that exits non-zero (or is killed) fails the run; the
+  // run is complete when every required process has exited with 0.
+  bool required = true;
+};
+
+struct LoggerSpec {
+  // Record the output channels with lcm-logger into <run dir>/outputs.lcmlog.
+  bool enabled = true;
+  // Channels recorded (before the prefix).
+  std::vector<std::string> channels{"TRACKS", "MODELS", "STATUS"};
+};
+
+struct LaunchConfig {
+  // LCM URL of every process; empty: $LCM_DEFAULT_URL, else the ODAMOT default.
+  // After load(): the resolved URL.
+  std::string url;
+  // Channel prefix of every process.
+  std::string channel_prefix;
+  // Seconds a process may take to show its heartbeat.
+  double start_timeout_s = 60.0;
+  // Seconds between SIGINT and SIGKILL when stopping.
+  double grace_period_s = 5.0;
+  LoggerSpec logger;
+  // In start order.
+  std::vector<ProcessSpec> processes;
+
+  // Reads `path`. ${name} in commands and env is replaced by the file's
+  // `variables` (as `overrides` set them) and the `builtins` (run_dir, root,
+  // bin). `url` and `prefix` are variables too: the resolved URL and prefix,
+  // where non-empty builtins "url" and "prefix" (the command line) win over
+  // the file's. An unknown variable is a ConfigError naming the key.
+  static LaunchConfig load(const std::string& path, const std::map<std::string, std::string>& overrides,
+                           const std::map<std::string, std::string>& builtins);
+};
+
+// Replaces every ${name}; throws ConfigError(where + ...) for an unknown one.
+std::string expandVariables(const std::string& text, const std::map<std::string, std::string>& variables,
+                            const std::string& where);
+
+}  // namespace odamot::launch

@@ -1,0 +1,129 @@
+// odamot-launch (./odamot launch <profile>): starts the process set of
+// config/launch/<profile>.yaml, records its outputs, watches it, stops it.
+#include <unistd.h>
+
+#include <chrono>
+#include <ctime>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <string>
+
+#include "launch_config.hpp"
+#include "launcher.hpp"
+#include "odamot/common/error.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const char* const kUsage = R"(usage: odamot-launch <profile | file.yaml> [options]
+
+Starts the processes of config/launch/<profile>.yaml in order (each once its
+heartbeat is on STATUS), records the output channels with lcm-logger into
+<logs>/<run-id>/outputs.lcmlog, writes each process's output to
+<logs>/<run-id>/<name>.log, prints a live status line, and stops everything
+when the required processes are done (exit 0), when one of them dies (exit 1,
+naming it), or on Ctrl-C (SIGINT to every process, SIGKILL after the grace period).
+
+  --set NAME=VALUE   set a variable of the profile (e.g. --set source=seq/0017)
+  --run-id ID        the run's folder name (default: <profile>-<date>-<time>)
+  --logs DIR         where run folders go (default: <repo>/logs)
+  --url URL          LCM URL of every process (overrides the profile's url)
+  --prefix P         channel prefix of every process
+  --no-status        no live status line
+)";
+
+fs::path repoRoot() {
+  if (const char* root = std::getenv("ODAMOT_ROOT")) return root;
+  return ODAMOT_SOURCE_DIR;
+}
+
+fs::path selfDir(const char* argv0) {
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? fs::absolute(argv0).parent_path() : self.parent_path();
+}
+
+std::string defaultRunId(const std::string& profile) {
+  const std::time_t now = std::time(nullptr);
+  char stamp[32];
+  std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", std::localtime(&now));
+  return profile + "-" + stamp;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace odamot;
+  std::string profile, run_id, logs, url, prefix;
+  std::map<std::string, std::string> overrides;
+  bool live = true;
+  try {
+    for (int i = 1; i < argc; ++i) {
+      const std::string a = argv[i];
+      if (a == "-h" || a == "--help") {
+        std::cout << kUsage;
+        return 0;
+      }
+      if (a == "--no-status") {
+        live = false;
+        continue;
+      }
+      if (a.rfind("--", 0) != 0) {
+        if (!profile.empty()) throw ConfigError("one profile only, got '" + profile + "' and '" + a + "'");
+        profile = a;
+        continue;
+      }
+      if (i + 1 >= argc) throw ConfigError("option " + a + " needs a value");
+      const std::string v = argv[++i];
+      if (a == "--set") {
+        const auto eq = v.find('=');
+        if (eq == std::string::npos || eq == 0) throw ConfigError("--set: expected NAME=VALUE, got '" + v + "'");
+        overrides[v.substr(0, eq)] = v.substr(eq + 1);
+      } else if (a == "--run-id") {
+        run_id = v;
+      } else if (a == "--logs") {
+        logs = v;
+      } else if (a == "--url") {
+        url = v;
+      } else if (a == "--prefix") {
+        prefix = v;
+      } else {
+        throw ConfigError("unknown option " + a);
+      }
+    }
+    if (profile.empty()) throw ConfigError("a launch profile is required");
+  } catch (const std::exception& e) {
+    std::cerr << "odamot-launch: " << e.what() << "\n\n" << kUsage;
+    return 2;
+  }
+  try {
+    const fs::path root = repoRoot();
+    const fs::path file = fs::exists(profile) ? fs::path(profile) : root / "config" / "launch" / (profile + ".yaml");
+    const std::string name = file.stem().string();
+    const fs::path run_dir = fs::absolute(fs::path(logs.empty() ? (root / "logs").string() : logs) /
+                                          (run_id.empty() ? defaultRunId(name) : run_id));
+    fs::create_directories(run_dir);
+    const fs::path bin = selfDir(argv[0]);
+    const std::map<std::string, std::string> builtins{
+        {"root", root.string()}, {"bin", bin.string()}, {"run_dir", run_dir.string()}, {"url", url}, {"prefix", prefix}};
+    launch::LaunchConfig config = launch::LaunchConfig::load(file.string(), overrides, builtins);
+    const fs::path venv_logger = root / ".venv" / "bin" / "lcm-logger";
+    const std::string logger = fs::exists(venv_logger) ? venv_logger.string() : "lcm-logger";
+    std::cerr << "odamot-launch: " << name << " on " << config.url
+              << (config.channel_prefix.empty() ? "" : " prefix " + config.channel_prefix) << "; run folder "
+              << run_dir.string() << "\n";
+    launch::Launcher launcher(config, run_dir.string(), bin.string(), logger, live);
+    const launch::LaunchResult result = launcher.run();
+    if (result.exit_code != 0) {
+      std::cerr << "odamot-launch: " << result.message << "\n";
+    }
+    std::cerr << "odamot-launch: " << (result.exit_code == 0 ? "done" : "stopped") << "; logs in " << run_dir.string()
+              << (config.logger.enabled ? " (outputs.lcmlog, " : " (") << "<process>.log, summary.txt)\n";
+    return result.exit_code;
+  } catch (const std::exception& e) {
+    std::cerr << "odamot-launch: " << e.what() << "\n";
+    return dynamic_cast<const ConfigError*>(&e) != nullptr ? 2 : 1;
+  }
+}

@@ -1,0 +1,69 @@
+# The full process set in lockstep: the player sends frame t+1 once the
+# learner's MODELS(t) has arrived, so every stage handles every frame, in
+# order, and the outputs are byte-identical to odamot-run's (docs/operations.md).
+#   ./odamot launch lockstep --set source=<KITTI image_02/SSSS | MOT seq | video | image log>
+#
+# ${name} is replaced by a variable: the ones below (set them with
+# odamot-launch --set name=value), and root (the repository), bin (the folder
+# of odamot-launch), run_dir (logs/<run-id>), url and prefix (the resolved LCM
+# URL and channel prefix).
+
+# LCM URL of every process; "": $LCM_DEFAULT_URL, else the ODAMOT default
+# (udpm, ttl=0, 8 MiB receive buffer).
+url: ""
+# Prepended to every channel name; parallel runs with different prefixes (or
+# ports) do not see each other.
+channel_prefix: ""
+# Seconds a process may take until its heartbeat is on STATUS.
+start_timeout_s: 60
+# Seconds between SIGINT and SIGKILL when the set is stopped.
+grace_period_s: 5
+
+variables:
+  # The variables of this profile.
+  names: [config, source, max_frames]
+  # The pipeline profile every node reads.
+  config: ${root}/config/fast.yaml
+  # What the player plays: a KITTI sequence folder, a MOTChallenge sequence
+  # folder, a video file or an LCM log of image_t.
+  source: /usr/share/doc/opencv-doc/examples/data/vtest.avi
+  # Frames played at most (-1: all).
+  max_frames: "-1"
+
+logger:
+  # Record the output channels into ${run_dir}/outputs.lcmlog.
+  enabled: true
+  # Channels recorded (without the prefix).
+  channels: [TRACKS, MODELS, STATUS]
+
+# Processes are started in this order, each once its heartbeat is seen.
+start_order: [features, flow, tracker, learner, player]
+
+processes:
+  features:
+    # Executable and arguments; a bare name is looked up in ${bin}, then PATH.
+    command: [odamot-features, --config, "${config}", --lcm-url, "${url}", --prefix, "${prefix}", --delivery, in_order]
+    # Its module name on STATUS: started when its heartbeat is seen.
+    heartbeat: features
+    # The run fails if a required process dies.
+    required: true
+  flow:
+    command: [odamot-flow, --config, "${config}", --lcm-url, "${url}", --prefix, "${prefix}", --delivery, in_order]
+    heartbeat: flow
+    required: true
+  tracker:
+    command: [odamot-tracker, --config, "${config}", --lcm-url, "${url}", --prefix, "${prefix}", --delivery, in_order]
+    heartbeat: tracker
+    required: true
+  learner:
+    command: [odamot-learner, --config, "${config}", --lcm-url, "${url}", --prefix, "${prefix}", --delivery, in_order]
+    heartbeat: learner
+    required: true
+  player:
+    # Starts once the four stages report RUNNING, ends when they report FINISHED.
+    command: [odamot-player, --source, "${source}", --mode, lockstep, --max-frames, "${max_frames}",
+              --url, "${url}", --prefix, "${prefix}", --wait-for, "features,flow,tracker,learner"]
+    # Environment entries NAME=value added to the launcher's.
+    env: []
+    heartbeat: player
+    required: true
