@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <sstream>
 #include <string>
 
 #include "launch_config.hpp"
@@ -31,6 +32,8 @@ naming it), or on Ctrl-C (SIGINT to every process, SIGKILL after the grace perio
   --logs DIR         where run folders go (default: <repo>/logs)
   --url URL          LCM URL of every process (overrides the profile's url)
   --prefix P         channel prefix of every process
+  --log-channels L   channels lcm-logger records, comma-separated (default: the
+                     profile's logger.channels, e.g. TRACKS,MODELS,STATUS)
   --no-status        no live status line
 )";
 
@@ -56,7 +59,7 @@ std::string defaultRunId(const std::string& profile) {
 
 int main(int argc, char** argv) {
   using namespace odamot;
-  std::string profile, run_id, logs, url, prefix;
+  std::string profile, run_id, logs, url, prefix, log_channels;
   std::map<std::string, std::string> overrides;
   bool live = true;
   try {
@@ -89,6 +92,8 @@ int main(int argc, char** argv) {
         url = v;
       } else if (a == "--prefix") {
         prefix = v;
+      } else if (a == "--log-channels") {
+        log_channels = v;
       } else {
         throw ConfigError("unknown option " + a);
       }
@@ -109,6 +114,13 @@ int main(int argc, char** argv) {
     const std::map<std::string, std::string> builtins{
         {"root", root.string()}, {"bin", bin.string()}, {"run_dir", run_dir.string()}, {"url", url}, {"prefix", prefix}};
     launch::LaunchConfig config = launch::LaunchConfig::load(file.string(), overrides, builtins);
+    if (!log_channels.empty()) {
+      config.logger.channels.clear();
+      std::stringstream list(log_channels);
+      for (std::string c; std::getline(list, c, ',');) {
+        if (!c.empty()) config.logger.channels.push_back(c);
+      }
+    }
     const fs::path venv_logger = root / ".venv" / "bin" / "lcm-logger";
     const std::string logger = fs::exists(venv_logger) ? venv_logger.string() : "lcm-logger";
     std::cerr << "odamot-launch: " << name << " on " << config.url

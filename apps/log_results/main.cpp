@@ -5,11 +5,13 @@
 //
 //   odamot-log-results --log FILE [--out DIR] [--channel TRACKS] [--prefix P]
 //                      [--class pedestrian|car]
+//   odamot-log-results --log FILE --timing [--prefix P]   (per-stage latency and drops)
 #include <filesystem>
 #include <iostream>
 #include <string>
 
 #include "odamot/io/kitti_labels.hpp"
+#include "odamot/nodes/stage_timing.hpp"
 #include "odamot/nodes/track_log.hpp"
 #include "odamot/transport/channels.hpp"
 
@@ -19,18 +21,25 @@ const char* const kUsage =
     "usage: odamot-log-results --log FILE [--out DIR] [--channel TRACKS] [--prefix P] [--class pedestrian|car]\n"
     "Writes DIR/<sequence>.txt (KITTI tracking results: the TRACKED boxes of every frame) from the\n"
     "track_list_t messages of an LCM log. DIR defaults to the log's folder; --class sets the type\n"
-    "column (default pedestrian), as the profile's detector.category does for odamot-run.\n";
+    "column (default pedestrian), as the profile's detector.category does for odamot-run.\n"
+    "With --timing, prints the per-stage latency and each module's last status (drops, errors)\n"
+    "instead; the log must hold every channel (IMAGE, FEATURES, FLOW, TRACKS, SAMPLES, MODELS, STATUS).\n";
 
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string log, out, channel = "TRACKS", prefix, cls = "pedestrian";
+  bool timing = false;
   try {
     for (int i = 1; i < argc; ++i) {
       const std::string a = argv[i];
       if (a == "-h" || a == "--help") {
         std::cout << kUsage;
         return 0;
+      }
+      if (a == "--timing") {
+        timing = true;
+        continue;
       }
       if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
       const std::string v = argv[++i];
@@ -48,6 +57,10 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
+    if (timing) {
+      std::cout << odamot::nodes::formatRunTiming(odamot::nodes::measureRunTiming(log, prefix));
+      return 0;
+    }
     const auto recorded = odamot::nodes::readTrackLog(log, odamot::transport::prefixedChannel(prefix, channel));
     if (out.empty()) out = std::filesystem::path(log).parent_path().string();
     if (out.empty()) out = ".";

@@ -1,0 +1,42 @@
+#pragma once
+
+// Per-stage latency and drops of a recorded run, from a log of every channel
+// (IMAGE, FEATURES, FLOW, TRACKS, SAMPLES, MODELS, STATUS). lcm-logger stamps
+// each event with its receive time on one host clock, so the delay between a
+// stage's inputs of frame t and its output of frame t is the stage's latency
+// (processing plus queueing plus transport).
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace odamot::nodes {
+
+struct StageLatency {
+  std::string stage;  // "features", "flow", "tracker", "learner", "end-to-end"
+  int frames = 0;     // frames with the output and all inputs in the log
+  double mean_ms = 0;
+  double max_ms = 0;
+};
+
+struct ModuleCounts {
+  long long frames_processed = 0;
+  long long frames_dropped = 0;
+  long long errors = 0;
+  std::string last_error;
+};
+
+struct RunTiming {
+  std::map<std::string, int> frames_per_channel;    // base channel name -> distinct frames
+  std::vector<StageLatency> stages;
+  std::map<std::string, ModuleCounts> modules;      // the last STATUS of each module
+};
+
+// Reads the log; `prefix` is the run's channel prefix. Throws InputError for
+// an unreadable log.
+RunTiming measureRunTiming(const std::string& log, const std::string& prefix);
+
+// A plain-text table of the figures.
+std::string formatRunTiming(const RunTiming& timing);
+
+}  // namespace odamot::nodes

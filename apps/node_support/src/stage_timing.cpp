@@ -1,0 +1,128 @@
+#include "odamot/nodes/stage_timing.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <optional>
+
+#include <lcm/lcm-cpp.hpp>
+
+#include "odamot/common/error.hpp"
+#include "odamot/features_t.hpp"
+#include "odamot/flow_t.hpp"
+#include "odamot/image_t.hpp"
+#include "odamot/model_set_t.hpp"
+#include "odamot/module_status_t.hpp"
+#include "odamot/sample_set_t.hpp"
+#include "odamot/track_list_t.hpp"
+#include "odamot/transport/channels.hpp"
+#include "odamot/transport/message_codec.hpp"
+
+namespace odamot::nodes {
+namespace {
+
+namespace channels = transport::channels;
+// Base channel -> frame -> first receive time (microseconds).
+using Arrivals = std::map<std::string, std::map<int, int64_t>>;
+
+template <class Msg>
+std::optional<int> frameOf(const lcm::LogEvent& e) {
+  try {
+    return transport::decodeMessage<Msg>(e.data, static_cast<std::size_t>(e.datalen)).header.frame;
+  } catch (const std::exception&) {
+    return std::nullopt;  // a fault-injection message: not a frame
+  }
+}
+
+StageLatency latency(const std::string& stage, const Arrivals& a, std::string_view output,
+                     const std::vector<std::pair<std::string_view, int>>& inputs) {
+  StageLatency s{stage, 0, 0, 0};
+  const auto out = a.find(std::string(output));
+  if (out == a.end()) return s;
+  for (const auto& [frame, t_out] : out->second) {
+    std::optional<int64_t> ready;
+    bool all = true;
+    for (const auto& [channel, offset] : inputs) {
+      const int f = frame + offset;
+      if (f < 0) continue;  // MODELS(-1): the initial models, never sent
+      const auto in = a.find(std::string(channel));
+      if (in == a.end() || in->second.count(f) == 0) {
+        all = false;
+        break;
+      }
+      const int64_t t_in = in->second.at(f);
+      ready = std::max(ready.value_or(t_in), t_in);
+    }
+    if (!all || !ready) continue;
+    const double ms = (t_out - *ready) / 1e3;
+    ++s.frames;
+    s.mean_ms += ms;
+    s.max_ms = std::max(s.max_ms, ms);
+  }
+  if (s.frames > 0) s.mean_ms /= s.frames;
+  return s;
+}
+
+}  // namespace
+
+RunTiming measureRunTiming(const std::string& log, const std::string& prefix) {
+  if (!std::filesystem::is_regular_file(log)) throw InputError(log, 0, "no such LCM log file");
+  lcm::LogFile file(log, "r");
+  if (!file.good()) throw InputError(log, 0, "cannot open as an LCM log");
+  Arrivals arrivals;
+  RunTiming timing;
+  auto base = [&](const std::string& channel) -> std::optional<std::string> {
+    if (channel.compare(0, prefix.size(), prefix) != 0) return std::nullopt;
+    return channel.substr(prefix.size());
+  };
+  while (const lcm::LogEvent* e = file.readNextEvent()) {
+    const auto name = base(e->channel);
+    if (!name) continue;
+    std::optional<int> frame;
+    if (*name == channels::kImage) frame = frameOf<image_t>(*e);
+    else if (*name == channels::kFeatures) frame = frameOf<features_t>(*e);
+    else if (*name == channels::kFlow) frame = frameOf<flow_t>(*e);
+    else if (*name == channels::kTracks) frame = frameOf<track_list_t>(*e);
+    else if (*name == channels::kSamples) frame = frameOf<sample_set_t>(*e);
+    else if (*name == channels::kModels) frame = frameOf<model_set_t>(*e);
+    else if (*name == channels::kStatus) {
+      try {
+        const auto s = transport::decodeMessage<module_status_t>(e->data, static_cast<std::size_t>(e->datalen));
+        timing.modules[s.module] = {s.frames_processed, s.frames_dropped, s.errors, s.last_error};
+      } catch (const std::exception&) {
+      }
+    }
+    if (frame) arrivals[*name].emplace(*frame, e->timestamp);
+  }
+  for (const auto& [channel, frames] : arrivals) timing.frames_per_channel[channel] = static_cast<int>(frames.size());
+  using C = std::pair<std::string_view, int>;
+  timing.stages = {
+      latency("features", arrivals, channels::kFeatures, {C{channels::kImage, 0}}),
+      latency("flow", arrivals, channels::kFlow, {C{channels::kImage, 0}}),
+      latency("tracker", arrivals, channels::kTracks,
+              {C{channels::kFeatures, 0}, C{channels::kFlow, 0}, C{channels::kModels, -1}}),
+      latency("learner", arrivals, channels::kModels, {C{channels::kFeatures, 0}, C{channels::kSamples, 0}}),
+      latency("end-to-end", arrivals, channels::kModels, {C{channels::kImage, 0}}),
+  };
+  return timing;
+}
+
+std::string formatRunTiming(const RunTiming& timing) {
+  std::string out = "frames per channel:";
+  for (const auto& [channel, n] : timing.frames_per_channel) out += " " + channel + " " + std::to_string(n);
+  out += "\nstage        frames  mean ms   max ms   (output(t) - last input of t, receive times)\n";
+  char line[256];
+  for (const StageLatency& s : timing.stages) {
+    std::snprintf(line, sizeof line, "%-12s %6d %8.1f %8.1f\n", s.stage.c_str(), s.frames, s.mean_ms, s.max_ms);
+    out += line;
+  }
+  out += "module       processed  dropped  errors  last error\n";
+  for (const auto& [module, c] : timing.modules) {
+    std::snprintf(line, sizeof line, "%-12s %9lld %8lld %7lld  ", module.c_str(), c.frames_processed,
+                  c.frames_dropped, c.errors);
+    out += line + c.last_error + "\n";
+  }
+  return out;
+}
+
+}  // namespace odamot::nodes
