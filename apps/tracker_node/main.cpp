@@ -8,8 +8,10 @@
 //
 // In lockstep and windowed runs (inputs in_order) frame t waits for MODELS(t-1).
 // At real rate (inputs newest) the tracker takes the newest frame whose
-// FEATURES and FLOW are there, with the newest MODELS it holds: frames it
-// skipped have no MODELS, so it cannot wait for exactly t-1.
+// FEATURES and FLOW are there. It cannot wait for exactly MODELS(t-1): a frame
+// it skipped has none. It waits for the MODELS of the last frame it tracked
+// (which are MODELS(t-1) when it keeps up, so the output equals lockstep's),
+// then uses the newest models before t.
 #include <map>
 #include <optional>
 
@@ -69,6 +71,11 @@ int runInOrder(transport::Node& node, const nodes::NodeSetup& setup) {
   return node.run();
 }
 
+// At real rate the MODELS the tracker waits for are those of the last frame it
+// tracked (it published that frame's SAMPLES, so the learner will answer),
+// for at most this long; then it goes on with the newest it holds.
+constexpr int kModelsWaitMs = 1000;
+
 int runNewest(transport::Node& node, const nodes::NodeSetup& setup) {
   TrackerNode tracker(node, setup);
   // The newest models by frame; only those before the frame being tracked are used.
@@ -76,14 +83,23 @@ int runNewest(transport::Node& node, const nodes::NodeSetup& setup) {
   node.subscribe<model_set_t>(channels::kModels, [&](model_set_t m) {
     const int frame = m.header.frame;
     models[frame] = std::move(m);
-    while (models.size() > 2) models.erase(models.begin());
+    while (models.size() > 4) models.erase(models.begin());
   });
+  std::optional<int> last_tracked;
   using Stage = transport::FrameStage<features_t, flow_t>;
   Stage frames(node, {{{channels::kFeatures, 0, {}}, {channels::kFlow, 0, {}}}}, setup.inputs,
                [&](const Stage::Frame& frame) {
-                 const auto& [features, flow] = frame.inputs;
+                 // Waiting here only handles LCM messages (no idle hooks): they
+                 // are buffered, and the stage then takes the newest complete frame.
+                 const int64_t deadline = transport::monotonicMicros() + int64_t{kModelsWaitMs} * 1000;
+                 while (last_tracked && models.count(*last_tracked) == 0 && !node.stopping() &&
+                        transport::monotonicMicros() < deadline) {
+                   node.lcm().handleTimeout(10);
+                 }
                  const auto before = models.lower_bound(frame.frame);
+                 const auto& [features, flow] = frame.inputs;
                  tracker.process(*features, *flow, before == models.begin() ? nullptr : &std::prev(before)->second);
+                 last_tracked = frame.frame;
                });
   frames.onRepeat([&](int frame) { tracker.republish(frame); });
   return node.run();

@@ -1,0 +1,161 @@
+// The real process set (odamot-launch: features, flow, tracker, learner,
+// player, lcm-logger) over real udpm: lockstep replay is deterministic, equals
+// odamot-run byte for byte, replays through LCM's own lcm-logplayer, and at
+// real rate reports drops and per-stage latency.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "odamot/model_set_t.hpp"
+#include "odamot/nodes/stage_timing.hpp"
+#include "odamot/nodes/track_log.hpp"
+#include "odamot/track_list_t.hpp"
+#include "odamot_test/pipeline_runs.hpp"
+#include "odamot_test/shared_data.hpp"
+
+namespace odamot::testing {
+namespace {
+
+using std::chrono::seconds;
+
+const char* const kInria = "/usr/share/doc/opencv-doc/examples/dpm/data/inriaperson.xml";
+
+std::map<int, uint64_t> trackDigests(const LaunchRun& run) {
+  return digestsPerFrame<track_list_t>(run.log(), run.prefix + "TRACKS");
+}
+std::map<int, uint64_t> modelDigests(const LaunchRun& run) {
+  return digestsPerFrame<model_set_t>(run.log(), run.prefix + "MODELS");
+}
+
+LaunchRun lockstep(const std::string& name, const std::string& profile, const std::string& source, int frames,
+                   const std::vector<std::string>& extra = {}) {
+  LaunchRun run = launch("lockstep", name,
+                         {{"config", profile}, {"source", source}, {"max_frames", std::to_string(frames)}}, extra);
+  EXPECT_EQ(run.exit_code, 0) << run.summary();
+  return run;
+}
+
+// odamot-run on the same input: its KITTI result file.
+std::string singleProcessResults(const std::string& name, const std::string& profile, const std::string& source,
+                                 int frames) {
+  const fs::path out = scratchDir() / name;
+  ChildProcess run({binPath("odamot-run"), "--config", profile, "--source", source, "--out", out.string(),
+                    "--max-frames", std::to_string(frames)});
+  EXPECT_EQ(run.waitExit(std::chrono::minutes(5)), 0);
+  const fs::path file = out / (fs::path(source).filename().string() + ".txt");
+  EXPECT_TRUE(fs::exists(file)) << file;
+  return readFile(file);
+}
+
+// The KITTI result file of a recorded lockstep run, by odamot-log-results.
+std::string multiProcessResults(const LaunchRun& run, const std::string& category) {
+  const fs::path out = run.run_dir / "results";
+  ChildProcess tool({binPath("odamot-log-results"), "--log", run.log(), "--prefix", run.prefix, "--out",
+                     out.string(), "--class", category});
+  EXPECT_EQ(tool.waitExit(seconds(30)), 0);
+  const auto recorded = nodes::readTrackLog(run.log(), run.prefix + "TRACKS");
+  return readFile(out / (recorded.sequence + ".txt"));
+}
+
+void expectDeterministic(const LaunchRun& a, const LaunchRun& b, int frames) {
+  const auto tracks_a = trackDigests(a), tracks_b = trackDigests(b);
+  const auto models_a = modelDigests(a), models_b = modelDigests(b);
+  EXPECT_EQ(static_cast<int>(tracks_a.size()), frames);
+  EXPECT_EQ(static_cast<int>(models_a.size()), frames);
+  EXPECT_EQ(tracks_a, tracks_b);
+  EXPECT_EQ(models_a, models_b);
+}
+
+TEST(Replay, SyntheticLockstepTwiceGivesIdenticalTracksAndModels) {
+  const SyntheticInputs& in = syntheticInputs();
+  const LaunchRun a = lockstep("det_a", in.profile, in.sequence_dir, 10);
+  const LaunchRun b = lockstep("det_b", in.profile, in.sequence_dir, 10);
+  expectDeterministic(a, b, 10);
+  // The run really tracked: the detector fired and the models moved.
+  const auto recorded = nodes::readTrackLog(a.log(), a.prefix + "TRACKS");
+  EXPECT_FALSE(nodes::kittiResultRows(recorded.frames, "Car").empty());
+  const auto models = modelDigests(a);
+  EXPECT_NE(models.begin()->second, models.rbegin()->second);
+}
+
+TEST(Replay, SyntheticLockstepEqualsSingleProcessByteForByte) {
+  const SyntheticInputs& in = syntheticInputs();
+  const LaunchRun run = lockstep("eq", in.profile, in.sequence_dir, 10);
+  const std::string multi = multiProcessResults(run, "car");
+  const std::string single = singleProcessResults("eq_single", in.profile, in.sequence_dir, 10);
+  EXPECT_FALSE(single.empty()) << "odamot-run tracked nothing; the comparison would be vacuous";
+  EXPECT_EQ(multi, single);
+}
+
+TEST(Replay, KittiLockstepIsDeterministicAndEqualsSingleProcess) {
+  ODAMOT_REQUIRE_SHARED("data/kitti_tracking/training/image_02/0017");
+  const std::string source = (sharedDir() / "data/kitti_tracking/training/image_02/0017").string();
+  const std::string profile = std::string(ODAMOT_SOURCE_DIR) + "/config/fast.yaml";
+  ASSERT_TRUE(fs::exists(kInria));
+  const LaunchRun a = lockstep("kitti_a", profile, source, 10);
+  const LaunchRun b = lockstep("kitti_b", profile, source, 10);
+  expectDeterministic(a, b, 10);
+  EXPECT_EQ(multiProcessResults(a, "pedestrian"), singleProcessResults("kitti_single", profile, source, 10));
+}
+
+TEST(Replay, LcmLogplayerReplaysARecordedRunIntoTheNodes) {
+  const SyntheticInputs& in = syntheticInputs();
+  const LaunchRun recorded =
+      lockstep("rec", in.profile, in.sequence_dir, 10, {"--log-channels", "IMAGE,CONTROL,TRACKS,MODELS,STATUS"});
+  // The four nodes on the recorded run's prefix, fed by lcm-logplayer with the
+  // log's IMAGE and CONTROL (the player's end of sequence): no odamot-player.
+  const fs::path launch_file = scratchDir() / "logplayer.yaml";
+  std::ofstream(launch_file) << "variables:\n  names: [config, log]\n  config: ''\n  log: ''\n"
+                             << "start_order: [features, flow, tracker, learner, logplayer]\nprocesses:\n";
+  for (const char* node : {"features", "flow", "tracker", "learner"}) {
+    std::ofstream(launch_file, std::ios::app)
+        << "  " << node << ":\n    command: [odamot-" << node
+        << ", --config, '${config}', --lcm-url, '${url}', --prefix, '${prefix}']\n    heartbeat: " << node << "\n";
+  }
+  std::ofstream(launch_file, std::ios::app)
+      << "  logplayer:\n    command: [" << venvTool("lcm-logplayer") << ", -l, '${url}', -e, '" << recorded.prefix
+      << "(IMAGE|CONTROL)', '${log}']\n";
+  // The same prefix: lcm-logplayer cannot rename channels. The second run's
+  // logger records into its own folder.
+  LaunchRun replay = launch(launch_file.string(), "replay", {{"config", in.profile}, {"log", recorded.log()}},
+                            {"--prefix", recorded.prefix});
+  replay.prefix = recorded.prefix;
+  ASSERT_EQ(replay.exit_code, 0) << replay.summary();
+  EXPECT_EQ(trackDigests(replay), trackDigests(recorded));
+  EXPECT_EQ(modelDigests(replay), modelDigests(recorded));
+}
+
+TEST(RealRate, FastProfileAt10HzReportsDropsAndLatencyAndEqualsLockstepWhenItKeepsUp) {
+  const SyntheticInputs& in = syntheticInputs();
+  const LaunchRun realtime =
+      launch("realtime", "rt", {{"config", in.profile}, {"source", in.sequence_dir}, {"max_frames", "10"}},
+             {"--log-channels", "IMAGE,FEATURES,FLOW,TRACKS,SAMPLES,MODELS,STATUS"});
+  ASSERT_EQ(realtime.exit_code, 0) << realtime.summary();
+  const nodes::RunTiming timing = nodes::measureRunTiming(realtime.log(), realtime.prefix);
+  std::cout << nodes::formatRunTiming(timing);
+  long long dropped = 0;
+  for (const char* module : {"features", "flow", "tracker", "learner"}) {
+    ASSERT_EQ(timing.modules.count(module), 1u) << module << " sent no STATUS";
+    const nodes::ModuleCounts& c = timing.modules.at(module);
+    EXPECT_EQ(c.errors, 0) << module << ": " << c.last_error;
+    // Every frame is either processed or counted as dropped.
+    if (std::string(module) == "features" || std::string(module) == "flow") {
+      EXPECT_EQ(c.frames_processed + c.frames_dropped, 10) << module;
+    }
+    dropped += c.frames_dropped;
+    ::testing::Test::RecordProperty(std::string(module) + "_dropped", std::to_string(c.frames_dropped));
+  }
+  for (const nodes::StageLatency& s : timing.stages) {
+    ::testing::Test::RecordProperty(s.stage + "_mean_ms", std::to_string(s.mean_ms));
+    ::testing::Test::RecordProperty(s.stage + "_max_ms", std::to_string(s.max_ms));
+  }
+  if (dropped == 0) {
+    const LaunchRun lock = lockstep("rt_lockstep", in.profile, in.sequence_dir, 10);
+    EXPECT_EQ(trackDigests(realtime), trackDigests(lock));
+    EXPECT_EQ(modelDigests(realtime), modelDigests(lock));
+  } else {
+    std::cout << "real rate dropped " << dropped << " frames: not compared with lockstep\n";
+  }
+}
+
+}  // namespace
+}  // namespace odamot::testing
