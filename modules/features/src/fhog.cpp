@@ -1,5 +1,7 @@
 #include "odamot/features/fhog.hpp"
 
+#include "odamot/common/fingerprint.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -290,16 +292,13 @@ FhogExtractor::FhogExtractor(FhogParams params) : params_(params) {
 }
 
 uint64_t FhogExtractor::paramsHash() const {
-  // FNV-1a over the parameters that change the map.
-  uint64_t h = 1469598103934665603ull;
-  for (const int v : {params_.cell_size, params_.levels_per_octave, params_.upsampled_octave ? 1 : 0,
-                      params_.min_level_cells}) {
-    for (int byte = 0; byte < 4; ++byte) {
-      h ^= static_cast<uint64_t>((static_cast<uint32_t>(v) >> (8 * byte)) & 0xffu);
-      h *= 1099511628211ull;
-    }
+  // Over the parameters that change the map.
+  Fingerprint f;
+  for (const int32_t v : {params_.cell_size, params_.levels_per_octave, params_.upsampled_octave ? 1 : 0,
+                          params_.min_level_cells}) {
+    f.add(v);
   }
-  return h;
+  return f.value();
 }
 
 FeatureMap FhogExtractor::computeMap(const cv::Mat& image) const {

@@ -1,5 +1,7 @@
 #include "odamot/features/minifv.hpp"
 
+#include "odamot/common/fingerprint.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -9,26 +11,6 @@ namespace odamot::features {
 namespace {
 
 constexpr int kGrid = 4;
-
-// FNV-1a, folding in raw bytes.
-class Fingerprint {
- public:
-  void add(const void* data, size_t bytes) {
-    const auto* p = static_cast<const unsigned char*>(data);
-    for (size_t i = 0; i < bytes; ++i) {
-      h_ ^= p[i];
-      h_ *= 1099511628211ull;
-    }
-  }
-  template <class T>
-  void add(const T& value) {
-    add(&value, sizeof(value));
-  }
-  uint64_t value() const { return h_; }
-
- private:
-  uint64_t h_ = 1469598103934665603ull;
-};
 
 // The first cell of an axis whose centre (i + 0.5) * step is at or after
 // `position`, within [0, count]: cells [from(lo), from(hi)) have centres in [lo, hi).

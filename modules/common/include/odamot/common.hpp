@@ -5,5 +5,6 @@
 #include "odamot/common/box.hpp"
 #include "odamot/common/config.hpp"
 #include "odamot/common/error.hpp"
+#include "odamot/common/fingerprint.hpp"
 #include "odamot/common/header.hpp"
 #include "odamot/common/random.hpp"
