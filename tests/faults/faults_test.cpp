@@ -1,0 +1,174 @@
+// Faults with the real processes over real udpm: bad messages are counted and
+// survived; a required process that dies stops the whole set.
+// (The player's re-send after a lost message is tested at the player level,
+// tests/transport_player, against a node that withholds an ACK.)
+#include <dirent.h>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <limits>
+#include <set>
+#include <thread>
+
+#include "odamot/features_t.hpp"
+#include "odamot/image_t.hpp"
+#include "odamot/transport.hpp"
+#include "odamot_test/pipeline_runs.hpp"
+
+namespace odamot::testing {
+namespace {
+
+using ::testing::HasSubstr;
+using std::chrono::milliseconds;
+using std::chrono::seconds;
+
+// The bus of this test, from this process: statuses of the nodes.
+class Bus {
+ public:
+  explicit Bus(const std::string& prefix) : node_("faults-test", params(prefix)) {
+    node_.subscribe<module_status_t>(transport::channels::kStatus, [this](const module_status_t& s) {
+      statuses_[s.module].push_back(s);
+    });
+  }
+  static transport::TransportParams params(const std::string& prefix) {
+    transport::TransportParams p;
+    p.url = uniqueTestUrl();
+    p.channel_prefix = prefix;
+    p.handle_signals = false;
+    return p;
+  }
+  // Spins until `done` or the timeout; returns done().
+  bool spinUntil(const std::function<bool()>& done, milliseconds timeout) {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    while (!done() && std::chrono::steady_clock::now() < deadline) node_.spinOnce(20);
+    return done();
+  }
+  const std::vector<module_status_t>& statuses(const std::string& module) { return statuses_[module]; }
+  transport::Node& node() { return node_; }
+
+ private:
+  transport::Node node_;
+  std::map<std::string, std::vector<module_status_t>> statuses_;
+};
+
+features_t validFeatures(const std::string& sequence, int frame) {
+  features_t f;
+  f.header.sequence = sequence;
+  f.header.frame = frame;
+  f.header.utime = frame * 100000;
+  f.image_width = 480;
+  f.image_height = 160;
+  f.num_proposals = 1;
+  f.boxes = {{10, 20, 30, 40}};
+  f.objectness = {0.5f};
+  f.feature_kind = "fhog";
+  f.num_levels = 0;
+  return f;
+}
+
+TEST(Faults, ANodeFedGarbageKeepsRunningAndCountsEveryBadMessage) {
+  const std::string prefix = uniqueChannelPrefix() + "garbage_";
+  Bus bus(prefix);
+  ChildProcess tracker({binPath("odamot-tracker"), "--config", syntheticInputs().profile, "--lcm-url",
+                        uniqueTestUrl(), "--prefix", prefix});
+  ASSERT_TRUE(bus.spinUntil([&] { return !bus.statuses("tracker").empty(); }, seconds(30))) << "no heartbeat";
+
+  auto publish = [&](std::string_view channel, const std::vector<uint8_t>& bytes) {
+    bus.node().publishRaw(channel, bytes.data(), bytes.size());
+  };
+  namespace channels = transport::channels;
+  // The first valid message fixes the node's sequence.
+  publish(channels::kFeatures, transport::encodeMessage(validFeatures("seqA", 0)));
+  std::vector<uint8_t> garbage(300);
+  for (std::size_t i = 0; i < garbage.size(); ++i) garbage[i] = static_cast<uint8_t>(i * 37 + 11);
+  publish(channels::kFeatures, garbage);
+  publish(channels::kFlow, {1, 2, 3});
+  image_t image;
+  image.header.sequence = "seqA";
+  image.width = image.height = 1;
+  image.encoding = image_t::ENCODING_GRAY;
+  image.size = 1;
+  image.data = {0};
+  publish(channels::kModels, transport::encodeMessage(image));  // another type's fingerprint
+  std::vector<uint8_t> truncated = transport::encodeMessage(validFeatures("seqA", 1));
+  truncated.resize(truncated.size() - 9);
+  publish(channels::kFeatures, truncated);
+  features_t nan = validFeatures("seqA", 2);
+  nan.boxes[0][1] = std::numeric_limits<float>::quiet_NaN();
+  publish(channels::kFeatures, transport::encodeMessage(nan));
+  publish(channels::kFeatures, transport::encodeMessage(validFeatures("seqB", 3)));
+  constexpr int kBad = 6;
+
+  ASSERT_TRUE(bus.spinUntil(
+      [&] { return !bus.statuses("tracker").empty() && bus.statuses("tracker").back().errors >= kBad; }, seconds(20)));
+  std::set<std::string> errors;
+  for (const module_status_t& s : bus.statuses("tracker")) errors.insert(s.last_error);
+  const std::string all = [&] {
+    std::string text;
+    for (const std::string& e : errors) text += e + "\n";
+    return text;
+  }();
+  EXPECT_THAT(all, HasSubstr("is not features_t's"));
+  EXPECT_THAT(all, HasSubstr("too short"));
+  EXPECT_THAT(all, HasSubstr("is not model_set_t's"));
+  EXPECT_THAT(all, HasSubstr("truncated or corrupt"));
+  EXPECT_THAT(all, HasSubstr("expected a finite number"));
+  EXPECT_THAT(all, HasSubstr("of sequence 'seqB', but this node serves sequence 'seqA'"));
+  // Still alive, still beating, and it stops cleanly.
+  EXPECT_FALSE(tracker.waitExit(milliseconds(0)).has_value());
+  const std::size_t beats = bus.statuses("tracker").size();
+  EXPECT_TRUE(bus.spinUntil([&] { return bus.statuses("tracker").size() > beats; }, seconds(5)));
+  EXPECT_EQ(bus.statuses("tracker").back().state, int8_t{module_status_t::STATE_RUNNING});
+  EXPECT_EQ(bus.statuses("tracker").back().errors, kBad);
+  tracker.signal(SIGINT);
+  EXPECT_EQ(tracker.waitExit(seconds(10)), 0);
+}
+
+// The pid of this test's odamot-<exe> started with `prefix` (a grandchild, via odamot-launch).
+std::optional<pid_t> findProcess(const std::string& exe, const std::string& prefix) {
+  DIR* proc = ::opendir("/proc");
+  std::optional<pid_t> found;
+  while (dirent* entry = proc ? ::readdir(proc) : nullptr) {
+    const std::string name = entry->d_name;
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream in("/proc/" + name + "/cmdline");
+    std::string cmdline(std::istreambuf_iterator<char>(in), {});
+    std::replace(cmdline.begin(), cmdline.end(), '\0', ' ');
+    if (cmdline.find("/" + exe + " ") != std::string::npos && cmdline.find(prefix) != std::string::npos) {
+      found = static_cast<pid_t>(std::stoi(name));
+    }
+  }
+  if (proc) ::closedir(proc);
+  return found;
+}
+
+TEST(Faults, KillingARequiredNodeMidRunStopsTheSetAndNamesIt) {
+  const std::string run_name = "kill";
+  const std::string prefix = uniqueChannelPrefix() + run_name + "_";
+  Bus bus(prefix);
+  const SyntheticInputs& in = syntheticInputs();
+  // Real rate at a fifth of the speed: 5 s of input, time to kill mid-run.
+  ChildProcess launcher({binPath("odamot-launch"), "realtime", "--logs", scratchDir().string(), "--run-id", run_name,
+                         "--url", uniqueTestUrl(), "--prefix", prefix, "--no-status", "--set",
+                         "config=" + in.profile, "--set", "source=" + in.sequence_dir, "--set", "speed=0.2"});
+  ASSERT_TRUE(bus.spinUntil(
+      [&] { return !bus.statuses("tracker").empty() && bus.statuses("tracker").back().frames_processed >= 1; },
+      seconds(60)));
+  const std::optional<pid_t> tracker = findProcess("odamot-tracker", prefix);
+  ASSERT_TRUE(tracker) << "odamot-tracker of this run not found in /proc";
+  ::kill(*tracker, SIGKILL);
+
+  const std::optional<int> code = launcher.waitExit(seconds(30));
+  ASSERT_TRUE(code.has_value()) << "odamot-launch did not stop the set";
+  EXPECT_EQ(*code, 1);
+  const std::string summary = readFile(scratchDir() / run_name / "summary.txt");
+  EXPECT_THAT(summary, HasSubstr("FAILED: required process 'tracker' was killed by signal 9"));
+  EXPECT_THAT(summary, ::testing::Not(HasSubstr("still running")));
+  for (const char* exe : {"odamot-features", "odamot-flow", "odamot-learner", "odamot-player"}) {
+    EXPECT_FALSE(findProcess(exe, prefix)) << exe << " outlived the launcher";
+  }
+}
+
+}  // namespace
+}  // namespace odamot::testing
