@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# ./odamot demo: the full process set at real rate on Debian opencv-doc's
+# pedestrian video with the INRIA person model; records the outputs, draws
+# the tracks on the video, and prints where everything is.
+#   scripts/demo.sh <build-dir> [--source VIDEO] [--config PROFILE] [odamot-launch options...]
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build="${1:?usage: scripts/demo.sh <build-dir> [--source VIDEO] [--config PROFILE] [launch options]}"
+shift
+source_video=/usr/share/doc/opencv-doc/examples/data/vtest.avi
+config="$root/config/fast.yaml"
+launch_args=()
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --source) source_video="$2"; shift 2 ;;
+    --config) config="$2"; shift 2 ;;
+    *) launch_args+=("$1"); shift ;;
+  esac
+done
+[ -f "$source_video" ] || { echo "demo: $source_video not found (Debian package opencv-doc)" >&2; exit 1; }
+run_id="demo-$(date +%Y%m%d-%H%M%S)"
+run_dir="$root/logs/$run_id"
+"$build/bin/odamot-launch" realtime --run-id "$run_id" --set source="$source_video" --set config="$config" \
+  ${launch_args[@]+"${launch_args[@]}"}
+"$build/bin/odamot-overlay" --log "$run_dir/outputs.lcmlog" --source "$source_video" \
+  --out "$run_dir/overlay.avi" --summary "$run_dir/tracks-summary.txt"
+cat <<DONE
+
+demo: done. In $run_dir:
+  overlay.avi         the video with the tracks (boxes with ids, one colour per track)
+  tracks-summary.txt  the tracks: frames, boxes, every track's first and last frame
+  outputs.lcmlog      TRACKS, MODELS and STATUS as lcm-logger recorded them
+                      (./odamot eval --log ..., lcm-logplayer, odamot-log-results)
+  summary.txt         each process's frames, drops, errors and last status
+  <process>.log       each process's output
+DONE
