@@ -1,5 +1,6 @@
 #include "odamot/proposals/gradient_edges.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -53,8 +54,8 @@ cv::Mat blurred(const cv::Mat& m, double sigma) {
 float sampleAt(const cv::Mat& m, float x, float y) {
   x = std::min(std::max(x, 0.f), static_cast<float>(m.cols - 1));
   y = std::min(std::max(y, 0.f), static_cast<float>(m.rows - 1));
-  const int x0 = std::min(static_cast<int>(x), m.cols - 2 < 0 ? 0 : m.cols - 2);
-  const int y0 = std::min(static_cast<int>(y), m.rows - 2 < 0 ? 0 : m.rows - 2);
+  const int x0 = std::min(static_cast<int>(x), std::max(m.cols - 2, 0));
+  const int y0 = std::min(static_cast<int>(y), std::max(m.rows - 2, 0));
   const int x1 = std::min(x0 + 1, m.cols - 1), y1 = std::min(y0 + 1, m.rows - 1);
   const float ax = x - x0, ay = y - y0;
   const float* r0 = m.ptr<float>(y0);
