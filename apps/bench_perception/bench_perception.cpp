@@ -257,17 +257,7 @@ BENCHMARK(BM_Bing)->Iterations(3)->Unit(benchmark::kMillisecond);
 #endif
 
 #if defined(ODAMOT_BENCH_PROPOSALS) && defined(ODAMOT_BENCH_DETECTOR)
-std::vector<GridFilter> carFilters() {
-  std::vector<GridFilter> filters;
-  for (const auto& c : carModel().components) {
-    GridFilter f;
-    f.geometry = c.geometry;
-    f.weights.assign(c.weights.data(), c.weights.data() + c.weights.size());
-    f.bias = static_cast<float>(c.bias);
-    filters.push_back(std::move(f));
-  }
-  return filters;
-}
+std::vector<GridFilter> carFilters() { return odamot::detector::gridFilters(carModel()); }
 
 // Dense windows: the 6 car root filters correlated over the fhog pyramid, NMS, sampling.
 void BM_DenseWindows(benchmark::State& state) {

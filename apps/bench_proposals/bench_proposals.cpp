@@ -50,13 +50,7 @@ DenseSetup denseSetup(bool car, bool upsampled, int per_octave) {
                                : "/usr/share/doc/opencv-doc/examples/dpm/data/inriaperson.xml";
   const auto imported = odamot::detector::importDpmModel(path, car ? "car" : "pedestrian");
   DenseSetup s;
-  for (const auto& c : imported.model.components) {
-    odamot::features::GridFilter f;
-    f.geometry = c.geometry;
-    f.weights.assign(c.weights.data(), c.weights.data() + c.weights.size());
-    f.bias = static_cast<float>(c.bias);
-    s.filters.push_back(std::move(f));
-  }
+  s.filters = odamot::detector::gridFilters(imported.model);
   odamot::features::FhogParams p;
   p.levels_per_octave = per_octave > 0 ? per_octave : imported.interval;
   p.upsampled_octave = upsampled;

@@ -59,13 +59,7 @@ DenseModel loadDenseModel(const fs::path& path, const std::string& category) {
   const auto imported = odamot::detector::importDpmModel(path.string(), category);
   DenseModel m;
   m.interval = imported.interval;
-  for (const auto& c : imported.model.components) {
-    odamot::features::GridFilter f;
-    f.geometry = c.geometry;
-    f.weights.assign(c.weights.data(), c.weights.data() + c.weights.size());
-    f.bias = static_cast<float>(c.bias);
-    m.filters.push_back(std::move(f));
-  }
+  m.filters = odamot::detector::gridFilters(imported.model);
   return m;
 }
 

@@ -55,4 +55,16 @@ void CategoryModel::validate(const features::FeatureExtractor& extractor) const 
   }
 }
 
+std::vector<features::GridFilter> gridFilters(const CategoryModel& model) {
+  std::vector<features::GridFilter> filters;
+  for (const LinearModel& c : model.components) {
+    features::GridFilter f;
+    f.geometry = c.geometry;
+    f.weights.assign(c.weights.data(), c.weights.data() + c.weights.size());
+    f.bias = static_cast<float>(c.bias);
+    filters.push_back(std::move(f));
+  }
+  return filters;
+}
+
 }  // namespace odamot::detector

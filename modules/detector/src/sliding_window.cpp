@@ -38,14 +38,9 @@ std::vector<Detection> detectSlidingWindow(const features::FeatureMap& map, cons
     throw std::invalid_argument("detectSlidingWindow: needs an fhog model and map, got model '" + model.feature_kind +
                                 "' and map '" + map.kind + "'");
   }
-  std::vector<features::GridFilter> filters;
+  const std::vector<features::GridFilter> filters = gridFilters(model);
   int max_rows = 0, max_cols = 0;
   for (const LinearModel& c : model.components) {
-    features::GridFilter f;
-    f.geometry = c.geometry;
-    f.weights.assign(c.weights.data(), c.weights.data() + c.weights.size());
-    f.bias = static_cast<float>(c.bias);
-    filters.push_back(std::move(f));
     max_rows = std::max(max_rows, c.geometry.rows);
     max_cols = std::max(max_cols, c.geometry.cols);
   }

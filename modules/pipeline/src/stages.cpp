@@ -17,18 +17,6 @@ bool endsWith(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-std::vector<features::GridFilter> gridFilters(const detector::CategoryModel& model) {
-  std::vector<features::GridFilter> filters;
-  for (const auto& c : model.components) {
-    features::GridFilter f;
-    f.geometry = c.geometry;
-    f.weights.assign(c.weights.data(), c.weights.data() + c.weights.size());
-    f.bias = static_cast<float>(c.bias);
-    filters.push_back(std::move(f));
-  }
-  return filters;
-}
-
 features::DescriptorMatrix poolOrEmpty(const features::FeatureExtractor& extractor, const features::FeatureMap& map,
                                        const std::vector<Box>& boxes, const features::TemplateGeometry& geometry) {
   if (boxes.empty()) return features::DescriptorMatrix(0, extractor.dimension(geometry));
@@ -81,7 +69,7 @@ std::unique_ptr<features::FeatureExtractor> createExtractor(const FeatureStagePa
 FeatureStage::FeatureStage(const FeatureStageParams& params, const DetectorParams& detector)
     : extractor_(createExtractor(params)) {
   std::vector<features::GridFilter> filters;
-  if (params.proposals.method == "dense_windows") filters = gridFilters(loadGenericDetector(detector, *extractor_));
+  if (params.proposals.method == "dense_windows") filters = detector::gridFilters(loadGenericDetector(detector, *extractor_));
   proposer_ = proposals::createProposalGenerator(params.proposals, std::move(filters));
 }
 

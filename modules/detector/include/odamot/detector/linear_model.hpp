@@ -9,6 +9,7 @@
 
 #include <Eigen/Core>
 
+#include "odamot/features/dense_scoring.hpp"
 #include "odamot/features/extractor.hpp"
 
 namespace odamot::detector {
@@ -60,5 +61,8 @@ struct CategoryModel {
   // `dimension(geometry)`, or a non-finite weight.
   void validate(const features::FeatureExtractor& extractor) const;
 };
+
+// The components as dense-scoring filters (features::scoreDense), in order.
+std::vector<features::GridFilter> gridFilters(const CategoryModel& model);
 
 }  // namespace odamot::detector
