@@ -3,11 +3,12 @@
 # then the evaluation of the recorded log, as the paper's table.
 #   scripts/kitti.sh <build-dir> --root <KITTI training dir> [--seq 0017] [--class pedestrian|car]
 #                    [--mode odamot|cit|cft|sort] [--config PROFILE] [--max-frames N] [launch options...]
+# The profile defaults to config/pedestrian-inria.yaml, or config/car-voc2007.yaml for --class car.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${1:?usage: scripts/kitti.sh <build-dir> --root <KITTI training dir> [--seq 0017] [--class C] [--mode M]}"
 shift
-kitti="" seq=0017 cls=pedestrian mode="" config="$root/config/fast.yaml" max_frames=-1
+kitti="" seq=0017 cls=pedestrian mode="" config="" max_frames=-1
 launch_args=()
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -20,19 +21,16 @@ while [ $# -gt 0 ]; do
     *) launch_args+=("$1"); shift ;;
   esac
 done
+# The class's generic detector profile unless --config says otherwise.
+if [ -z "$config" ]; then
+  if [ "$cls" = car ]; then config="$root/config/car-voc2007.yaml"; else config="$root/config/pedestrian-inria.yaml"; fi
+fi
 [ -n "$kitti" ] || { echo "kitti: --root <KITTI tracking training dir> is required" >&2; exit 2; }
 [ -d "$kitti/image_02/$seq" ] || { echo "kitti: no sequence $kitti/image_02/$seq" >&2; exit 1; }
 run_id="kitti-$seq-${mode:-profile}-$(date +%Y%m%d-%H%M%S)"
 run_dir="$root/logs/$run_id"
-mkdir -p "$run_dir"
-if [ -n "$mode" ]; then
-  # The profile with its top-level mode replaced (odamot, cit, cft or sort).
-  grep -q '^mode:' "$config" || { echo "kitti: $config has no top-level 'mode:' to replace" >&2; exit 1; }
-  sed "s/^mode:.*/mode: $mode/" "$config" > "$run_dir/profile.yaml"
-  config="$run_dir/profile.yaml"
-fi
 "$build/bin/odamot-launch" lockstep --run-id "$run_id" --set source="$kitti/image_02/$seq" --set config="$config" \
-  --set max_frames="$max_frames" ${launch_args[@]+"${launch_args[@]}"}
+  --set mode="$mode" --set max_frames="$max_frames" ${launch_args[@]+"${launch_args[@]}"}
 "$build/bin/odamot-log-results" --log "$run_dir/outputs.lcmlog" --out "$run_dir" --class "$cls"
 eval_args=(--gt "$kitti/label_02" --results "$run_dir/$seq.txt" --class "$cls" --sequences "$seq"
            --name "${mode:-$(basename "$config" .yaml)}" --json "$run_dir/eval.json")

@@ -21,14 +21,20 @@ grace_period_s: 5
 
 variables:
   # The variables of this profile.
-  names: [config, source, max_frames]
+  names: [config, mode, source, max_frames, ack_timeout_ms]
   # The pipeline profile every node reads.
   config: ${root}/config/fast.yaml
+  # Tracker variant odamot, cit, cft or sort; "": the profile's own `mode`.
+  mode: ""
   # What the player plays: a KITTI sequence folder, a MOTChallenge sequence
   # folder, a video file or an LCM log of image_t.
   source: /usr/share/doc/opencv-doc/examples/data/vtest.avi
   # Frames played at most (-1: all).
   max_frames: "-1"
+  # Milliseconds the player waits for MODELS(t) before it re-sends frame t:
+  # above the slowest frame (the paper profile's features take up to 4 s at
+  # 1242 x 375 on two cores), so re-sends mean lost messages, not slow ones.
+  ack_timeout_ms: "10000"
 
 logger:
   # Record the output channels into ${run_dir}/outputs.lcmlog.
@@ -42,26 +48,26 @@ start_order: [features, flow, tracker, learner, player]
 processes:
   features:
     # Executable and arguments; a bare name is looked up in ${bin}, then PATH.
-    command: [odamot-features, --config, "${config}", --lcm-url, "${url}", --prefix, "${prefix}", --delivery, in_order]
+    command: [odamot-features, --config, "${config}", --lcm-url, "${url}", --prefix, "${prefix}", --delivery, in_order, --mode, "${mode}"]
     # Its module name on STATUS: started when its heartbeat is seen.
     heartbeat: features
     # The run fails if a required process dies.
     required: true
   flow:
-    command: [odamot-flow, --config, "${config}", --lcm-url, "${url}", --prefix, "${prefix}", --delivery, in_order]
+    command: [odamot-flow, --config, "${config}", --lcm-url, "${url}", --prefix, "${prefix}", --delivery, in_order, --mode, "${mode}"]
     heartbeat: flow
     required: true
   tracker:
-    command: [odamot-tracker, --config, "${config}", --lcm-url, "${url}", --prefix, "${prefix}", --delivery, in_order]
+    command: [odamot-tracker, --config, "${config}", --lcm-url, "${url}", --prefix, "${prefix}", --delivery, in_order, --mode, "${mode}"]
     heartbeat: tracker
     required: true
   learner:
-    command: [odamot-learner, --config, "${config}", --lcm-url, "${url}", --prefix, "${prefix}", --delivery, in_order]
+    command: [odamot-learner, --config, "${config}", --lcm-url, "${url}", --prefix, "${prefix}", --delivery, in_order, --mode, "${mode}"]
     heartbeat: learner
     required: true
   player:
     # Starts once the four stages report RUNNING, ends when they report FINISHED.
-    command: [odamot-player, --source, "${source}", --mode, lockstep, --max-frames, "${max_frames}",
+    command: [odamot-player, --source, "${source}", --mode, lockstep, --ack-timeout-ms, "${ack_timeout_ms}", --max-frames, "${max_frames}",
               --url, "${url}", --prefix, "${prefix}", --wait-for, "features,flow,tracker,learner"]
     # Environment entries NAME=value added to the launcher's.
     env: []

@@ -21,9 +21,11 @@ grace_period_s: 5
 
 variables:
   # The variables of this profile.
-  names: [config, source, max_frames, speed]
+  names: [config, mode, source, max_frames, speed]
   # The pipeline profile every node reads.
   config: ${root}/config/fast.yaml
+  # Tracker variant odamot, cit, cft or sort; "": the profile's own `mode`.
+  mode: ""
   # What the player plays: a KITTI sequence folder, a MOTChallenge sequence
   # folder, a video file or an LCM log of image_t.
   source: /usr/share/doc/opencv-doc/examples/data/vtest.avi
@@ -44,21 +46,21 @@ start_order: [features, flow, tracker, learner, player]
 processes:
   features:
     # Executable and arguments; a bare name is looked up in ${bin}, then PATH.
-    command: [odamot-features, --config, "${config}", --lcm-url, "${url}", --prefix, "${prefix}", --delivery, newest]
+    command: [odamot-features, --config, "${config}", --lcm-url, "${url}", --prefix, "${prefix}", --delivery, newest, --mode, "${mode}"]
     # Its module name on STATUS: started when its heartbeat is seen.
     heartbeat: features
     # The run fails if a required process dies.
     required: true
   flow:
-    command: [odamot-flow, --config, "${config}", --lcm-url, "${url}", --prefix, "${prefix}", --delivery, newest]
+    command: [odamot-flow, --config, "${config}", --lcm-url, "${url}", --prefix, "${prefix}", --delivery, newest, --mode, "${mode}"]
     heartbeat: flow
     required: true
   tracker:
-    command: [odamot-tracker, --config, "${config}", --lcm-url, "${url}", --prefix, "${prefix}", --delivery, newest]
+    command: [odamot-tracker, --config, "${config}", --lcm-url, "${url}", --prefix, "${prefix}", --delivery, newest, --mode, "${mode}"]
     heartbeat: tracker
     required: true
   learner:
-    command: [odamot-learner, --config, "${config}", --lcm-url, "${url}", --prefix, "${prefix}", --delivery, newest]
+    command: [odamot-learner, --config, "${config}", --lcm-url, "${url}", --prefix, "${prefix}", --delivery, newest, --mode, "${mode}"]
     heartbeat: learner
     required: true
   player:

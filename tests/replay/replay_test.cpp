@@ -89,7 +89,7 @@ TEST(Replay, SyntheticLockstepEqualsSingleProcessByteForByte) {
 TEST(Replay, KittiLockstepIsDeterministicAndEqualsSingleProcess) {
   ODAMOT_REQUIRE_SHARED("data/kitti_tracking/training/image_02/0017");
   const std::string source = (sharedDir() / "data/kitti_tracking/training/image_02/0017").string();
-  const std::string profile = std::string(ODAMOT_SOURCE_DIR) + "/config/fast.yaml";
+  const std::string profile = std::string(ODAMOT_SOURCE_DIR) + "/config/pedestrian-inria.yaml";
   ASSERT_TRUE(fs::exists(kInria));
   const LaunchRun a = lockstep("kitti_a", profile, source, 10);
   const LaunchRun b = lockstep("kitti_b", profile, source, 10);

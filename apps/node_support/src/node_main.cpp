@@ -10,7 +10,8 @@ namespace odamot::nodes {
 
 std::string nodeUsage(const std::string& exe, const std::string& what) {
   return "usage: " + exe +
-         " --config PROFILE.yaml [--lcm-url URL] [--prefix P] [--delivery in_order|newest] [--set key=value]...\n"
+         " --config PROFILE.yaml [--lcm-url URL] [--prefix P] [--delivery in_order|newest] [--mode M]\n"
+         "        [--set key=value]...\n"
          "  " + what + "\n"
          "  --config FILE     the pipeline profile (config/fast.yaml, config/paper.yaml); optional sections\n"
          "                    `transport` and `inputs` configure the node's bus and input buffer\n"
@@ -18,13 +19,14 @@ std::string nodeUsage(const std::string& exe, const std::string& what) {
          "  --prefix P        channel name prefix (transport.channel_prefix)\n"
          "  --delivery D      in_order (lockstep, windowed: every frame) or newest (real rate: skip to the\n"
          "                    newest complete frame) (inputs.delivery)\n"
+         "  --mode M          tracker variant odamot, cit, cft or sort (as odamot-run --mode); empty: the profile's\n"
          "  --set key=value   override one profile key, e.g. --set tracker.odamot.seed=2\n";
 }
 
 NodeSetup loadNodeSetup(const std::vector<std::string>& args) {
   NodeSetup setup;
   std::vector<std::string> overrides;
-  std::string url, prefix, delivery;
+  std::string url, prefix, delivery, mode;
   bool have_url = false, have_prefix = false;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& flag = args[i];
@@ -43,6 +45,8 @@ NodeSetup loadNodeSetup(const std::vector<std::string>& args) {
         throw ConfigError("option --delivery: expected in_order or newest, got '" + value + "'");
       }
       delivery = value;
+    } else if (flag == "--mode") {
+      mode = value;
     } else if (flag == "--set") {
       overrides.push_back(value);
     } else {
@@ -56,6 +60,13 @@ NodeSetup loadNodeSetup(const std::vector<std::string>& args) {
   setup.transport = transport::TransportParams::fromConfig(root.section("transport", true));
   setup.inputs = transport::FrameBufferParams::fromConfig(root.section("inputs", true));
   setup.pipeline = pipeline::PipelineParams::fromConfig(root);
+  if (!mode.empty()) {
+    try {
+      setup.pipeline.setMode(pipeline::parseMode(mode));
+    } catch (const std::invalid_argument& e) {
+      throw ConfigError(std::string("option --mode: ") + e.what());
+    }
+  }
   if (have_url) setup.transport.url = url;
   if (have_prefix) {
     // Re-check the prefix as the config loader would.

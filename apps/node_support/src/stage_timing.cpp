@@ -92,9 +92,14 @@ RunTiming measureRunTiming(const std::string& log, const std::string& prefix) {
       } catch (const std::exception&) {
       }
     }
-    if (frame) arrivals[*name].emplace(*frame, e->timestamp);
+    if (frame && arrivals[*name].emplace(*frame, e->timestamp).second) {
+      ChannelSize& size = timing.channels[*name];
+      ++size.frames;
+      size.mean_bytes += e->datalen;
+      size.max_bytes = std::max<long long>(size.max_bytes, e->datalen);
+    }
   }
-  for (const auto& [channel, frames] : arrivals) timing.frames_per_channel[channel] = static_cast<int>(frames.size());
+  for (auto& [channel, size] : timing.channels) size.mean_bytes /= size.frames;
   using C = std::pair<std::string_view, int>;
   timing.stages = {
       latency("features", arrivals, channels::kFeatures, {C{channels::kImage, 0}}),
@@ -108,10 +113,14 @@ RunTiming measureRunTiming(const std::string& log, const std::string& prefix) {
 }
 
 std::string formatRunTiming(const RunTiming& timing) {
-  std::string out = "frames per channel:";
-  for (const auto& [channel, n] : timing.frames_per_channel) out += " " + channel + " " + std::to_string(n);
-  out += "\nstage        frames  mean ms   max ms   (output(t) - last input of t, receive times)\n";
+  std::string out = "channel      frames  mean bytes   max bytes\n";
   char line[256];
+  for (const auto& [channel, size] : timing.channels) {
+    std::snprintf(line, sizeof line, "%-12s %6d %11.0f %11lld\n", channel.c_str(), size.frames, size.mean_bytes,
+                  size.max_bytes);
+    out += line;
+  }
+  out += "stage        frames  mean ms   max ms   (output(t) - last input of t, receive times)\n";
   for (const StageLatency& s : timing.stages) {
     std::snprintf(line, sizeof line, "%-12s %6d %8.1f %8.1f\n", s.stage.c_str(), s.frames, s.mean_ms, s.max_ms);
     out += line;

@@ -4,7 +4,7 @@
 // the profile, the transport, OpenCV's thread count, and the exit code.
 //
 //   odamot-<node> --config <profile.yaml> [--lcm-url URL] [--prefix P]
-//                 [--delivery in_order|newest] [--set key=value ...]
+//                 [--delivery in_order|newest] [--mode M] [--set key=value ...]
 //
 // The profile is the same file odamot-run reads (pipeline::PipelineParams);
 // it may also hold the optional sections `transport` (TransportParams) and

@@ -26,8 +26,14 @@ struct ModuleCounts {
   std::string last_error;
 };
 
+struct ChannelSize {
+  int frames = 0;  // distinct frames
+  double mean_bytes = 0;
+  long long max_bytes = 0;
+};
+
 struct RunTiming {
-  std::map<std::string, int> frames_per_channel;    // base channel name -> distinct frames
+  std::map<std::string, ChannelSize> channels;      // base channel name -> its messages (first copy of each frame)
   std::vector<StageLatency> stages;
   std::map<std::string, ModuleCounts> modules;      // the last STATUS of each module
 };
