@@ -1,0 +1,73 @@
+#include <fstream>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "launch_config.hpp"
+
+namespace odamot::launch {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::ThrowsMessage;
+
+const std::map<std::string, std::string> kBuiltins{{"root", "/repo"}, {"bin", "/repo/build/bin"},
+                                                   {"run_dir", "/repo/logs/r1"}, {"url", ""}, {"prefix", ""}};
+
+std::string writeFile(const std::string& name, const std::string& body) {
+  const std::string path = ::testing::TempDir() + "/" + name;
+  std::ofstream(path) << body;
+  return path;
+}
+
+TEST(LaunchConfig, ShippedProfilesLoadWithTheirVariablesExpanded) {
+  for (const char* name : {"lockstep", "realtime"}) {
+    const std::string path = std::string(ODAMOT_SOURCE_DIR) + "/config/launch/" + name + ".yaml";
+    const LaunchConfig c = LaunchConfig::load(path, {{"source", "/data/0017"}}, kBuiltins);
+    ASSERT_EQ(c.processes.size(), 5u) << name;
+    EXPECT_EQ(c.processes.front().name, "features");
+    EXPECT_EQ(c.processes.back().name, "player");
+    const std::vector<std::string>& features = c.processes.front().command;
+    EXPECT_EQ(features[2], "/repo/config/fast.yaml") << name;
+    // No URL anywhere: the default one, handed to every process.
+    EXPECT_THAT(features, ::testing::Contains(c.url));
+    EXPECT_THAT(c.url, HasSubstr("udpm://"));
+    EXPECT_THAT(c.processes.back().command, ::testing::Contains("/data/0017"));
+    for (const ProcessSpec& p : c.processes) {
+      for (const std::string& arg : p.command) EXPECT_EQ(arg.find("${"), std::string::npos) << p.name << ": " << arg;
+    }
+  }
+}
+
+TEST(LaunchConfig, CommandLineUrlAndPrefixWin) {
+  auto builtins = kBuiltins;
+  builtins["url"] = "udpm://239.255.76.67:9999?ttl=0";
+  builtins["prefix"] = "x_";
+  const LaunchConfig c = LaunchConfig::load(std::string(ODAMOT_SOURCE_DIR) + "/config/launch/lockstep.yaml", {}, builtins);
+  EXPECT_EQ(c.url, "udpm://239.255.76.67:9999?ttl=0");
+  EXPECT_EQ(c.channel_prefix, "x_");
+  EXPECT_THAT(c.processes[0].command, ::testing::Contains("x_"));
+}
+
+TEST(LaunchConfig, UnknownVariablesAndKeysAreErrorsNamingThem) {
+  const std::string bad_var = writeFile("bad_var.yaml",
+                                        "start_order: [a]\nprocesses:\n  a:\n    command: [x, '${nope}']\n");
+  EXPECT_THAT([&] { LaunchConfig::load(bad_var, {}, kBuiltins); },
+              ThrowsMessage<ConfigError>(HasSubstr("unknown variable '${nope}'")));
+  const std::string ok = writeFile("ok.yaml", "variables:\n  names: [v]\n  v: '${root}/x'\n"
+                                              "start_order: [a]\nprocesses:\n  a:\n    command: [x, '${v}']\n");
+  EXPECT_EQ(LaunchConfig::load(ok, {}, kBuiltins).processes[0].command[1], "/repo/x");
+  EXPECT_EQ(LaunchConfig::load(ok, {{"v", "y"}}, kBuiltins).processes[0].command[1], "y");
+  EXPECT_THAT([&] { LaunchConfig::load(ok, {{"w", "y"}}, kBuiltins); },
+              ThrowsMessage<ConfigError>(HasSubstr("'w' is not a variable")));
+  const std::string typo = writeFile("typo.yaml", "start_order: [a]\nprocesses:\n  a:\n    command: [x]\n    requird: false\n");
+  EXPECT_THAT([&] { LaunchConfig::load(typo, {}, kBuiltins); },
+              ThrowsMessage<ConfigError>(HasSubstr("processes.a.requird")));
+  const std::string missing = writeFile("missing.yaml", "start_order: [a, b]\nprocesses:\n  a:\n    command: [x]\n");
+  EXPECT_THAT([&] { LaunchConfig::load(missing, {}, kBuiltins); }, ThrowsMessage<ConfigError>(HasSubstr("b")));
+  const std::string env = writeFile("env.yaml", "start_order: [a]\nprocesses:\n  a:\n    command: [x]\n    env: [NOEQUALS]\n");
+  EXPECT_THAT([&] { LaunchConfig::load(env, {}, kBuiltins); }, ThrowsMessage<ConfigError>(HasSubstr("NAME=value")));
+}
+
+}  // namespace
+}  // namespace odamot::launch
