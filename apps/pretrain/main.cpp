@@ -1,11 +1,16 @@
 // odamot-pretrain: the offline side of the detector.
 //
 //   odamot-pretrain train --uiuc <dir> --out <model.yaml> [--rows 5 --cols 12]
-//       [--rounds 3] [--lambda 1] [--features fhog] [--eval]
+//       [--rounds 3] [--lambda 1] [--features fhog|minifv] [--eval]
+//       [--minifv-model <minifv.yaml> --minifv-step 4]
 //     Logistic regression with hard-negative mining (paper §5.2) on the UIUC
 //     car crops (pos/neg TrainImages), or with --source <spec> on labelled
 //     sequences (positives: ground-truth boxes; negatives: windows away from
 //     them). --eval reports held-out AP on the UIUC test sets.
+//     fhog: a rows x cols template, negatives mined over windows of its shape.
+//     minifv (from odamot-minifv-train; no grid, geometry 0x0): negatives and
+//     detections are multi-scale windows of the positives' median aspect,
+//     which the model file keeps in its source text ("window aspect 2.5").
 //   odamot-pretrain calibrate --model <dpm.xml|model.yaml> --category <name>
 //       --source <spec> [--source ...] --out <model.yaml>
 //     Fits Platt scaling per component on source-domain detections and saves
@@ -14,6 +19,8 @@
 //       --source <spec> [--source ...] [--every N] [--outside 0]
 //     Sliding-window AP (VOC, IoU 0.5 and 0.7) of a model on labelled images;
 //     --outside is how far (share of the filter) windows may hang outside.
+//     minifv models (calibrate, ap) need --minifv-model; --window-aspect
+//     overrides the aspect from the model's source text.
 //
 // Source specs: see datasets.hpp (uiuc-test:, uiuc-scale:, kitti:, mot:).
 // Deterministic: the only randomness is odamot::Rng with a fixed seed.
@@ -32,6 +39,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "datasets.hpp"
+#include "training.hpp"
 #include "odamot/common/error.hpp"
 #include "odamot/common/random.hpp"
 #include "odamot/detector.hpp"
@@ -77,7 +85,7 @@ Options parse(int argc, char** argv) {
   static const std::set<std::string> kFlags{"eval"};
   static const std::set<std::string> kKeys{"uiuc", "out", "rows", "cols", "rounds", "lambda", "features", "model",
                                            "category", "source", "every", "levels-per-octave",
-                                           "outside"};
+                                           "outside", "minifv-model", "minifv-step", "window-aspect"};
   Options o;
   if (argc < 2) throw std::invalid_argument("expected a command: train, calibrate or ap");
   o.command = argv[1];
@@ -97,12 +105,6 @@ Options parse(int argc, char** argv) {
   return o;
 }
 
-cv::Mat readImage(const std::string& path) {
-  cv::Mat image = cv::imread(path, cv::IMREAD_COLOR);
-  if (image.empty()) throw InputError(path, 0, "cannot read the image");
-  return image;
-}
-
 features::FhogParams fhogParams(const Options& o) {
   features::FhogParams p;
   p.levels_per_octave = o.integer("levels-per-octave", p.levels_per_octave);
@@ -111,7 +113,17 @@ features::FhogParams fhogParams(const Options& o) {
 
 std::unique_ptr<FeatureExtractor> makeExtractor(const std::string& kind, const Options& o) {
   if (kind == "fhog") return std::make_unique<features::FhogExtractor>(fhogParams(o));
-  throw std::invalid_argument("--features '" + kind + "': this build has 'fhog'");
+  if (kind == "minifv") {
+    if (!o.values.count("minifv-model")) {
+      throw std::invalid_argument("minifv features need --minifv-model <file> (the PCA + Gaussian written by "
+                                  "odamot-minifv-train)");
+    }
+    features::MiniFvParams p;
+    p.model = o.get("minifv-model");
+    p.step = o.integer("minifv-step", p.step);
+    return std::make_unique<features::MiniFvExtractor>(p);
+  }
+  throw std::invalid_argument("--features '" + kind + "': expected 'fhog' or 'minifv'");
 }
 
 CategoryModel loadModel(const std::string& path, const std::string& category) {
@@ -126,52 +138,6 @@ CategoryModel loadModel(const std::string& path, const std::string& category) {
   return detector::loadModelFile(path);
 }
 
-// Windows of the template's shape on a grid: cell sizes from `min_cell` up
-// to the image, `per_octave` per octave, stride one cell. Used to mine
-// negatives and to detect with features that have no dense scoring.
-std::vector<Box> windowGrid(int width, int height, const TemplateGeometry& g, double min_cell, int per_octave) {
-  std::vector<Box> boxes;
-  for (double cell = min_cell;; cell *= std::pow(2.0, 1.0 / per_octave)) {
-    const double w = g.cols * cell, h = g.rows * cell;
-    if (w > width + cell || h > height + cell) break;
-    for (double y = std::min(0.0, (height - h) / 2); y + h <= height + cell / 2; y += cell) {
-      for (double x = std::min(0.0, (width - w) / 2); x + w <= width + cell / 2; x += cell) {
-        boxes.push_back({x, y, w, h});
-      }
-    }
-  }
-  return boxes;
-}
-
-// Detections of a category model on one image.
-std::vector<Detection> detect(const FeatureExtractor& extractor, const FeatureMap& map, const CategoryModel& model,
-                              double max_outside_fraction) {
-  detector::SlidingWindowParams params;
-  params.max_outside_fraction = max_outside_fraction;
-  params.score_threshold = -1e9;  // AP needs the whole ranking
-  params.max_detections = 300;
-  if (model.feature_kind == "fhog") return detector::detectSlidingWindow(map, model, params);
-  std::vector<Box> boxes;
-  std::vector<double> scores, log_odds;
-  std::vector<int> components;
-  for (size_t c = 0; c < model.components.size(); ++c) {
-    const detector::LinearModel& m = model.components[c];
-    const std::vector<Box> grid = windowGrid(map.image_width, map.image_height, m.geometry, 4, 5);
-    const detector::ScoreMatrix s = detector::scoreWindows(extractor, map, grid, {&m});
-    for (size_t i = 0; i < grid.size(); ++i) {
-      boxes.push_back(clip(grid[i], map.image_width, map.image_height));
-      scores.push_back(s(static_cast<Eigen::Index>(i), 0));
-      log_odds.push_back(m.calibration ? m.calibration->a * scores.back() + m.calibration->b : scores.back());
-      components.push_back(static_cast<int>(c));
-    }
-  }
-  std::vector<Detection> out;
-  for (const int k : nonMaximumSuppression(boxes, log_odds, params.nms_iou, params.max_detections)) {
-    out.push_back({boxes[k], scores[k], log_odds[k], components[k]});
-  }
-  return out;
-}
-
 struct Evaluated {
   std::vector<detector::ImageGroundTruth> truth;
   std::vector<detector::ScoredBox> detections;
@@ -180,14 +146,23 @@ struct Evaluated {
   double seconds = 0;
 };
 
+// The candidate windows of a model: minifv scores them; fhog slides over its
+// pyramid instead (detect() ignores them).
+WindowShape detectionWindows(const CategoryModel& model, const Options& o) {
+  if (model.feature_kind == "fhog") return fhogWindows(model.components.front().geometry);
+  return minifvWindows(windowAspect(
+      model, o.values.count("window-aspect") ? std::optional<double>(o.real("window-aspect", 0)) : std::nullopt));
+}
+
 Evaluated runDetector(const FeatureExtractor& extractor, const CategoryModel& model,
                       const std::vector<LabeledImage>& images, const Options& o) {
+  const WindowShape windows = detectionWindows(model, o);
   Evaluated e;
   const auto start = std::chrono::steady_clock::now();
   for (size_t i = 0; i < images.size(); ++i) {
     const FeatureMap map = extractor.computeMap(readImage(images[i].path));
     e.truth.push_back({images[i].objects, images[i].ignored});
-    for (const Detection& d : detect(extractor, map, model, o.real("outside", 0.0))) {
+    for (const Detection& d : detect(extractor, map, model, windows, o.real("outside", 0.0))) {
       e.detections.push_back({static_cast<int>(i), d.box, d.log_odds});
       e.raw_scores.push_back(d.score);
       e.components.push_back(d.component);
@@ -270,15 +245,6 @@ int commandCalibrate(const Options& o) {
   return 0;
 }
 
-// One training sample source image with its positive boxes and the boxes
-// negatives must stay away from.
-struct TrainingImage {
-  std::string path;
-  bool flip = false;
-  std::vector<Box> positives;
-  std::vector<Box> avoid;
-};
-
 std::vector<TrainingImage> trainingImages(const Options& o) {
   std::vector<TrainingImage> out;
   if (o.values.count("uiuc")) {
@@ -297,120 +263,41 @@ std::vector<TrainingImage> trainingImages(const Options& o) {
   return out;
 }
 
+// The median width / height of the positive boxes.
+double medianAspect(const std::vector<TrainingImage>& images) {
+  std::vector<double> aspects;
+  for (const TrainingImage& t : images) {
+    for (const Box& b : t.positives) aspects.push_back(b.w / b.h);
+  }
+  if (aspects.empty()) throw std::invalid_argument("train: the training images have no positive boxes");
+  std::nth_element(aspects.begin(), aspects.begin() + aspects.size() / 2, aspects.end());
+  return aspects[aspects.size() / 2];
+}
+
 int commandTrain(const Options& o) {
-  const TemplateGeometry geometry{o.integer("rows", 5), o.integer("cols", 12)};
   const std::string kind = o.get("features", "fhog");
   const auto extractor = makeExtractor(kind, o);
-  const int dim = extractor->dimension(geometry);
-  const int rounds = o.integer("rounds", 3);
-  constexpr int kRandomNegativesPerImage = 10;
-  constexpr int kHardNegativesPerImage = 20;
-  constexpr double kHardMargin = -1.0;  // windows scoring above are "hard"
-  constexpr uint64_t kSeed = 20150907;
   const std::vector<TrainingImage> images = trainingImages(o);
-
-  // Maps and candidate negative windows of every image, computed once.
-  std::vector<FeatureMap> maps;
-  std::vector<std::vector<Box>> candidates;
-  int positives = 0;
-  for (const TrainingImage& t : images) {
-    cv::Mat image = readImage(t.path);
-    if (t.flip) cv::flip(image, image, 1);
-    maps.push_back(extractor->computeMap(image));
-    // Negatives come from every window away from labelled objects; a UIUC
-    // positive crop (positives but nothing to avoid) gives none.
-    std::vector<Box> grid;
-    if (t.positives.empty() || !t.avoid.empty()) {
-      for (const Box& b : windowGrid(image.cols, image.rows, geometry, 4, 5)) {
-        bool clear = true;
-        for (const Box& a : t.avoid) clear = clear && iou(a, b) < 0.3;
-        if (clear) grid.push_back(b);
-      }
-    }
-    candidates.push_back(std::move(grid));
-    positives += static_cast<int>(t.positives.size());
+  TrainingParams params;
+  params.rounds = o.integer("rounds", params.rounds);
+  params.regression.lambda = o.real("lambda", params.regression.lambda);
+  double aspect = 0;
+  if (kind == "fhog") {
+    params.geometry = {o.integer("rows", 5), o.integer("cols", 12)};
+    params.windows = fhogWindows(params.geometry);
+  } else {
+    aspect = medianAspect(images);
+    params.windows = minifvWindows(aspect);
   }
-
-  // Samples: positives, then random negatives, then mined ones.
-  std::vector<std::pair<int, int>> negatives;  // (image, candidate)
-  std::set<std::pair<int, int>> taken;
-  for (size_t i = 0; i < images.size(); ++i) {
-    Rng rng = Rng::forStream(kSeed, i, 0);
-    for (int k = 0; k < kRandomNegativesPerImage && !candidates[i].empty(); ++k) {
-      const std::pair<int, int> pick{static_cast<int>(i), static_cast<int>(rng.below(candidates[i].size()))};
-      if (taken.insert(pick).second) negatives.push_back(pick);
-    }
-  }
-  DescriptorMatrix positive_descriptors(positives, dim);
-  {
-    int row = 0;
-    for (size_t i = 0; i < images.size(); ++i) {
-      if (images[i].positives.empty()) continue;
-      const DescriptorMatrix d = extractor->pool(maps[i], images[i].positives, geometry);
-      positive_descriptors.middleRows(row, d.rows()) = d;
-      row += static_cast<int>(d.rows());
-    }
-  }
-  detector::LogisticRegressionParams lr;
-  lr.lambda = o.real("lambda", lr.lambda);
-  detector::LinearModel model;
-  model.feature_kind = kind;
-  model.geometry = geometry;
-  for (int round = 0; round <= rounds; ++round) {
-    if (round > 0) {
-      // Hard-negative mining: the highest-scoring windows of every image
-      // that the current model gets wrong by more than the margin.
-      size_t added = 0;
-      for (size_t i = 0; i < images.size(); ++i) {
-        if (candidates[i].empty()) continue;
-        const detector::ScoreMatrix s = detector::scoreWindows(*extractor, maps[i], candidates[i], {&model});
-        std::vector<std::pair<float, int>> hard;
-        for (Eigen::Index k = 0; k < s.rows(); ++k) {
-          if (s(k, 0) > kHardMargin && !taken.count({static_cast<int>(i), static_cast<int>(k)})) {
-            hard.emplace_back(-s(k, 0), static_cast<int>(k));
-          }
-        }
-        std::sort(hard.begin(), hard.end());
-        for (size_t h = 0; h < hard.size() && h < static_cast<size_t>(kHardNegativesPerImage); ++h) {
-          taken.insert({static_cast<int>(i), hard[h].second});
-          negatives.emplace_back(static_cast<int>(i), hard[h].second);
-          ++added;
-        }
-      }
-      std::printf("round %d: %zu hard negatives added\n", round, added);
-      if (added == 0) break;
-    }
-    DescriptorMatrix x(positives + static_cast<int>(negatives.size()), dim);
-    x.topRows(positives) = positive_descriptors;
-    std::vector<bool> labels(static_cast<size_t>(x.rows()), false);
-    std::fill(labels.begin(), labels.begin() + positives, true);
-    // Pool negatives image by image.
-    std::map<int, std::vector<std::pair<int, int>>> by_image;  // image -> (candidate, row)
-    for (size_t n = 0; n < negatives.size(); ++n) {
-      by_image[negatives[n].first].emplace_back(negatives[n].second, positives + static_cast<int>(n));
-    }
-    for (const auto& [image, list] : by_image) {
-      std::vector<Box> boxes;
-      for (const auto& [candidate, row] : list) boxes.push_back(candidates[static_cast<size_t>(image)][static_cast<size_t>(candidate)]);
-      const DescriptorMatrix d = extractor->pool(maps[static_cast<size_t>(image)], boxes, geometry);
-      for (size_t k = 0; k < list.size(); ++k) x.row(list[k].second) = d.row(static_cast<Eigen::Index>(k));
-    }
-    const auto start = std::chrono::steady_clock::now();
-    const detector::LogisticRegressionResult r = detector::trainLogisticRegression(
-        x, labels, lr, round > 0 ? &model.weights : nullptr, round > 0 ? model.bias : 0.0);
-    model.weights = r.weights;
-    model.bias = r.bias;
-    std::printf("round %d: %d positives, %zu negatives, %d L-BFGS iterations, objective %.3f, %.1f s\n", round,
-                positives, negatives.size(), r.iterations, r.objective,
-                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-  }
+  const detector::LinearModel model = trainLinearModel(*extractor, images, params);
 
   CategoryModel category;
   category.category = o.get("category", "car");
   category.feature_kind = kind;
   category.feature_params_hash = kind == "fhog" ? 0 : extractor->paramsHash();
-  category.source = "odamot-pretrain logistic regression, lambda " + std::to_string(lr.lambda) + ", " +
-                    std::to_string(rounds) + " mining rounds";
+  category.source = "odamot-pretrain logistic regression, lambda " + std::to_string(params.regression.lambda) +
+                    ", " + std::to_string(params.rounds) + " mining rounds";
+  if (kind != "fhog") category.source += ", " + windowAspectText(aspect);
   category.components.push_back(model);
   saveModelFile(o.required("out"), category);
   std::printf("wrote %s\n", o.required("out").c_str());
