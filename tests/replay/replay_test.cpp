@@ -86,15 +86,34 @@ TEST(Replay, SyntheticLockstepEqualsSingleProcessByteForByte) {
   EXPECT_EQ(multi, single);
 }
 
+// The INRIA person profile (config/pedestrian-inria.yaml's stages) with the
+// Platt calibration fitted on KITTI 0017 and detection threshold 0.3 of
+// docs/results.md ("oracle" row): the detector fires from frame 25 on, so the
+// first 32 frames compare real tracks, not empty files.
+std::string kittiFiringProfile() {
+  const std::string path = (scratchDir() / "kitti_inria.yaml").string();
+  std::ofstream(path) << "runtime:\n  opencv_threads: 1\n"
+                      << "detector:\n  model: " << kInria << "\n  category: pedestrian\n"
+                      << "  calibration: [1.7837, 5.5544, 4.1694, 19.3443]\n"
+                      << "features:\n  fhog:\n    levels_per_octave: 5\n    upsampled_octave: false\n"
+                      << "  proposals:\n    method: dense_windows\n"
+                      << "flow:\n  method: dis\n  dis_preset: fast\n"
+                      << "tracker:\n  odamot:\n    detection_threshold: 0.3\n";
+  return path;
+}
+
 TEST(Replay, KittiLockstepIsDeterministicAndEqualsSingleProcess) {
   ODAMOT_REQUIRE_SHARED("data/kitti_tracking/training/image_02/0017");
   const std::string source = (sharedDir() / "data/kitti_tracking/training/image_02/0017").string();
-  const std::string profile = std::string(ODAMOT_SOURCE_DIR) + "/config/pedestrian-inria.yaml";
   ASSERT_TRUE(fs::exists(kInria));
-  const LaunchRun a = lockstep("kitti_a", profile, source, 10);
-  const LaunchRun b = lockstep("kitti_b", profile, source, 10);
-  expectDeterministic(a, b, 10);
-  EXPECT_EQ(multiProcessResults(a, "pedestrian"), singleProcessResults("kitti_single", profile, source, 10));
+  const std::string profile = kittiFiringProfile();
+  constexpr int kFrames = 32;
+  const LaunchRun a = lockstep("kitti_a", profile, source, kFrames);
+  const LaunchRun b = lockstep("kitti_b", profile, source, kFrames);
+  expectDeterministic(a, b, kFrames);
+  const std::string single = singleProcessResults("kitti_single", profile, source, kFrames);
+  EXPECT_FALSE(single.empty()) << "odamot-run tracked nothing in " << kFrames << " frames of 0017";
+  EXPECT_EQ(multiProcessResults(a, "pedestrian"), single);
 }
 
 TEST(Replay, LcmLogplayerReplaysARecordedRunIntoTheNodes) {
