@@ -28,6 +28,24 @@ constexpr int kMinifvCellsHigh = 8;
 constexpr double kMinifvMinHeight = 20;
 const std::string kAspectKey = "window aspect ";
 
+// scoreWindows in batches, so that the pooled descriptors of the ~10^5
+// candidate windows of a large frame (2176 floats each for minifv) are never
+// all in memory at once.
+detector::ScoreMatrix scoreInBatches(const features::FeatureExtractor& extractor, const FeatureMap& map,
+                                     const std::vector<Box>& boxes,
+                                     const std::vector<const detector::LinearModel*>& models) {
+  constexpr size_t kBatch = 4096;
+  detector::ScoreMatrix scores(static_cast<Eigen::Index>(boxes.size()), static_cast<Eigen::Index>(models.size()));
+  for (size_t first = 0; first < boxes.size(); first += kBatch) {
+    const size_t count = std::min(kBatch, boxes.size() - first);
+    const std::vector<Box> batch(boxes.begin() + static_cast<std::ptrdiff_t>(first),
+                                 boxes.begin() + static_cast<std::ptrdiff_t>(first + count));
+    scores.middleRows(static_cast<Eigen::Index>(first), static_cast<Eigen::Index>(count)) =
+        detector::scoreWindows(extractor, map, batch, models);
+  }
+  return scores;
+}
+
 }  // namespace
 
 WindowShape fhogWindows(const features::TemplateGeometry& geometry) {
@@ -118,7 +136,7 @@ detector::LinearModel trainLinearModel(const features::FeatureExtractor& extract
       size_t added = 0;
       for (size_t i = 0; i < images.size(); ++i) {
         if (candidates[i].empty()) continue;
-        const detector::ScoreMatrix s = detector::scoreWindows(extractor, maps[i], candidates[i], {&model});
+        const detector::ScoreMatrix s = scoreInBatches(extractor, maps[i], candidates[i], {&model});
         std::vector<std::pair<float, int>> hard;
         for (Eigen::Index k = 0; k < s.rows(); ++k) {
           if (s(k, 0) > params.hard_margin && !taken.count({static_cast<int>(i), static_cast<int>(k)})) {
@@ -194,7 +212,7 @@ std::vector<Detection> detect(const features::FeatureExtractor& extractor, const
   const std::vector<Box> grid = windowGrid(map.image_width, map.image_height, windows);
   std::vector<const detector::LinearModel*> components;
   for (const detector::LinearModel& m : model.components) components.push_back(&m);
-  const detector::ScoreMatrix s = detector::scoreWindows(extractor, map, grid, components);
+  const detector::ScoreMatrix s = scoreInBatches(extractor, map, grid, components);
   std::vector<Box> boxes;
   std::vector<double> scores, log_odds;
   std::vector<int> component_of;
