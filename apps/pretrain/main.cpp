@@ -23,25 +23,23 @@
 //     overrides the aspect from the model's source text.
 //
 // Source specs: see datasets.hpp (uiuc-test:, uiuc-scale:, kitti:, mot:).
-// Deterministic: the only randomness is odamot::Rng with a fixed seed.
+// Deterministic: the only randomness is odamot::Rng with a fixed seed (training.cpp).
 
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <algorithm>
 #include <map>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
 
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 
 #include "datasets.hpp"
 #include "training.hpp"
-#include "odamot/common/error.hpp"
-#include "odamot/common/random.hpp"
 #include "odamot/detector.hpp"
 #include "odamot/features.hpp"
 
@@ -50,10 +48,8 @@ namespace {
 
 using detector::CategoryModel;
 using detector::Detection;
-using features::DescriptorMatrix;
 using features::FeatureExtractor;
 using features::FeatureMap;
-using features::TemplateGeometry;
 
 struct Options {
   std::string command;
