@@ -21,7 +21,7 @@ grace_period_s: 5
 
 variables:
   # The variables of this profile.
-  names: [config, mode, source, max_frames, ack_timeout_ms]
+  names: [config, mode, source, max_frames, pacing, ack_timeout_ms]
   # The pipeline profile every node reads.
   config: ${root}/config/fast.yaml
   # Tracker variant odamot, cit, cft or sort; "": the profile's own `mode`.
@@ -35,6 +35,10 @@ variables:
   # above the slowest frame (the paper profile's features take up to 4 s at
   # 1242 x 375 on two cores), so re-sends mean lost messages, not slow ones.
   ack_timeout_ms: "10000"
+  # The player's pacing: lockstep (frame t+1 after MODELS(t)) or window=K (at
+  # most K frames in flight: features and flow work ahead, still every frame
+  # in order, same outputs).
+  pacing: lockstep
 
 logger:
   # Record the output channels into ${run_dir}/outputs.lcmlog.
@@ -67,7 +71,7 @@ processes:
     required: true
   player:
     # Starts once the four stages report RUNNING, ends when they report FINISHED.
-    command: [odamot-player, --source, "${source}", --mode, lockstep, --ack-timeout-ms, "${ack_timeout_ms}", --max-frames, "${max_frames}",
+    command: [odamot-player, --source, "${source}", --mode, "${pacing}", --ack-timeout-ms, "${ack_timeout_ms}", --max-frames, "${max_frames}",
               --url, "${url}", --prefix, "${prefix}", --wait-for, "features,flow,tracker,learner"]
     # Environment entries NAME=value added to the launcher's.
     env: []

@@ -26,10 +26,13 @@ std::map<int, uint64_t> modelDigests(const LaunchRun& run) {
   return digestsPerFrame<model_set_t>(run.log(), run.prefix + "MODELS");
 }
 
+// config/launch/lockstep.yaml; `pacing` is the player's mode (lockstep or window=K).
 LaunchRun lockstep(const std::string& name, const std::string& profile, const std::string& source, int frames,
-                   const std::vector<std::string>& extra = {}) {
+                   const std::vector<std::string>& extra = {}, const std::string& pacing = "lockstep") {
   LaunchRun run = launch("lockstep", name,
-                         {{"config", profile}, {"source", source}, {"max_frames", std::to_string(frames)}}, extra);
+                         {{"config", profile}, {"source", source}, {"max_frames", std::to_string(frames)},
+                          {"pacing", pacing}},
+                         extra);
   EXPECT_EQ(run.exit_code, 0) << run.summary();
   return run;
 }
@@ -65,10 +68,11 @@ void expectDeterministic(const LaunchRun& a, const LaunchRun& b, int frames) {
   EXPECT_EQ(models_a, models_b);
 }
 
-TEST(Replay, SyntheticLockstepTwiceGivesIdenticalTracksAndModels) {
+TEST(Replay, SyntheticLockstepAndWindowedRunsGiveIdenticalTracksAndModels) {
   const SyntheticInputs& in = syntheticInputs();
   const LaunchRun a = lockstep("det_a", in.profile, in.sequence_dir, 10);
-  const LaunchRun b = lockstep("det_b", in.profile, in.sequence_dir, 10);
+  // Three frames in flight: features and flow work ahead, the outputs must not change.
+  const LaunchRun b = lockstep("det_b", in.profile, in.sequence_dir, 10, {}, "window=3");
   expectDeterministic(a, b, 10);
   // The run really tracked: the detector fired and the models moved.
   const auto recorded = nodes::readTrackLog(a.log(), a.prefix + "TRACKS");
