@@ -37,15 +37,18 @@ naming it), or on Ctrl-C (SIGINT to every process, SIGKILL after the grace perio
   --no-status        no live status line
 )";
 
-fs::path repoRoot() {
-  if (const char* root = std::getenv("ODAMOT_ROOT")) return root;
-  return ODAMOT_SOURCE_DIR;
-}
-
 fs::path selfDir(const char* argv0) {
   std::error_code ec;
   const fs::path self = fs::read_symlink("/proc/self/exe", ec);
   return ec ? fs::absolute(argv0).parent_path() : self.parent_path();
+}
+
+// $ODAMOT_ROOT, else the checkout this build/bin belongs to, else the one it was built from.
+fs::path repoRoot(const fs::path& bin) {
+  if (const char* root = std::getenv("ODAMOT_ROOT")) return root;
+  const fs::path checkout = bin.parent_path().parent_path();
+  if (fs::exists(checkout / "config" / "launch")) return checkout;
+  return ODAMOT_SOURCE_DIR;
 }
 
 std::string defaultRunId(const std::string& profile) {
@@ -104,13 +107,20 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    const fs::path root = repoRoot();
+    const fs::path bin = selfDir(argv[0]);
+    const fs::path root = repoRoot(bin);
     const fs::path file = fs::exists(profile) ? fs::path(profile) : root / "config" / "launch" / (profile + ".yaml");
+    if (!fs::exists(file)) {
+      std::string known;
+      for (const auto& entry : fs::directory_iterator(root / "config" / "launch")) {
+        if (entry.path().extension() == ".yaml") known += (known.empty() ? "" : ", ") + entry.path().stem().string();
+      }
+      throw ConfigError("no launch profile '" + profile + "' (" + file.string() + "); profiles: " + known);
+    }
     const std::string name = file.stem().string();
     const fs::path run_dir = fs::absolute(fs::path(logs.empty() ? (root / "logs").string() : logs) /
                                           (run_id.empty() ? defaultRunId(name) : run_id));
     fs::create_directories(run_dir);
-    const fs::path bin = selfDir(argv[0]);
     const std::map<std::string, std::string> builtins{
         {"root", root.string()}, {"bin", bin.string()}, {"run_dir", run_dir.string()}, {"url", url}, {"prefix", prefix}};
     launch::LaunchConfig config = launch::LaunchConfig::load(file.string(), overrides, builtins);
