@@ -170,5 +170,22 @@ TEST(Faults, KillingARequiredNodeMidRunStopsTheSetAndNamesIt) {
   }
 }
 
+TEST(Faults, AProcessThatIgnoresSigintIsKilledAfterTheGracePeriod) {
+  // Real processes without a heartbeat: one ignores SIGINT, a required one fails.
+  const fs::path file = scratchDir() / "stubborn.yaml";
+  std::ofstream(file) << "grace_period_s: 1\nlogger:\n  enabled: false\n"
+                      << "start_order: [stubborn, failing]\nprocesses:\n"
+                      << "  stubborn:\n    command: [bash, -c, \"trap '' INT; sleep 60\"]\n    required: false\n"
+                      << "  failing:\n    command: [bash, -c, 'sleep 0.5; echo giving up >&2; exit 3']\n";
+  const auto start = std::chrono::steady_clock::now();
+  const LaunchRun run = launch(file.string(), "stubborn", {}, {}, seconds(30));
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_LT(std::chrono::steady_clock::now() - start, seconds(20));
+  const std::string summary = run.summary();
+  EXPECT_THAT(summary, HasSubstr("FAILED: required process 'failing' exited with code 3"));
+  EXPECT_THAT(summary, HasSubstr("process stubborn: was killed by signal 9"));
+  EXPECT_THAT(readFile(run.run_dir / "failing.log"), HasSubstr("failing err| giving up"));
+}
+
 }  // namespace
 }  // namespace odamot::testing
