@@ -13,6 +13,7 @@
 #include "odamot/io/kitti_labels.hpp"
 #include "odamot/nodes/stage_timing.hpp"
 #include "odamot/nodes/track_log.hpp"
+#include "odamot/pipeline/results.hpp"
 #include "odamot/transport/channels.hpp"
 
 namespace {
@@ -66,7 +67,7 @@ int main(int argc, char** argv) {
     if (out.empty()) out = ".";
     std::filesystem::create_directories(out);
     const std::string file = (std::filesystem::path(out) / (recorded.sequence + ".txt")).string();
-    odamot::io::writeKittiResults(file, odamot::nodes::kittiResultRows(recorded.frames, cls == "car" ? "Car" : "Pedestrian"));
+    odamot::io::writeKittiResults(file, odamot::nodes::kittiResultRows(recorded.frames, odamot::pipeline::kittiTypeName(cls)));
     std::cout << "odamot-log-results: " << recorded.frames.size() << " frames of " << recorded.sequence << " ("
               << recorded.repeats << " re-sent copies skipped) -> " << file << "\n";
     return 0;

@@ -18,6 +18,7 @@
 #include "odamot/io/kitti_labels.hpp"
 #include "odamot/io/mot_format.hpp"
 #include "odamot/io/sequence_source.hpp"
+#include "odamot/pipeline/results.hpp"
 #include "odamot/pipeline/sequential_pipeline.hpp"
 #include "run_evaluation.hpp"
 
@@ -114,28 +115,14 @@ int main(int argc, char** argv) {
     Progress progress(source->frameCount());
     std::vector<io::KittiObject> kitti_rows;
     std::vector<io::MotObject> mot_rows;
-    const std::string type = params.detector.category == "car" ? "Car" : "Pedestrian";
+    const std::string type = pipeline::kittiTypeName(params.detector.category);
     int done = 0;
     pipe.run(*source, [&](const pipeline::FeatureFrame&, const pipeline::TrackFrame& tracks,
                           const pipeline::ModelFrame& models) {
-      for (const auto& t : tracks.tracks) {
-        if (t.state != tracking::TrackState::kTracked) continue;
-        if (kind == io::SourceKind::kMot) {
-          io::MotObject row;
-          row.frame = tracks.header.frame + 1;
-          row.id = t.id;
-          row.box = t.box;
-          row.confidence = t.score;
-          mot_rows.push_back(row);
-        } else {
-          io::KittiObject row;
-          row.frame = tracks.header.frame;
-          row.id = t.id;
-          row.type = type;
-          row.box = t.box;
-          row.score = t.score;
-          kitti_rows.push_back(row);
-        }
+      if (kind == io::SourceKind::kMot) {
+        pipeline::appendMotResults(tracks, mot_rows);
+      } else {
+        pipeline::appendKittiResults(tracks, type, kitti_rows);
       }
       progress.update(++done, static_cast<int>(models.models.targets.size()));
     });

@@ -1,5 +1,7 @@
 #include "odamot/nodes/track_log.hpp"
 
+#include "odamot/pipeline/results.hpp"
+
 #include <filesystem>
 #include <map>
 
@@ -54,18 +56,7 @@ RecordedTracks readTrackLog(const std::string& path, const std::string& channel)
 std::vector<io::KittiObject> kittiResultRows(const std::vector<pipeline::TrackFrame>& frames,
                                              const std::string& type) {
   std::vector<io::KittiObject> rows;
-  for (const pipeline::TrackFrame& f : frames) {
-    for (const tracking::TrackedObject& t : f.tracks) {
-      if (t.state != tracking::TrackState::kTracked) continue;
-      io::KittiObject row;
-      row.frame = f.header.frame;
-      row.id = t.id;
-      row.type = type;
-      row.box = t.box;
-      row.score = t.score;
-      rows.push_back(row);
-    }
-  }
+  for (const pipeline::TrackFrame& f : frames) pipeline::appendKittiResults(f, type, rows);
   return rows;
 }
 

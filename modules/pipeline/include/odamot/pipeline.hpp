@@ -4,5 +4,6 @@
 // C++ (no LCM), shared by the LCM nodes and the single-process runner.
 #include "odamot/pipeline/frames.hpp"
 #include "odamot/pipeline/params.hpp"
+#include "odamot/pipeline/results.hpp"
 #include "odamot/pipeline/sequential_pipeline.hpp"
 #include "odamot/pipeline/stages.hpp"
