@@ -8,7 +8,7 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${1:?usage: scripts/demo.sh <build-dir> [--source VIDEO] [--config PROFILE] [launch options]}"
 shift
 source_video=/usr/share/doc/opencv-doc/examples/data/vtest.avi
-config="$root/config/pedestrian-inria.yaml"
+config="$root/config/demo-vtest.yaml"
 launch_args=()
 while [ $# -gt 0 ]; do
   case "$1" in
