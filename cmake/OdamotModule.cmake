@@ -5,7 +5,11 @@ set(ODAMOT_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
 function(odamot_target_defaults target)
   target_compile_options(${target} PRIVATE ${ODAMOT_WARNINGS})
   if(ODAMOT_SANITIZE)
-    target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer
+    # UBSan's vptr check is off: it misfires inside LCM's own callback
+    # trampoline (lcm-cpp-impl.hpp, LCMMHUntypedSubscription::cb_func) on
+    # every received message, even in a 12-line program that only subscribes
+    # and publishes on memq:// against the wheel's liblcm.
+    target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-sanitize=vptr -fno-omit-frame-pointer
                                              -fno-sanitize-recover=undefined)
     target_link_options(${target} PRIVATE -fsanitize=address,undefined)
   endif()
