@@ -21,13 +21,7 @@ using testing::readText;
 using testing::writeText;
 
 std::string errorReading(const std::string& content) {
-  const auto path = writeText(freshTestDir() / "0000.txt", content);
-  try {
-    readKittiFile(path);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
+  return testing::inputErrorOf([](const std::string& path) { readKittiFile(path); }, "0000.txt", content);
 }
 
 const char* const kGtRow =

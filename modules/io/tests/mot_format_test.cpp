@@ -18,13 +18,7 @@ using testing::readText;
 using testing::writeText;
 
 std::string errorReading(const std::string& content) {
-  const auto path = writeText(freshTestDir() / "gt.txt", content);
-  try {
-    readMotFile(path);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
+  return testing::inputErrorOf([](const std::string& path) { readMotFile(path); }, "gt.txt", content);
 }
 
 TEST(MotFormat, ReadsRowsOfEveryLayout) {

@@ -9,6 +9,8 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include "odamot/common/error.hpp"
+
 namespace odamot::io::testing {
 
 // A new empty folder under the gtest temp dir, named after the running test
@@ -31,6 +33,19 @@ inline std::string writeText(const std::filesystem::path& path, const std::strin
   std::filesystem::create_directories(path.parent_path());
   std::ofstream(path, std::ios::binary) << text;
   return path.string();
+}
+
+// The message of the InputError that `read` throws for `content` saved as
+// `file_name` in a fresh folder, or "" when it reads the file without error.
+template <class Reader>
+std::string inputErrorOf(const Reader& read, const std::string& file_name, const std::string& content) {
+  const auto path = writeText(freshTestDir() / file_name, content);
+  try {
+    read(path);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
 }
 
 inline std::string readText(const std::filesystem::path& path) {
