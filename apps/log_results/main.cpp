@@ -10,6 +10,7 @@
 #include <iostream>
 #include <string>
 
+#include "odamot/common/command_line.hpp"
 #include "odamot/io/kitti_labels.hpp"
 #include "odamot/nodes/stage_timing.hpp"
 #include "odamot/nodes/track_log.hpp"
@@ -29,29 +30,20 @@ const char* const kUsage =
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string log, out, channel = "TRACKS", prefix, cls = "pedestrian";
+  std::string log, out, channel, prefix, cls;
   bool timing = false;
   try {
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      if (a == "-h" || a == "--help") {
-        std::cout << kUsage;
-        return 0;
-      }
-      if (a == "--timing") {
-        timing = true;
-        continue;
-      }
-      if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
-      const std::string v = argv[++i];
-      if (a == "--log") log = v;
-      else if (a == "--out") out = v;
-      else if (a == "--channel") channel = v;
-      else if (a == "--prefix") prefix = v;
-      else if (a == "--class") cls = v;
-      else throw std::invalid_argument("unknown option " + a);
+    const odamot::CommandLine cl(argc, argv, 1, {"log", "out", "channel", "prefix", "class"}, {"timing", "help"});
+    if (cl.flag("help")) {
+      std::cout << kUsage;
+      return 0;
     }
-    if (log.empty()) throw std::invalid_argument("--log FILE is required");
+    log = cl.required("log");
+    out = cl.get("out");
+    channel = cl.get("channel", "TRACKS");
+    prefix = cl.get("prefix");
+    cls = cl.get("class", "pedestrian");
+    timing = cl.flag("timing");
     if (cls != "pedestrian" && cls != "car") throw std::invalid_argument("--class: expected pedestrian or car, got " + cls);
   } catch (const std::exception& e) {
     std::cerr << "odamot-log-results: " << e.what() << "\n\n" << kUsage;

@@ -12,6 +12,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "odamot/common/command_line.hpp"
 #include "odamot/io/sequence_source.hpp"
 #include "odamot/nodes/track_log.hpp"
 #include "odamot/transport/channels.hpp"
@@ -38,22 +39,16 @@ int main(int argc, char** argv) {
   using namespace odamot;
   std::string log, source, out, prefix, summary;
   try {
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      if (a == "-h" || a == "--help") {
-        std::cout << kUsage;
-        return 0;
-      }
-      if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
-      const std::string v = argv[++i];
-      if (a == "--log") log = v;
-      else if (a == "--source") source = v;
-      else if (a == "--out") out = v;
-      else if (a == "--prefix") prefix = v;
-      else if (a == "--summary") summary = v;
-      else throw std::invalid_argument("unknown option " + a);
+    const CommandLine cl(argc, argv, 1, {"log", "source", "out", "prefix", "summary"}, {"help"});
+    if (cl.flag("help")) {
+      std::cout << kUsage;
+      return 0;
     }
-    if (log.empty() || source.empty() || out.empty()) throw std::invalid_argument("--log, --source and --out are required");
+    log = cl.required("log");
+    source = cl.required("source");
+    out = cl.required("out");
+    prefix = cl.get("prefix");
+    summary = cl.get("summary");
   } catch (const std::exception& e) {
     std::cerr << "odamot-overlay: " << e.what() << "\n\n" << kUsage;
     return 2;

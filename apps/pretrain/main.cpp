@@ -25,14 +25,12 @@
 // Source specs: see datasets.hpp (uiuc-test:, uiuc-scale:, kitti:, mot:).
 // Deterministic: the only randomness is odamot::Rng with a fixed seed (training.cpp).
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
-#include <algorithm>
-#include <map>
 #include <optional>
-#include <set>
 #include <string>
 #include <vector>
 
@@ -40,6 +38,7 @@
 
 #include "datasets.hpp"
 #include "training.hpp"
+#include "odamot/common/command_line.hpp"
 #include "odamot/detector.hpp"
 #include "odamot/features.hpp"
 
@@ -51,54 +50,14 @@ using detector::Detection;
 using features::FeatureExtractor;
 using features::FeatureMap;
 
-struct Options {
-  std::string command;
-  std::map<std::string, std::vector<std::string>> values;
-  std::set<std::string> flags;
-
-  std::string get(const std::string& key, const std::string& fallback = "") const {
-    const auto it = values.find(key);
-    return it == values.end() ? fallback : it->second.back();
-  }
-  std::string required(const std::string& key) const {
-    const auto it = values.find(key);
-    if (it == values.end()) throw std::invalid_argument("missing --" + key);
-    return it->second.back();
-  }
-  std::vector<std::string> all(const std::string& key) const {
-    const auto it = values.find(key);
-    return it == values.end() ? std::vector<std::string>{} : it->second;
-  }
-  int integer(const std::string& key, int fallback) const {
-    return values.count(key) ? std::stoi(get(key)) : fallback;
-  }
-  double real(const std::string& key, double fallback) const {
-    return values.count(key) ? std::stod(get(key)) : fallback;
-  }
-};
+using Options = CommandLine;
 
 Options parse(int argc, char** argv) {
-  static const std::set<std::string> kFlags{"eval"};
-  static const std::set<std::string> kKeys{"uiuc", "out", "rows", "cols", "rounds", "lambda", "features", "model",
-                                           "category", "source", "every", "levels-per-octave",
-                                           "outside", "minifv-model", "minifv-step", "window-aspect"};
-  Options o;
   if (argc < 2) throw std::invalid_argument("expected a command: train, calibrate or ap");
-  o.command = argv[1];
-  for (int i = 2; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (arg.rfind("--", 0) != 0) throw std::invalid_argument("unexpected argument '" + arg + "'");
-    const std::string key = arg.substr(2);
-    if (kFlags.count(key)) {
-      o.flags.insert(key);
-    } else if (kKeys.count(key)) {
-      if (i + 1 >= argc) throw std::invalid_argument("--" + key + " needs a value");
-      o.values[key].push_back(argv[++i]);
-    } else {
-      throw std::invalid_argument("unknown option '" + arg + "'");
-    }
-  }
-  return o;
+  return CommandLine(argc, argv, 2,
+                     {"uiuc", "out", "rows", "cols", "rounds", "lambda", "features", "model", "category", "source",
+                      "every", "levels-per-octave", "outside", "minifv-model", "minifv-step", "window-aspect"},
+                     {"eval"});
 }
 
 features::FhogParams fhogParams(const Options& o) {
@@ -110,7 +69,7 @@ features::FhogParams fhogParams(const Options& o) {
 std::unique_ptr<FeatureExtractor> makeExtractor(const std::string& kind, const Options& o) {
   if (kind == "fhog") return std::make_unique<features::FhogExtractor>(fhogParams(o));
   if (kind == "minifv") {
-    if (!o.values.count("minifv-model")) {
+    if (!o.has("minifv-model")) {
       throw std::invalid_argument("minifv features need --minifv-model <file> (the PCA + Gaussian written by "
                                   "odamot-minifv-train)");
     }
@@ -147,7 +106,7 @@ struct Evaluated {
 WindowShape detectionWindows(const CategoryModel& model, const Options& o) {
   if (model.feature_kind == "fhog") return fhogWindows(model.components.front().geometry);
   return minifvWindows(windowAspect(
-      model, o.values.count("window-aspect") ? std::optional<double>(o.real("window-aspect", 0)) : std::nullopt));
+      model, o.has("window-aspect") ? std::optional<double>(o.real("window-aspect", 0)) : std::nullopt));
 }
 
 Evaluated runDetector(const FeatureExtractor& extractor, const CategoryModel& model,
@@ -243,14 +202,14 @@ int commandCalibrate(const Options& o) {
 
 std::vector<TrainingImage> trainingImages(const Options& o) {
   std::vector<TrainingImage> out;
-  if (o.values.count("uiuc")) {
+  if (o.has("uiuc")) {
     // Positives are the whole 100x40 crops and their mirror images.
     for (const std::string& path : uiucTrainImages(o.required("uiuc"), true)) {
       for (const bool flip : {false, true}) out.push_back({path, flip, {Box{0, 0, 100, 40}}, {}});
     }
     for (const std::string& path : uiucTrainImages(o.required("uiuc"), false)) out.push_back({path, false, {}, {}});
   }
-  for (const LabeledImage& image : o.values.count("source") ? sources(o) : std::vector<LabeledImage>{}) {
+  for (const LabeledImage& image : o.has("source") ? sources(o) : std::vector<LabeledImage>{}) {
     TrainingImage t{image.path, false, image.objects, image.objects};
     t.avoid.insert(t.avoid.end(), image.ignored.begin(), image.ignored.end());
     out.push_back(t);
@@ -297,7 +256,7 @@ int commandTrain(const Options& o) {
   category.components.push_back(model);
   saveModelFile(o.required("out"), category);
   std::printf("wrote %s\n", o.required("out").c_str());
-  if (o.flags.count("eval") && o.values.count("uiuc")) {
+  if (o.flag("eval") && o.has("uiuc")) {
     std::printf("| source | images | objects | AP@0.5 | AP@0.7 | recall@0.5 | s/image |\n|---|---|---|---|---|---|---|\n");
     for (const std::string& spec : {"uiuc-test:" + o.required("uiuc"), "uiuc-scale:" + o.required("uiuc")}) {
       const std::vector<LabeledImage> test = loadLabeledImages(spec, GroundTruthRules{}, 1);
@@ -315,10 +274,11 @@ int main(int argc, char** argv) {
   try {
     cv::setNumThreads(1);
     const Options o = parse(argc, argv);
-    if (o.command == "train") return commandTrain(o);
-    if (o.command == "calibrate") return commandCalibrate(o);
-    if (o.command == "ap") return commandAp(o);
-    throw std::invalid_argument("unknown command '" + o.command + "': expected train, calibrate or ap");
+    const std::string command = argv[1];
+    if (command == "train") return commandTrain(o);
+    if (command == "calibrate") return commandCalibrate(o);
+    if (command == "ap") return commandAp(o);
+    throw std::invalid_argument("unknown command '" + command + "': expected train, calibrate or ap");
   } catch (const std::exception& e) {
     std::cerr << "odamot-pretrain: " << e.what() << "\n";
     return 1;

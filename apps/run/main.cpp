@@ -14,6 +14,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "odamot/common/command_line.hpp"
 #include "odamot/common/error.hpp"
 #include "odamot/io/kitti_labels.hpp"
 #include "odamot/io/mot_format.hpp"
@@ -43,27 +44,18 @@ void usage(std::ostream& os) {
 }
 
 Options parse(int argc, char** argv) {
-  Options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
-      return argv[++i];
-    };
-    if (a == "--config") o.config = value();
-    else if (a == "--source") o.source = value();
-    else if (a == "--mode") o.mode = value();
-    else if (a == "--out") o.out = value();
-    else if (a == "--max-frames") o.max_frames = std::stoi(value());
-    else if (a == "--set") o.overrides.push_back(value());
-    else if (a == "-h" || a == "--help") {
-      usage(std::cout);
-      std::exit(0);
-    } else {
-      throw std::invalid_argument("unknown argument '" + a + "'");
-    }
+  const odamot::CommandLine cl(argc, argv, 1, {"config", "source", "mode", "out", "max-frames", "set"}, {"help"});
+  if (cl.flag("help")) {
+    usage(std::cout);
+    std::exit(0);
   }
-  if (o.source.empty()) throw std::invalid_argument("--source is required");
+  Options o;
+  o.config = cl.get("config", o.config);
+  o.source = cl.required("source");
+  o.mode = cl.get("mode");
+  o.out = cl.get("out", o.out);
+  o.max_frames = cl.integer("max-frames", o.max_frames);
+  o.overrides = cl.all("set");
   return o;
 }
 
