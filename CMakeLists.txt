@@ -46,6 +46,10 @@ if(ODAMOT_BUILD_TESTS)
   get_filename_component(_shared_abs "${ODAMOT_SHARED_DIR}" ABSOLUTE)
   target_compile_definitions(odamot_test_support INTERFACE ODAMOT_SHARED_DIR="${_shared_abs}"
                              ODAMOT_SOURCE_DIR="${CMAKE_SOURCE_DIR}" ODAMOT_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  # gtest's main with a temporary folder per test process (tests/support/src/test_main.cpp).
+  add_library(odamot_test_main STATIC ${CMAKE_SOURCE_DIR}/tests/support/src/test_main.cpp)
+  target_link_libraries(odamot_test_main PUBLIC GTest::gtest)
+  odamot_target_defaults(odamot_test_main)
 endif()
 
 add_subdirectory(lcmtypes)

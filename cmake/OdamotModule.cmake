@@ -55,7 +55,7 @@ function(odamot_add_tests name)
   set(target test_${name})
   add_executable(${target} ${ARG_SOURCES})
   target_link_libraries(${target} PRIVATE ${ARG_LIBS} odamot::test_support GTest::gtest GTest::gmock
-                                          GTest::gtest_main)
+                                          odamot_test_main)
   odamot_target_defaults(${target})
   gtest_discover_tests(${target}
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
