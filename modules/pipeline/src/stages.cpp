@@ -115,19 +115,8 @@ TrackFrame TrackerStage::process(const FeatureFrame& features, const FlowFrame& 
   const tracking::LinearAppearanceScorer scorer(*extractor_, features.map, models.models);
   const std::vector<Box> boxes = features.proposalBoxes();
   if (mode_ == Mode::kSort) {
-    const auto scores = scorer.scoreCategory(boxes);
-    std::vector<Box> candidates;
-    std::vector<double> probabilities;
-    for (std::size_t i = 0; i < boxes.size(); ++i) {
-      if (scores[i].probability > params_.sort_detection_threshold) {
-        candidates.push_back(boxes[i]);
-        probabilities.push_back(scores[i].probability);
-      }
-    }
-    std::vector<tracking::Detection> detections;
-    for (int i : nonMaximumSuppression(candidates, probabilities, params_.sort_detection_nms_iou)) {
-      detections.push_back({candidates[i], probabilities[i]});
-    }
+    const std::vector<tracking::Detection> detections = tracking::detectionsAbove(
+        boxes, scorer.scoreCategory(boxes), params_.sort_detection_threshold, params_.sort_detection_nms_iou);
     out.tracks = sort_.update(detections);
     roundToWirePrecision(out);
     return out;

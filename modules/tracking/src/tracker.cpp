@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "odamot/common/random.hpp"
+#include "odamot/tracking/detections.hpp"
 
 namespace odamot::tracking {
 namespace {
@@ -132,26 +133,17 @@ void Tracker::detectNewTargets(const FrameInput& in, const AppearanceScorer& sco
   const std::vector<CategoryScore> scores = scorer.scoreCategory(in.proposals);
   proposal_scores_.clear();
   for (const auto& c : scores) proposal_scores_.push_back(c.probability);
-  std::vector<Box> candidates;
-  std::vector<double> probabilities;
-  std::vector<int> components;
-  for (std::size_t i = 0; i < in.proposals.size(); ++i) {
-    if (scores[i].probability > params_.detection_threshold && in.proposals[i].isValid()) {
-      candidates.push_back(in.proposals[i]);
-      probabilities.push_back(scores[i].probability);
-      components.push_back(scores[i].component);
-    }
-  }
-  for (int i : nonMaximumSuppression(candidates, probabilities, params_.detection_nms_iou)) {
-    const Box& box = candidates[i];
+  for (const Detection& d : detectionsAbove(in.proposals, scores, params_.detection_threshold,
+                                           params_.detection_nms_iou)) {
+    const Box& box = d.box;
     const bool overlaps = std::any_of(targets_.begin(), targets_.end(), [&](const auto& t) {
       return t->state != TrackState::kEnded && iou(t->box, box) > params_.new_target_max_iou;
     });
     if (overlaps) continue;
     const int id = next_id_++;
     auto t = std::unique_ptr<Target>(new Target{
-        id, components[i], ParticleFilter(params_.particle_filter, box, static_cast<uint64_t>(params_.seed), id, in.frame),
-        TrackState::kTracked, box, probabilities[i], 0, true});
+        id, d.component, ParticleFilter(params_.particle_filter, box, static_cast<uint64_t>(params_.seed), id, in.frame),
+        TrackState::kTracked, box, d.score, 0, true});
     targets_.push_back(std::move(t));
   }
 }

@@ -5,14 +5,10 @@
 #include <Eigen/Core>
 
 #include "odamot/common/config.hpp"
+#include "odamot/tracking/detections.hpp"
 #include "odamot/tracking/tracked_object.hpp"
 
 namespace odamot::tracking {
-
-struct Detection {
-  Box box;
-  double score = 0;
-};
 
 struct SortParams {
   // Minimum IoU between a prediction and a detection to associate them.
