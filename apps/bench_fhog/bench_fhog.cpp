@@ -51,8 +51,14 @@ void BM_FhogMap(benchmark::State& state) {
   state.counters["levels"] = static_cast<double>(levels);
   state.counters["message_MB"] = static_cast<double>(bytes) / 1e6;
 }
-BENCHMARK(BM_FhogMap)->ArgNames({"per_octave", "upsampled"})
-    ->Args({10, 1})->Args({10, 0})->Args({5, 1})->Args({5, 0})->Args({3, 0})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FhogMap)
+    ->ArgNames({"per_octave", "upsampled"})
+    ->Args({10, 1})
+    ->Args({10, 0})
+    ->Args({5, 1})
+    ->Args({5, 0})
+    ->Args({3, 0})
+    ->Unit(benchmark::kMillisecond);
 
 void BM_Quantize(benchmark::State& state) {
   const FeatureMap map = FhogExtractor(params(10, true)).computeMap(kittiFrame());
@@ -82,8 +88,8 @@ BENCHMARK(BM_Pool4000)->ArgNames({"rows", "cols"})->Args({4, 11})->Args({15, 5})
 // One filter of the car model's size (4x11) over every level of the pyramid,
 // or `filters` of them in one product per level.
 void BM_ScoreDensePyramid(benchmark::State& state) {
-  const FeatureMap map = FhogExtractor(params(static_cast<int>(state.range(0)), state.range(1) != 0))
-                             .computeMap(kittiFrame());
+  const FeatureMap map =
+      FhogExtractor(params(static_cast<int>(state.range(0)), state.range(1) != 0)).computeMap(kittiFrame());
   std::vector<GridFilter> filters(static_cast<size_t>(state.range(2)));
   cv::RNG rng(1);
   for (GridFilter& f : filters) {
@@ -95,8 +101,13 @@ void BM_ScoreDensePyramid(benchmark::State& state) {
     for (const FeatureLevel& level : map.levels) benchmark::DoNotOptimize(scoreDense(level, filters, 2, 5));
   }
 }
-BENCHMARK(BM_ScoreDensePyramid)->ArgNames({"per_octave", "upsampled", "filters"})
-    ->Args({10, 1, 6})->Args({5, 0, 1})->Args({5, 0, 2})->Args({3, 0, 1})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ScoreDensePyramid)
+    ->ArgNames({"per_octave", "upsampled", "filters"})
+    ->Args({10, 1, 6})
+    ->Args({5, 0, 1})
+    ->Args({5, 0, 2})
+    ->Args({3, 0, 1})
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

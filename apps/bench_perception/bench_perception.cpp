@@ -126,7 +126,11 @@ void BM_FhogMap(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(extractor.computeMap(frame()));
   state.counters["message_MB"] = static_cast<double>(encodedLevelsBytes(quantize(extractor.computeMap(frame())))) / 1e6;
 }
-BENCHMARK(BM_FhogMap)->ArgNames({"per_octave", "upsampled"})->Args({10, 1})->Args({5, 0})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FhogMap)
+    ->ArgNames({"per_octave", "upsampled"})
+    ->Args({10, 1})
+    ->Args({5, 0})
+    ->Unit(benchmark::kMillisecond);
 
 void BM_MiniFvMap(benchmark::State& state) {
   const MiniFvExtractor extractor(miniFvModel(), static_cast<int>(state.range(0)));
@@ -268,7 +272,11 @@ void BM_DenseWindows(benchmark::State& state) {
   for (auto _ : state) count = generator.propose({frame(), &map, 0}).size();
   state.counters["boxes"] = static_cast<double>(count);
 }
-BENCHMARK(BM_DenseWindows)->ArgNames({"per_octave", "upsampled"})->Args({10, 1})->Args({5, 0})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DenseWindows)
+    ->ArgNames({"per_octave", "upsampled"})
+    ->Args({10, 1})
+    ->Args({5, 0})
+    ->Unit(benchmark::kMillisecond);
 
 // The fast profile's whole per-frame perception: fhog map, dense windows, DIS (fast).
 void BM_FastProfileFrame(benchmark::State& state) {
@@ -284,7 +292,11 @@ void BM_FastProfileFrame(benchmark::State& state) {
     benchmark::DoNotOptimize(flow.compute(framePair().first, framePair().second));
   }
 }
-BENCHMARK(BM_FastProfileFrame)->ArgNames({"per_octave", "upsampled"})->Args({10, 1})->Args({5, 0})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FastProfileFrame)
+    ->ArgNames({"per_octave", "upsampled"})
+    ->Args({10, 1})
+    ->Args({5, 0})
+    ->Unit(benchmark::kMillisecond);
 #endif
 
 }  // namespace

@@ -46,8 +46,8 @@ struct DenseSetup {
 
 // per_octave 0: the model's own interval (INRIA person 5, VOC car 10).
 DenseSetup denseSetup(bool car, bool upsampled, int per_octave) {
-  const std::string path = car ? sharedDir() + "/models/dpm-voc2007/car.xml"
-                               : "/usr/share/doc/opencv-doc/examples/dpm/data/inriaperson.xml";
+  const std::string path =
+      car ? sharedDir() + "/models/dpm-voc2007/car.xml" : "/usr/share/doc/opencv-doc/examples/dpm/data/inriaperson.xml";
   const auto imported = odamot::detector::importDpmModel(path, car ? "car" : "pedestrian");
   DenseSetup s;
   s.filters = odamot::detector::gridFilters(imported.model);
@@ -97,9 +97,9 @@ GradientEdgeParams edgePreset(int preset) {
 void BM_EdgeBoxesSearch(benchmark::State& state) {
   const EdgeBoxesParams params = edgeBoxesParams(static_cast<int>(state.range(0)));
   const EdgeMap edges = computeGradientEdges(kittiFrame(), edgePreset(static_cast<int>(state.range(1))));
-  auto search = cv::ximgproc::createEdgeBoxes(static_cast<float>(params.alpha), static_cast<float>(params.beta),
-                                              static_cast<float>(params.eta), static_cast<float>(params.min_score),
-                                              params.count);
+  auto search =
+      cv::ximgproc::createEdgeBoxes(static_cast<float>(params.alpha), static_cast<float>(params.beta),
+                                    static_cast<float>(params.eta), static_cast<float>(params.min_score), params.count);
   std::vector<cv::Rect> boxes;
   std::vector<float> scores;
   for (auto _ : state) {
@@ -109,8 +109,14 @@ void BM_EdgeBoxesSearch(benchmark::State& state) {
   state.counters["boxes"] = static_cast<double>(boxes.size());
   state.counters["edge_pixels"] = cv::countNonZero(edges.magnitude);
 }
-BENCHMARK(BM_EdgeBoxesSearch)->ArgNames({"count", "edges"})->Args({1000, 2})->Args({4000, 0})->Args({4000, 1})
-    ->Args({4000, 2})->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_EdgeBoxesSearch)
+    ->ArgNames({"count", "edges"})
+    ->Args({1000, 2})
+    ->Args({4000, 0})
+    ->Args({4000, 1})
+    ->Args({4000, 2})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
 
 // The whole Edge Boxes generator (edges + search), at full and half resolution.
 void BM_EdgeBoxes(benchmark::State& state) {
@@ -124,8 +130,12 @@ void BM_EdgeBoxes(benchmark::State& state) {
   }
   state.counters["boxes"] = static_cast<double>(n);
 }
-BENCHMARK(BM_EdgeBoxes)->ArgNames({"count", "scale_pct"})->Args({4000, 100})->Args({4000, 50})
-    ->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_EdgeBoxes)
+    ->ArgNames({"count", "scale_pct"})
+    ->Args({4000, 100})
+    ->Args({4000, 50})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
 
 void BM_Bing(benchmark::State& state) {
   const BingProposals generator{BingParams{}};
@@ -143,8 +153,7 @@ BENCHMARK(BM_Bing)->Unit(benchmark::kMillisecond)->Iterations(3);
 // model's levels per octave or fewer: scoring every root filter at every
 // placement of every level, NMS to top_k, sampling 25% more.
 void BM_DenseWindows(benchmark::State& state) {
-  const DenseSetup setup =
-      denseSetup(state.range(0) != 0, state.range(2) != 0, static_cast<int>(state.range(3)));
+  const DenseSetup setup = denseSetup(state.range(0) != 0, state.range(2) != 0, static_cast<int>(state.range(3)));
   DenseWindowParams params;
   params.top_k = static_cast<int>(state.range(1));
   const DenseWindowProposals generator(params, setup.filters);
@@ -157,9 +166,18 @@ void BM_DenseWindows(benchmark::State& state) {
   state.counters["filters"] = static_cast<double>(setup.filters.size());
   state.counters["levels"] = static_cast<double>(setup.map.levels.size());
 }
-BENCHMARK(BM_DenseWindows)->ArgNames({"car", "top_k", "upsampled", "per_octave"})
-    ->Args({0, 500, 1, 0})->Args({0, 500, 0, 0})->Args({0, 1000, 0, 0})->Args({0, 4000, 0, 0})->Args({0, 500, 0, 3})
-    ->Args({1, 500, 1, 0})->Args({1, 500, 0, 0})->Args({1, 1000, 0, 0})->Args({1, 500, 0, 5})->Args({1, 500, 0, 3})
+BENCHMARK(BM_DenseWindows)
+    ->ArgNames({"car", "top_k", "upsampled", "per_octave"})
+    ->Args({0, 500, 1, 0})
+    ->Args({0, 500, 0, 0})
+    ->Args({0, 1000, 0, 0})
+    ->Args({0, 4000, 0, 0})
+    ->Args({0, 500, 0, 3})
+    ->Args({1, 500, 1, 0})
+    ->Args({1, 500, 0, 0})
+    ->Args({1, 1000, 0, 0})
+    ->Args({1, 500, 0, 5})
+    ->Args({1, 500, 0, 3})
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -118,10 +118,11 @@ std::string defaultName(const Options& o) {
 }
 
 MethodScores evaluate(const Options& o) {
-  const FileFormat format = o.format == "auto" ? detectFormat(o.gt)
+  const FileFormat format = o.format == "auto"    ? detectFormat(o.gt)
                             : o.format == "kitti" ? FileFormat::Kitti
                                                   : FileFormat::Mot;
-  if (!o.seqmap.empty() && format != FileFormat::Kitti) throw std::invalid_argument("--seqmap is for KITTI ground truth");
+  if (!o.seqmap.empty() && format != FileFormat::Kitti)
+    throw std::invalid_argument("--seqmap is for KITTI ground truth");
   MethodScores scores;
   scores.method = defaultName(o);
   scores.options.convention = conventionFor(format);
@@ -133,7 +134,8 @@ MethodScores evaluate(const Options& o) {
   if (!o.log.empty()) {
     std::vector<SequenceRange> ranges;
     for (const auto& s : set.sequences) ranges.push_back(s.range);
-    log = odamot::eval_app::readTrackLog(o.log, o.channel, ranges, format == FileFormat::Kitti ? kittiClassName(cls) : "");
+    log = odamot::eval_app::readTrackLog(o.log, o.channel, ranges,
+                                         format == FileFormat::Kitti ? kittiClassName(cls) : "");
     for (const auto& other : log.other_sequences) {
       std::cerr << "odamot-eval: " << o.log << ": sequence " << other << " has no ground truth; not scored\n";
     }
@@ -146,8 +148,9 @@ MethodScores evaluate(const Options& o) {
       set.sequences = present;
     }
   }
-  std::cerr << "odamot-eval: " << (format == FileFormat::Kitti ? "KITTI devkit rules, class " + kittiClassName(cls)
-                                                               : std::string("MOTChallenge rules"))
+  std::cerr << "odamot-eval: "
+            << (format == FileFormat::Kitti ? "KITTI devkit rules, class " + kittiClassName(cls)
+                                            : std::string("MOTChallenge rules"))
             << ", " << set.sequences.size() << " sequence(s), frame counts from " << set.frame_counts_from << "\n";
 
   for (const auto& seq : set.sequences) {

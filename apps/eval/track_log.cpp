@@ -28,16 +28,17 @@ TrackLog readTrackLog(const std::string& path, const std::string& channel,
     const int record = static_cast<int>(ev->eventnum);
     odamot::track_list_t msg;
     if (msg.decode(ev->data, 0, ev->datalen) < 0) {
-      throw InputError(path, record, "event " + std::to_string(ev->eventnum) + " on " + channel +
-                                         ": cannot decode odamot::track_list_t (" + std::to_string(ev->datalen) +
-                                         " bytes)");
+      throw InputError(path, record,
+                       "event " + std::to_string(ev->eventnum) + " on " + channel +
+                           ": cannot decode odamot::track_list_t (" + std::to_string(ev->datalen) + " bytes)");
     }
     const std::string& seq = msg.header.sequence;
     const auto [it, inserted] = first_event.emplace(std::make_pair(seq, msg.header.frame), ev->eventnum);
     if (!inserted) {
-      throw InputError(path, record, "event " + std::to_string(ev->eventnum) + ": a second track list for sequence " +
-                                         seq + " frame " + std::to_string(msg.header.frame) + " (first in event " +
-                                         std::to_string(it->second) + ")");
+      throw InputError(path, record,
+                       "event " + std::to_string(ev->eventnum) + ": a second track list for sequence " + seq +
+                           " frame " + std::to_string(msg.header.frame) + " (first in event " +
+                           std::to_string(it->second) + ")");
     }
     const auto range = wanted.find(seq);
     if (range == wanted.end()) {
@@ -52,8 +53,9 @@ TrackLog readTrackLog(const std::string& path, const std::string& channel,
       box.id = track.id;
       box.box = {track.box[0], track.box[1], track.box[2], track.box[3]};
       if (box.box.w < 0 || box.box.h < 0) {
-        throw InputError(path, record, "event " + std::to_string(ev->eventnum) + ": track " +
-                                           std::to_string(track.id) + " has a negative width or height");
+        throw InputError(path, record,
+                         "event " + std::to_string(ev->eventnum) + ": track " + std::to_string(track.id) +
+                             " has a negative width or height");
       }
       box.type = type;
       box.record = record;
@@ -64,8 +66,7 @@ TrackLog readTrackLog(const std::string& path, const std::string& channel,
   if (on_channel == 0) {
     std::string present;
     for (const auto& c : channels) present += (present.empty() ? "" : ", ") + c;
-    throw InputError(path, 0, "no event on channel '" + channel + "'; channels in the log: " +
-                                  present);
+    throw InputError(path, 0, "no event on channel '" + channel + "'; channels in the log: " + present);
   }
   for (const auto& [name, boxes] : out.sequences) boxes.requireUniqueIds();
   out.other_sequences.assign(others.begin(), others.end());

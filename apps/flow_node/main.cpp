@@ -10,22 +10,23 @@
 int main(int argc, char** argv) {
   using namespace odamot;
   namespace channels = transport::channels;
-  return nodes::runNode(argc, argv, "flow", "IMAGE(t-1), IMAGE(t) -> FLOW(t): dense optical flow",
-                        [](transport::Node& node, const nodes::NodeSetup& setup) {
-    pipeline::FlowStage stage(setup.pipeline.flow);
-    std::optional<flow_t> last;
-    using Stage = transport::FrameStage<image_t>;
-    // Frames come in order; after a skipped frame (real rate) the stage has
-    // no previous image of t-1 and sends an empty flow, as for a first frame.
-    Stage frames(node, {{{channels::kImage, 0, {}}}}, setup.inputs, [&](const Stage::Frame& frame) {
-      const image_t& image = *std::get<0>(frame.inputs);
-      const cv::Mat bgr = nodes::decodeImage(image);
-      last = nodes::toMessage(stage.process(nodes::toFrameHeader(image.header), bgr), bgr.size());
-      node.publish(channels::kFlow, *last);
-    });
-    frames.onRepeat([&](int frame) {
-      if (last && last->header.frame == frame) node.publish(channels::kFlow, *last);
-    });
-    return node.run();
-  });
+  return nodes::runNode(
+      argc, argv, "flow", "IMAGE(t-1), IMAGE(t) -> FLOW(t): dense optical flow",
+      [](transport::Node& node, const nodes::NodeSetup& setup) {
+        pipeline::FlowStage stage(setup.pipeline.flow);
+        std::optional<flow_t> last;
+        using Stage = transport::FrameStage<image_t>;
+        // Frames come in order; after a skipped frame (real rate) the stage has
+        // no previous image of t-1 and sends an empty flow, as for a first frame.
+        Stage frames(node, {{{channels::kImage, 0, {}}}}, setup.inputs, [&](const Stage::Frame& frame) {
+          const image_t& image = *std::get<0>(frame.inputs);
+          const cv::Mat bgr = nodes::decodeImage(image);
+          last = nodes::toMessage(stage.process(nodes::toFrameHeader(image.header), bgr), bgr.size());
+          node.publish(channels::kFlow, *last);
+        });
+        frames.onRepeat([&](int frame) {
+          if (last && last->header.frame == frame) node.publish(channels::kFlow, *last);
+        });
+        return node.run();
+      });
 }

@@ -38,7 +38,8 @@ LaunchConfig LaunchConfig::load(const std::string& path, const std::map<std::str
   std::map<std::string, std::string> variables = builtins;
   // --url / --prefix of the command line win over the file.
   if (const auto it = builtins.find("url"); it != builtins.end() && !it->second.empty()) c.url = it->second;
-  if (const auto it = builtins.find("prefix"); it != builtins.end() && !it->second.empty()) c.channel_prefix = it->second;
+  if (const auto it = builtins.find("prefix"); it != builtins.end() && !it->second.empty())
+    c.channel_prefix = it->second;
   transport::TransportParams transport;
   transport.url = c.url;
   c.url = transport.resolvedUrl();
@@ -86,7 +87,8 @@ LaunchConfig LaunchConfig::load(const std::string& path, const std::map<std::str
     for (std::string& arg : p.command) arg = expandVariables(arg, variables, s.where("command"));
     for (std::string& e : p.env) {
       e = expandVariables(e, variables, s.where("env"));
-      if (e.find('=') == std::string::npos) throw ConfigError(s.where("env") + ": expected NAME=value, got '" + e + "'");
+      if (e.find('=') == std::string::npos)
+        throw ConfigError(s.where("env") + ": expected NAME=value, got '" + e + "'");
     }
     c.processes.push_back(std::move(p));
   }

@@ -83,8 +83,11 @@ struct Launcher::Child {
 
 Launcher::Launcher(LaunchConfig config, std::string run_dir, std::string bin_dir, std::string logger_exe,
                    bool live_status)
-    : config_(std::move(config)), run_dir_(std::move(run_dir)), bin_dir_(std::move(bin_dir)),
-      logger_exe_(std::move(logger_exe)), live_status_(live_status) {
+    : config_(std::move(config)),
+      run_dir_(std::move(run_dir)),
+      bin_dir_(std::move(bin_dir)),
+      logger_exe_(std::move(logger_exe)),
+      live_status_(live_status) {
   transport::TransportParams params;
   params.url = config_.url;
   params.channel_prefix = config_.channel_prefix;
@@ -325,8 +328,9 @@ LaunchResult Launcher::run() {
   try {
     if (config_.logger.enabled) {
       const std::string log_file = (fs::path(run_dir_) / "outputs.lcmlog").string();
-      spawn("lcm-logger", {logger_exe_, "-l", config_.url, "-c", channelRegex(config_.channel_prefix, config_.logger.channels),
-                           "-f", log_file},
+      spawn("lcm-logger",
+            {logger_exe_, "-l", config_.url, "-c", channelRegex(config_.channel_prefix, config_.logger.channels), "-f",
+             log_file},
             {}, true, "");
       // The logger has no heartbeat: it is up once it has created its file.
       const int64_t deadline = start_us_ + static_cast<int64_t>(config_.start_timeout_s * 1e6);

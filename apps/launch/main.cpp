@@ -121,8 +121,11 @@ int main(int argc, char** argv) {
     const fs::path run_dir = fs::absolute(fs::path(logs.empty() ? (root / "logs").string() : logs) /
                                           (run_id.empty() ? defaultRunId(name) : run_id));
     fs::create_directories(run_dir);
-    const std::map<std::string, std::string> builtins{
-        {"root", root.string()}, {"bin", bin.string()}, {"run_dir", run_dir.string()}, {"url", url}, {"prefix", prefix}};
+    const std::map<std::string, std::string> builtins{{"root", root.string()},
+                                                      {"bin", bin.string()},
+                                                      {"run_dir", run_dir.string()},
+                                                      {"url", url},
+                                                      {"prefix", prefix}};
     launch::LaunchConfig config = launch::LaunchConfig::load(file.string(), overrides, builtins);
     if (!log_channels.empty()) {
       config.logger.channels.clear();

@@ -14,21 +14,21 @@ int main(int argc, char** argv) {
   namespace channels = transport::channels;
   return nodes::runNode(argc, argv, "learner", "FEATURES(t), SAMPLES(t) -> MODELS(t): multi-task learner",
                         [](transport::Node& node, const nodes::NodeSetup& setup) {
-    pipeline::LearnerStage stage(setup.pipeline);
-    const auto extractor = pipeline::createExtractor(setup.pipeline.features);
-    std::optional<model_set_t> last;
-    using Stage = transport::FrameStage<features_t, sample_set_t>;
-    Stage frames(node, {{{channels::kFeatures, 0, {}}, {channels::kSamples, 0, {}}}}, setup.inputs,
-                 [&](const Stage::Frame& frame) {
-                   const auto& [features, samples] = frame.inputs;
-                   const pipeline::FeatureFrame f = nodes::toFeatureFrame(*features);
-                   nodes::requireCompatible(f, *extractor);
-                   last = nodes::toMessage(stage.process(f, nodes::toTrackFrame(*samples)));
-                   node.publish(channels::kModels, *last);
-                 });
-    frames.onRepeat([&](int frame) {
-      if (last && last->header.frame == frame) node.publish(channels::kModels, *last);
-    });
-    return node.run();
-  });
+                          pipeline::LearnerStage stage(setup.pipeline);
+                          const auto extractor = pipeline::createExtractor(setup.pipeline.features);
+                          std::optional<model_set_t> last;
+                          using Stage = transport::FrameStage<features_t, sample_set_t>;
+                          Stage frames(node, {{{channels::kFeatures, 0, {}}, {channels::kSamples, 0, {}}}},
+                                       setup.inputs, [&](const Stage::Frame& frame) {
+                                         const auto& [features, samples] = frame.inputs;
+                                         const pipeline::FeatureFrame f = nodes::toFeatureFrame(*features);
+                                         nodes::requireCompatible(f, *extractor);
+                                         last = nodes::toMessage(stage.process(f, nodes::toTrackFrame(*samples)));
+                                         node.publish(channels::kModels, *last);
+                                       });
+                          frames.onRepeat([&](int frame) {
+                            if (last && last->header.frame == frame) node.publish(channels::kModels, *last);
+                          });
+                          return node.run();
+                        });
 }

@@ -44,7 +44,8 @@ int main(int argc, char** argv) {
     prefix = cl.get("prefix");
     cls = cl.get("class", "pedestrian");
     timing = cl.flag("timing");
-    if (cls != "pedestrian" && cls != "car") throw std::invalid_argument("--class: expected pedestrian or car, got " + cls);
+    if (cls != "pedestrian" && cls != "car")
+      throw std::invalid_argument("--class: expected pedestrian or car, got " + cls);
   } catch (const std::exception& e) {
     std::cerr << "odamot-log-results: " << e.what() << "\n\n" << kUsage;
     return 2;
@@ -59,7 +60,8 @@ int main(int argc, char** argv) {
     if (out.empty()) out = ".";
     std::filesystem::create_directories(out);
     const std::string file = (std::filesystem::path(out) / (recorded.sequence + ".txt")).string();
-    odamot::io::writeKittiResults(file, odamot::nodes::kittiResultRows(recorded.frames, odamot::pipeline::kittiTypeName(cls)));
+    odamot::io::writeKittiResults(
+        file, odamot::nodes::kittiResultRows(recorded.frames, odamot::pipeline::kittiTypeName(cls)));
     std::cout << "odamot-log-results: " << recorded.frames.size() << " frames of " << recorded.sequence << " ("
               << recorded.repeats << " re-sent copies skipped) -> " << file << "\n";
     return 0;

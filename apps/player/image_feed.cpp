@@ -34,10 +34,9 @@ void encodeImage(const cv::Mat& bgr, const ImageEncodingParams& params, image_t&
     const bool png = params.format == "png";
     // The RLE strategy: on a KITTI frame (1242x375) at level 1 it encodes in
     // 50 ms instead of zlib's default 63 ms, for a 2 % smaller file.
-    const std::vector<int> options =
-        png ? std::vector<int>{cv::IMWRITE_PNG_COMPRESSION, params.png_compression, cv::IMWRITE_PNG_STRATEGY,
-                               cv::IMWRITE_PNG_STRATEGY_RLE}
-            : std::vector<int>{cv::IMWRITE_JPEG_QUALITY, params.jpeg_quality};
+    const std::vector<int> options = png ? std::vector<int>{cv::IMWRITE_PNG_COMPRESSION, params.png_compression,
+                                                            cv::IMWRITE_PNG_STRATEGY, cv::IMWRITE_PNG_STRATEGY_RLE}
+                                         : std::vector<int>{cv::IMWRITE_JPEG_QUALITY, params.jpeg_quality};
     if (!cv::imencode(png ? ".png" : ".jpg", bgr, msg.data, options)) {
       throw InputError("cannot encode a " + std::to_string(bgr.cols) + "x" + std::to_string(bgr.rows) + " frame as " +
                        params.format);
@@ -119,9 +118,9 @@ class LogFeed : public ImageFeed {
         throw InputError(path_, 0, "event " + std::to_string(event->eventnum) + " on '" + channel_ + "': " + e.what());
       }
       if (!sequence_.empty() && msg.header.sequence != sequence_) {
-        throw InputError(path_, 0, "event " + std::to_string(event->eventnum) + ": frame of sequence '" +
-                                       msg.header.sequence + "' in a log of sequence '" + sequence_ +
-                                       "' (replay one sequence at a time)");
+        throw InputError(path_, 0,
+                         "event " + std::to_string(event->eventnum) + ": frame of sequence '" + msg.header.sequence +
+                             "' in a log of sequence '" + sequence_ + "' (replay one sequence at a time)");
       }
       sequence_ = msg.header.sequence;
       // A recorded lockstep run holds re-sent frames: each is replayed once.

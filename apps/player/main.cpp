@@ -176,14 +176,13 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    auto feed = odamot::player::openImageFeed(options.source, options.sequence, options.encoding,
-                                              options.player.log_channel);
+    auto feed =
+        odamot::player::openImageFeed(options.source, options.sequence, options.encoding, options.player.log_channel);
     // Acknowledgements of any other sequence are errors, not pacing.
     options.transport.sequence = feed->sequence();
     odamot::transport::Node node("player", options.transport);
     std::fprintf(stderr, "player: %s (%s frames) on %s, mode %s\n", feed->sequence().c_str(),
-                 feed->frameCount() >= 0 ? std::to_string(feed->frameCount()).c_str() : "unknown",
-                 node.url().c_str(),
+                 feed->frameCount() >= 0 ? std::to_string(feed->frameCount()).c_str() : "unknown", node.url().c_str(),
                  options.player.mode == "window" ? ("window=" + std::to_string(options.player.window)).c_str()
                                                  : options.player.mode.c_str());
     odamot::player::Player player(node, *feed, options.player);

@@ -56,7 +56,8 @@ Player::Player(transport::Node& node, ImageFeed& feed, PlayerParams params)
       acknowledge(ack.header.frame);
     }
   });
-  node_.subscribe<model_set_t>(channels::kModels, [this](const model_set_t& models) { acknowledge(models.header.frame); });
+  node_.subscribe<model_set_t>(channels::kModels,
+                               [this](const model_set_t& models) { acknowledge(models.header.frame); });
   node_.subscribe<module_status_t>(channels::kStatus,
                                    [this](const module_status_t& s) { module_states_[s.module] = s.state; });
 }
@@ -192,10 +193,10 @@ int Player::run() {
       last_marker = monotonicMicros();
     }
   });
-  std::fprintf(stderr, "player: %s done: %d frames in %.2f s (%.1f frames/s), %d re-sends, end of sequence at frame %d\n",
-               feed_.sequence().c_str(), summary_.published, summary_.seconds,
-               summary_.seconds > 0 ? summary_.published / summary_.seconds : 0.0, summary_.resends,
-               last_header_.frame);
+  std::fprintf(
+      stderr, "player: %s done: %d frames in %.2f s (%.1f frames/s), %d re-sends, end of sequence at frame %d\n",
+      feed_.sequence().c_str(), summary_.published, summary_.seconds,
+      summary_.seconds > 0 ? summary_.published / summary_.seconds : 0.0, summary_.resends, last_header_.frame);
   if (!all_finished) {
     return 1;
   }

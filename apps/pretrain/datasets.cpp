@@ -66,8 +66,8 @@ std::vector<LabeledImage> kitti(const std::string& label_file, const std::string
     const auto it = frames.find(o.frame);
     if (it == frames.end()) continue;
     if (o.type == type) {
-      const bool counted = o.box.h >= rules.min_height && o.occluded <= rules.max_occlusion &&
-                           o.truncated <= rules.max_truncation;
+      const bool counted =
+          o.box.h >= rules.min_height && o.occluded <= rules.max_occlusion && o.truncated <= rules.max_truncation;
       (counted ? it->second.objects : it->second.ignored).push_back(o.box);
     } else if (o.type == "DontCare" || o.type == neighbour) {
       it->second.ignored.push_back(o.box);

@@ -18,9 +18,9 @@ struct LabeledImage {
 
 // Which ground-truth boxes count: KITTI's "moderate" difficulty limits.
 struct GroundTruthRules {
-  double min_height = 25;      // pixels
-  int max_occlusion = 1;       // KITTI occluded field
-  double max_truncation = 0.3; // KITTI truncated field
+  double min_height = 25;       // pixels
+  int max_occlusion = 1;        // KITTI occluded field
+  double max_truncation = 0.3;  // KITTI truncated field
 };
 
 // A source spec, one of:

@@ -37,10 +37,10 @@
 #include <opencv2/core.hpp>
 
 #include "datasets.hpp"
-#include "training.hpp"
 #include "odamot/common/command_line.hpp"
 #include "odamot/detector.hpp"
 #include "odamot/features.hpp"
+#include "training.hpp"
 
 namespace odamot::pretrain {
 namespace {
@@ -70,8 +70,9 @@ std::unique_ptr<FeatureExtractor> makeExtractor(const std::string& kind, const O
   if (kind == "fhog") return std::make_unique<features::FhogExtractor>(fhogParams(o));
   if (kind == "minifv") {
     if (!o.has("minifv-model")) {
-      throw std::invalid_argument("minifv features need --minifv-model <file> (the PCA + Gaussian written by "
-                                  "odamot-minifv-train)");
+      throw std::invalid_argument(
+          "minifv features need --minifv-model <file> (the PCA + Gaussian written by "
+          "odamot-minifv-train)");
     }
     features::MiniFvParams p;
     p.model = o.get("minifv-model");
@@ -105,8 +106,8 @@ struct Evaluated {
 // pyramid instead (detect() ignores them).
 WindowShape detectionWindows(const CategoryModel& model, const Options& o) {
   if (model.feature_kind == "fhog") return fhogWindows(model.components.front().geometry);
-  return minifvWindows(windowAspect(
-      model, o.has("window-aspect") ? std::optional<double>(o.real("window-aspect", 0)) : std::nullopt));
+  return minifvWindows(
+      windowAspect(model, o.has("window-aspect") ? std::optional<double>(o.real("window-aspect", 0)) : std::nullopt));
 }
 
 Evaluated runDetector(const FeatureExtractor& extractor, const CategoryModel& model,
@@ -148,7 +149,8 @@ int commandAp(const Options& o) {
   const CategoryModel model = loadModel(o.required("model"), o.get("category", "object"));
   const auto extractor = makeExtractor(model.feature_kind, o);
   model.validate(*extractor);
-  std::printf("| source | images | objects | AP@0.5 | AP@0.7 | recall@0.5 | s/image |\n|---|---|---|---|---|---|---|\n");
+  std::printf(
+      "| source | images | objects | AP@0.5 | AP@0.7 | recall@0.5 | s/image |\n|---|---|---|---|---|---|---|\n");
   for (const std::string& spec : o.all("source")) {
     const std::vector<LabeledImage> images = loadLabeledImages(spec, GroundTruthRules{}, o.integer("every", 1));
     printAp(spec, runDetector(*extractor, model, images, o), images.size());
@@ -250,14 +252,15 @@ int commandTrain(const Options& o) {
   category.category = o.get("category", "car");
   category.feature_kind = kind;
   category.feature_params_hash = kind == "fhog" ? 0 : extractor->paramsHash();
-  category.source = "odamot-pretrain logistic regression, lambda " + std::to_string(params.regression.lambda) +
-                    ", " + std::to_string(params.rounds) + " mining rounds";
+  category.source = "odamot-pretrain logistic regression, lambda " + std::to_string(params.regression.lambda) + ", " +
+                    std::to_string(params.rounds) + " mining rounds";
   if (kind != "fhog") category.source += ", " + windowAspectText(aspect);
   category.components.push_back(model);
   saveModelFile(o.required("out"), category);
   std::printf("wrote %s\n", o.required("out").c_str());
   if (o.flag("eval") && o.has("uiuc")) {
-    std::printf("| source | images | objects | AP@0.5 | AP@0.7 | recall@0.5 | s/image |\n|---|---|---|---|---|---|---|\n");
+    std::printf(
+        "| source | images | objects | AP@0.5 | AP@0.7 | recall@0.5 | s/image |\n|---|---|---|---|---|---|---|\n");
     for (const std::string& spec : {"uiuc-test:" + o.required("uiuc"), "uiuc-scale:" + o.required("uiuc")}) {
       const std::vector<LabeledImage> test = loadLabeledImages(spec, GroundTruthRules{}, 1);
       printAp(spec, runDetector(*extractor, category, test, o), test.size());

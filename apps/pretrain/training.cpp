@@ -197,9 +197,8 @@ double windowAspect(const CategoryModel& model, std::optional<double> override) 
     double aspect = 0;
     if (text >> aspect && aspect > 0 && std::isfinite(aspect)) return aspect;
   }
-  throw std::invalid_argument("model '" + model.category + "' (" + model.feature_kind +
-                              "): its source text has no '" + kAspectKey +
-                              "<width/height>' for the detection windows; give --window-aspect");
+  throw std::invalid_argument("model '" + model.category + "' (" + model.feature_kind + "): its source text has no '" +
+                              kAspectKey + "<width/height>' for the detection windows; give --window-aspect");
 }
 
 std::vector<Detection> detect(const features::FeatureExtractor& extractor, const FeatureMap& map,

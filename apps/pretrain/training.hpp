@@ -53,7 +53,7 @@ struct TrainingParams {
   detector::LogisticRegressionParams regression;
   int random_negatives_per_image = 10;
   int hard_negatives_per_image = 20;
-  double hard_margin = -1.0;            // windows scoring above are "hard"
+  double hard_margin = -1.0;  // windows scoring above are "hard"
   uint64_t seed = 20150907;
 };
 

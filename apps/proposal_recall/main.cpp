@@ -10,8 +10,8 @@
 //                          [--dense-upsampled 0|1]   (fhog pyramid with the upsampled octave; default 1)
 
 #include <algorithm>
-#include <ctime>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <iostream>
 #include <limits>
@@ -92,8 +92,8 @@ std::vector<Dataset> loadDatasets(const fs::path& shared, int step) {
   {
     std::vector<std::pair<int, fs::path>> images;
     for (int f = 0; f < 145; f += step) images.push_back({f, kitti / "image_02/0017" / frameName(f, ".jpg")});
-    sets.push_back({"kitti17", "KITTI 0017", "Pedestrian", kittiFrames(kitti / "label_02/0017.txt", "Pedestrian", images),
-                    kInriaPerson});
+    sets.push_back({"kitti17", "KITTI 0017", "Pedestrian",
+                    kittiFrames(kitti / "label_02/0017.txt", "Pedestrian", images), kInriaPerson});
   }
   {
     const fs::path seq = shared / "data/mot15/TUD-Campus";
@@ -111,8 +111,8 @@ std::vector<Dataset> loadDatasets(const fs::path& shared, int step) {
   }
   {
     Dataset d{"cars", "KITTI car frames", "Car", {}, shared / "models/dpm-voc2007/car.xml"};
-    for (const auto& [seq, frames] : std::vector<std::pair<std::string, std::vector<int>>>{
-             {"0001", {10, 15, 20}}, {"0016", {2, 7, 12}}}) {
+    for (const auto& [seq, frames] :
+         std::vector<std::pair<std::string, std::vector<int>>>{{"0001", {10, 15, 20}}, {"0016", {2, 7, 12}}}) {
       std::vector<std::pair<int, fs::path>> images;
       for (int f : frames) images.push_back({f, shared / "data/kitti_car_frames" / seq / frameName(f, ".png")});
       for (auto& fr : kittiFrames(kitti / "label_02" / (seq + ".txt"), "Car", images)) d.frames.push_back(fr);
@@ -158,18 +158,25 @@ int main(int argc, char** argv) {
         if (i + 1 >= argc) throw std::invalid_argument(arg + " needs a value");
         return argv[++i];
       };
-      if (arg == "--shared") shared = value();
-      else if (arg == "--config") config_path = value();
-      else if (arg == "--methods") methods = splitList(value());
-      else if (arg == "--datasets") only = splitList(value());
+      if (arg == "--shared")
+        shared = value();
+      else if (arg == "--config")
+        config_path = value();
+      else if (arg == "--methods")
+        methods = splitList(value());
+      else if (arg == "--datasets")
+        only = splitList(value());
       else if (arg == "--counts") {
         counts.clear();
         for (const auto& c : splitList(value())) counts.push_back(std::stoi(c));
-      } else if (arg == "--frame-step") step = std::stoi(value());
-      else if (arg == "--dense-upsampled") dense_upsampled = std::stoi(value()) != 0;
+      } else if (arg == "--frame-step")
+        step = std::stoi(value());
+      else if (arg == "--dense-upsampled")
+        dense_upsampled = std::stoi(value()) != 0;
       else {
-        std::cerr << "usage: odamot-proposal-recall [--shared DIR] [--config FILE] [--methods edge_boxes,bing,dense_windows] "
-                     "[--datasets kitti17,tud,cars] [--counts 100,500,...] [--frame-step N] [--dense-upsampled 0|1]\n";
+        std::cerr
+            << "usage: odamot-proposal-recall [--shared DIR] [--config FILE] [--methods edge_boxes,bing,dense_windows] "
+               "[--datasets kitti17,tud,cars] [--counts 100,500,...] [--frame-step N] [--dense-upsampled 0|1]\n";
         return 2;
       }
     }
@@ -180,11 +187,10 @@ int main(int argc, char** argv) {
     }
     auto datasets = loadDatasets(shared, std::max(1, step));
     if (!only.empty()) {
-      datasets.erase(std::remove_if(datasets.begin(), datasets.end(),
-                                    [&](const Dataset& d) {
-                                      return std::find(only.begin(), only.end(), d.key) == only.end();
-                                    }),
-                     datasets.end());
+      datasets.erase(
+          std::remove_if(datasets.begin(), datasets.end(),
+                         [&](const Dataset& d) { return std::find(only.begin(), only.end(), d.key) == only.end(); }),
+          datasets.end());
     }
     // The table is printed at the end: ObjectnessBING prints its own timing
     // lines on stdout while it runs.

@@ -68,8 +68,8 @@ class Progress {
     const double fps = seconds > 0 ? done / seconds : 0;
     const double eta = fps > 0 && total_ > 0 ? (total_ - done) / fps : 0;
     if (!tty_ && done % 10 != 0 && done != total_) return;
-    std::fprintf(stderr, "%sframe %d/%d  %.2f frames/s  ETA %.0f s  live targets %d%s", tty_ ? "\r" : "", done,
-                 total_, fps, eta, live, tty_ ? "   " : "\n");
+    std::fprintf(stderr, "%sframe %d/%d  %.2f frames/s  ETA %.0f s  live targets %d%s", tty_ ? "\r" : "", done, total_,
+                 fps, eta, live, tty_ ? "   " : "\n");
   }
   void finish() {
     if (tty_) std::fprintf(stderr, "\n");

@@ -5,9 +5,9 @@
 #include <string>
 
 #include "odamot/eval/dataset.hpp"
+#include "odamot/eval/report.hpp"
 #include "odamot/io/kitti_labels.hpp"
 #include "odamot/io/mot_format.hpp"
-#include "odamot/eval/report.hpp"
 #include "odamot/io/sequence_source.hpp"
 #include "odamot/pipeline/params.hpp"
 

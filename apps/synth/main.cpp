@@ -64,15 +64,24 @@ int main(int argc, char** argv) {
     }
     for (const auto& [name, value] : flags) {
       if (name == "--out" || name == "--config" || name == "--section") continue;
-      if (name == "--style") params.style = odamot::io::SyntheticStyle::named(value);
-      else if (name == "--seed") params.seed = toInt(name, value);
-      else if (name == "--sequence") params.sequence = toInt(name, value);
-      else if (name == "--frames") params.frames = toInt(name, value);
-      else if (name == "--width") params.width = toInt(name, value);
-      else if (name == "--height") params.height = toInt(name, value);
-      else if (name == "--fps") params.fps = toDouble(name, value);
-      else if (name == "--threads") params.threads = toInt(name, value);
-      else throw std::invalid_argument("unknown flag " + name);
+      if (name == "--style")
+        params.style = odamot::io::SyntheticStyle::named(value);
+      else if (name == "--seed")
+        params.seed = toInt(name, value);
+      else if (name == "--sequence")
+        params.sequence = toInt(name, value);
+      else if (name == "--frames")
+        params.frames = toInt(name, value);
+      else if (name == "--width")
+        params.width = toInt(name, value);
+      else if (name == "--height")
+        params.height = toInt(name, value);
+      else if (name == "--fps")
+        params.fps = toDouble(name, value);
+      else if (name == "--threads")
+        params.threads = toInt(name, value);
+      else
+        throw std::invalid_argument("unknown flag " + name);
     }
     params.validate();
     const auto written = odamot::io::generateSyntheticSequence(params, *out);

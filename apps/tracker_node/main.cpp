@@ -28,7 +28,9 @@ namespace channels = transport::channels;
 class TrackerNode {
  public:
   TrackerNode(transport::Node& node, const nodes::NodeSetup& setup)
-      : node_(node), stage_(setup.pipeline), extractor_(pipeline::createExtractor(setup.pipeline.features)),
+      : node_(node),
+        stage_(setup.pipeline),
+        extractor_(pipeline::createExtractor(setup.pipeline.features)),
         initial_(pipeline::LearnerStage(setup.pipeline).initialModels("")) {}
 
   // FEATURES(t), FLOW(t) and the models of t-1 (null: the initial models).

@@ -19,17 +19,16 @@
 namespace odamot::testing {
 namespace {
 
-using ::testing::HasSubstr;
 using std::chrono::milliseconds;
 using std::chrono::seconds;
+using ::testing::HasSubstr;
 
 // The bus of this test, from this process: statuses of the nodes.
 class Bus {
  public:
   explicit Bus(const std::string& prefix) : node_("faults-test", params(prefix)) {
-    node_.subscribe<module_status_t>(transport::channels::kStatus, [this](const module_status_t& s) {
-      statuses_[s.module].push_back(s);
-    });
+    node_.subscribe<module_status_t>(transport::channels::kStatus,
+                                     [this](const module_status_t& s) { statuses_[s.module].push_back(s); });
   }
   static transport::TransportParams params(const std::string& prefix) {
     transport::TransportParams p;
@@ -70,8 +69,8 @@ features_t validFeatures(const std::string& sequence, int frame) {
 TEST(Faults, ANodeFedGarbageKeepsRunningAndCountsEveryBadMessage) {
   const std::string prefix = uniqueChannelPrefix() + "garbage_";
   Bus bus(prefix);
-  ChildProcess tracker({binPath("odamot-tracker"), "--config", syntheticInputs().profile, "--lcm-url",
-                        uniqueTestUrl(), "--prefix", prefix});
+  ChildProcess tracker({binPath("odamot-tracker"), "--config", syntheticInputs().profile, "--lcm-url", uniqueTestUrl(),
+                        "--prefix", prefix});
   ASSERT_TRUE(bus.spinUntil([&] { return !bus.statuses("tracker").empty(); }, seconds(30))) << "no heartbeat";
 
   auto publish = [&](std::string_view channel, const std::vector<uint8_t>& bytes) {
@@ -150,8 +149,8 @@ TEST(Faults, KillingARequiredNodeMidRunStopsTheSetAndNamesIt) {
   const SyntheticInputs& in = syntheticInputs();
   // Real rate at a fifth of the speed: 5 s of input, time to kill mid-run.
   ChildProcess launcher({binPath("odamot-launch"), "realtime", "--logs", scratchDir().string(), "--run-id", run_name,
-                         "--url", uniqueTestUrl(), "--prefix", prefix, "--no-status", "--set",
-                         "config=" + in.profile, "--set", "source=" + in.sequence_dir, "--set", "speed=0.2"});
+                         "--url", uniqueTestUrl(), "--prefix", prefix, "--no-status", "--set", "config=" + in.profile,
+                         "--set", "source=" + in.sequence_dir, "--set", "speed=0.2"});
   ASSERT_TRUE(bus.spinUntil(
       [&] { return !bus.statuses("tracker").empty() && bus.statuses("tracker").back().frames_processed >= 1; },
       seconds(60)));

@@ -29,10 +29,9 @@ std::map<int, uint64_t> modelDigests(const LaunchRun& run) {
 // config/launch/lockstep.yaml; `pacing` is the player's mode (lockstep or window=K).
 LaunchRun lockstep(const std::string& name, const std::string& profile, const std::string& source, int frames,
                    const std::vector<std::string>& extra = {}, const std::string& pacing = "lockstep") {
-  LaunchRun run = launch("lockstep", name,
-                         {{"config", profile}, {"source", source}, {"max_frames", std::to_string(frames)},
-                          {"pacing", pacing}},
-                         extra);
+  LaunchRun run = launch(
+      "lockstep", name,
+      {{"config", profile}, {"source", source}, {"max_frames", std::to_string(frames)}, {"pacing", pacing}}, extra);
   EXPECT_EQ(run.exit_code, 0) << run.summary();
   return run;
 }
@@ -52,8 +51,8 @@ std::string singleProcessResults(const std::string& name, const std::string& pro
 // The KITTI result file of a recorded lockstep run, by odamot-log-results.
 std::string multiProcessResults(const LaunchRun& run, const std::string& category) {
   const fs::path out = run.run_dir / "results";
-  ChildProcess tool({binPath("odamot-log-results"), "--log", run.log(), "--prefix", run.prefix, "--out",
-                     out.string(), "--class", category});
+  ChildProcess tool({binPath("odamot-log-results"), "--log", run.log(), "--prefix", run.prefix, "--out", out.string(),
+                     "--class", category});
   EXPECT_EQ(tool.waitExit(seconds(30)), 0);
   const auto recorded = nodes::readTrackLog(run.log(), run.prefix + "TRACKS");
   return readFile(out / (recorded.sequence + ".txt"));

@@ -70,7 +70,9 @@ class Listener {
     }
     return code;
   }
-  std::vector<std::string> nodeArgs() const { return {"--url", node_.url(), "--prefix", node_.params().channel_prefix}; }
+  std::vector<std::string> nodeArgs() const {
+    return {"--url", node_.url(), "--prefix", node_.params().channel_prefix};
+  }
   const std::vector<image_t>& images() const { return images_; }
   const module_status_t& echo() const { return echo_; }
 
@@ -118,8 +120,8 @@ TEST(Player, LockstepReSendsAFrameWhoseAckWasLost) {
 TEST(Player, WindowAndRealtimeModesPlayEveryFrameInOrder) {
   std::vector<cv::Mat> frames;
   const fs::path sequence = writeKittiSequence(&frames);
-  for (const std::vector<std::string>& mode :
-       {std::vector<std::string>{"--mode", "window=3"}, std::vector<std::string>{"--mode", "realtime", "--speed", "5"}}) {
+  for (const std::vector<std::string>& mode : {std::vector<std::string>{"--mode", "window=3"},
+                                               std::vector<std::string>{"--mode", "realtime", "--speed", "5"}}) {
     Listener bus;
     ChildProcess echo(concat({ODAMOT_ECHO_NODE_EXE}, bus.nodeArgs()));
     ChildProcess player(concat(concat({ODAMOT_PLAYER_EXE, "--source", sequence.string(), "--ack-from", "echo",
@@ -176,9 +178,9 @@ TEST(Player, ReplaysTheImagesOfAnLcmLog) {
   }
   Listener bus;
   ChildProcess echo(concat({ODAMOT_ECHO_NODE_EXE}, bus.nodeArgs()));
-  ChildProcess player(concat({ODAMOT_PLAYER_EXE, "--source", log_path.string(), "--ack-from", "echo", "--wait-for",
-                              "echo", "--quiet"},
-                             bus.nodeArgs()));
+  ChildProcess player(
+      concat({ODAMOT_PLAYER_EXE, "--source", log_path.string(), "--ack-from", "echo", "--wait-for", "echo", "--quiet"},
+             bus.nodeArgs()));
   EXPECT_EQ(bus.spinUntilExit(player, milliseconds(20000)), 0);
   EXPECT_EQ(echo.waitExit(milliseconds(3000)), 0);
   ASSERT_EQ(bus.images().size(), 3u);

@@ -38,28 +38,29 @@ int main(int argc, char** argv) {
   int drop_ack = -1;
   int work_ms = 0;
   try {
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (i + 1 >= argc) {
-      return usage("missing value after " + arg);
+    for (int i = 1; i < argc; ++i) {
+      const std::string arg = argv[i];
+      if (i + 1 >= argc) {
+        return usage("missing value after " + arg);
+      }
+      const std::string value = argv[++i];
+      if (arg == "--url") {
+        transport.url = value;
+      } else if (arg == "--prefix") {
+        transport.channel_prefix = value;
+      } else if (arg == "--name") {
+        name = value;
+      } else if (arg == "--delivery" && (value == "in_order" || value == "newest")) {
+        inputs.delivery =
+            value == "newest" ? odamot::transport::Delivery::kNewest : odamot::transport::Delivery::kInOrder;
+      } else if (arg == "--drop-ack") {
+        drop_ack = std::stoi(value);
+      } else if (arg == "--work-ms") {
+        work_ms = std::stoi(value);
+      } else {
+        return usage("unknown argument " + arg + " " + value);
+      }
     }
-    const std::string value = argv[++i];
-    if (arg == "--url") {
-      transport.url = value;
-    } else if (arg == "--prefix") {
-      transport.channel_prefix = value;
-    } else if (arg == "--name") {
-      name = value;
-    } else if (arg == "--delivery" && (value == "in_order" || value == "newest")) {
-      inputs.delivery = value == "newest" ? odamot::transport::Delivery::kNewest : odamot::transport::Delivery::kInOrder;
-    } else if (arg == "--drop-ack") {
-      drop_ack = std::stoi(value);
-    } else if (arg == "--work-ms") {
-      work_ms = std::stoi(value);
-    } else {
-      return usage("unknown argument " + arg + " " + value);
-    }
-  }
     odamot::transport::Node node(name, transport);
     using Stage = FrameStage<odamot::image_t>;
     // Headers of processed frames, to re-ACK a re-sent one.

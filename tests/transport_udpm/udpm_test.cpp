@@ -23,9 +23,9 @@
 namespace odamot::transport {
 namespace {
 
-using ::testing::HasSubstr;
 using odamot::testing::ChildProcess;
 using std::chrono::milliseconds;
+using ::testing::HasSubstr;
 
 constexpr char kSequence[] = "udpm";
 
@@ -56,7 +56,8 @@ class Bus {
   }
 
   std::vector<std::string> echoCommand(std::vector<std::string> extra = {}) const {
-    std::vector<std::string> argv{ODAMOT_ECHO_NODE_EXE, "--url", node_.url(), "--prefix", node_.params().channel_prefix};
+    std::vector<std::string> argv{ODAMOT_ECHO_NODE_EXE, "--url", node_.url(), "--prefix",
+                                  node_.params().channel_prefix};
     argv.insert(argv.end(), extra.begin(), extra.end());
     return argv;
   }
@@ -121,7 +122,8 @@ TEST(TransportUdpm, LockstepImagesAreAckedAndTheNodeFinishesAtTheEnd) {
     round_trip_ms.push_back((bus.acks().at(t) - sent) / 1e3);
   }
   bus.node().sendEndOfSequence(frameHeader(kFrames - 1));
-  ASSERT_TRUE(bus.waitFor([&] { return bus.echoStatus().state == module_status_t::STATE_FINISHED; }, milliseconds(3000)));
+  ASSERT_TRUE(
+      bus.waitFor([&] { return bus.echoStatus().state == module_status_t::STATE_FINISHED; }, milliseconds(3000)));
   EXPECT_EQ(echo.waitExit(milliseconds(3000)), 0);
   EXPECT_EQ(bus.echoStatus().frames_processed, kFrames);
   EXPECT_EQ(bus.echoStatus().errors, 0);
@@ -144,8 +146,8 @@ TEST(TransportUdpm, RealRateImagesAllArrive) {
   bus.waitFor([&] { return bus.acks().count(kFrames - 1) > 0; }, milliseconds(2000));
   bus.node().sendEndOfSequence(frameHeader(kFrames - 1));
   EXPECT_EQ(echo.waitExit(milliseconds(3000)), 0);
-  std::printf("real rate, 10 Hz, 1.4 MB images over %s: %zu of %d acked\n", bus.node().url().c_str(),
-              bus.acks().size(), kFrames);
+  std::printf("real rate, 10 Hz, 1.4 MB images over %s: %zu of %d acked\n", bus.node().url().c_str(), bus.acks().size(),
+              kFrames);
   EXPECT_EQ(bus.acks().size(), static_cast<std::size_t>(kFrames));
 }
 
@@ -184,7 +186,8 @@ TEST(TransportUdpm, GarbageFromAnotherProcessIsCountedAndTheNodeGoesOn) {
       << "errors reported: " << bus.echoStatus().errors << ", last: " << bus.echoStatus().last_error;
   EXPECT_THAT(bus.echoStatus().last_error, HasSubstr("sequence 'another', but this node serves sequence 'udpm'"));
   node.sendEndOfSequence(frameHeader(1));
-  ASSERT_TRUE(bus.waitFor([&] { return bus.echoStatus().state == module_status_t::STATE_FINISHED; }, milliseconds(3000)));
+  ASSERT_TRUE(
+      bus.waitFor([&] { return bus.echoStatus().state == module_status_t::STATE_FINISHED; }, milliseconds(3000)));
   EXPECT_EQ(echo.waitExit(milliseconds(3000)), 0);
   EXPECT_EQ(bus.echoStatus().frames_processed, 2);
   EXPECT_EQ(bus.echoStatus().errors, 5);

@@ -71,7 +71,8 @@ const eval::SequenceRange kRange{"0007", 0, 4};
 
 TEST(TrackLog, KeysByHeaderAndKeepsOnlyTrackedBoxes) {
   const fs::path log = freshDir() / "run.lcm";
-  writeLog(log, {{"TRACKS", trackList("0007", 2, {track(1, 10, 20, 30, 40), track(2, 0, 0, 5, 5, odamot::track_t::STATE_LOST)})},
+  writeLog(log, {{"TRACKS",
+                  trackList("0007", 2, {track(1, 10, 20, 30, 40), track(2, 0, 0, 5, 5, odamot::track_t::STATE_LOST)})},
                  {"OTHER", trackList("0007", 0, {track(9, 1, 1, 1, 1)})},
                  {"TRACKS", trackList("0007", 0, {track(1, 11, 21, 30, 40)})},
                  {"TRACKS", trackList("9999", 0, {track(3, 1, 1, 2, 2)})}});
@@ -120,7 +121,8 @@ TEST(TrackLog, ScoresLikeTheSameBoxesInAResultFile) {
   writeLog(dir / "run.lcm", events);
 
   const eval::EvaluationOptions options;
-  const auto gt = eval::loadKittiFile((dir / "gt.txt").string(), kRange, eval::KittiClass::Car, eval::FileRole::GroundTruth);
+  const auto gt =
+      eval::loadKittiFile((dir / "gt.txt").string(), kRange, eval::KittiClass::Car, eval::FileRole::GroundTruth);
   const auto from_file = eval::evaluateSequence(
       gt, eval::loadKittiFile((dir / "res.txt").string(), kRange, eval::KittiClass::Car, eval::FileRole::Results),
       options);
@@ -179,9 +181,7 @@ TEST(TrackLog, FileThatIsNotALogIsAnError) {
   expectInputError(file, "no event in the log (empty, or not an lcm-logger log)");
 }
 
-TEST(TrackLog, MissingLogIsAnError) {
-  expectInputError(freshDir() / "absent.lcm", "cannot open the LCM log");
-}
+TEST(TrackLog, MissingLogIsAnError) { expectInputError(freshDir() / "absent.lcm", "cannot open the LCM log"); }
 
 }  // namespace
 }  // namespace odamot::eval_app

@@ -11,8 +11,8 @@ namespace {
 using ::testing::HasSubstr;
 using ::testing::ThrowsMessage;
 
-const std::map<std::string, std::string> kBuiltins{{"root", "/repo"}, {"bin", "/repo/build/bin"},
-                                                   {"run_dir", "/repo/logs/r1"}, {"url", ""}, {"prefix", ""}};
+const std::map<std::string, std::string> kBuiltins{
+    {"root", "/repo"}, {"bin", "/repo/build/bin"}, {"run_dir", "/repo/logs/r1"}, {"url", ""}, {"prefix", ""}};
 
 std::string writeFile(const std::string& name, const std::string& body) {
   const std::string path = ::testing::TempDir() + "/" + name;
@@ -43,29 +43,36 @@ TEST(LaunchConfig, CommandLineUrlAndPrefixWin) {
   auto builtins = kBuiltins;
   builtins["url"] = "udpm://239.255.76.67:9999?ttl=0";
   builtins["prefix"] = "x_";
-  const LaunchConfig c = LaunchConfig::load(std::string(ODAMOT_SOURCE_DIR) + "/config/launch/lockstep.yaml", {}, builtins);
+  const LaunchConfig c =
+      LaunchConfig::load(std::string(ODAMOT_SOURCE_DIR) + "/config/launch/lockstep.yaml", {}, builtins);
   EXPECT_EQ(c.url, "udpm://239.255.76.67:9999?ttl=0");
   EXPECT_EQ(c.channel_prefix, "x_");
   EXPECT_THAT(c.processes[0].command, ::testing::Contains("x_"));
 }
 
 TEST(LaunchConfig, UnknownVariablesAndKeysAreErrorsNamingThem) {
-  const std::string bad_var = writeFile("bad_var.yaml",
-                                        "start_order: [a]\nprocesses:\n  a:\n    command: [x, '${nope}']\n");
+  const std::string bad_var =
+      writeFile("bad_var.yaml", "start_order: [a]\nprocesses:\n  a:\n    command: [x, '${nope}']\n");
   EXPECT_THAT([&] { LaunchConfig::load(bad_var, {}, kBuiltins); },
               ThrowsMessage<ConfigError>(HasSubstr("unknown variable '${nope}'")));
-  const std::string ok = writeFile("ok.yaml", "variables:\n  names: [v]\n  v: '${root}/x'\n"
-                                              "start_order: [a]\nprocesses:\n  a:\n    command: [x, '${v}']\n");
+  const std::string ok = writeFile("ok.yaml",
+                                   "variables:\n  names: [v]\n  v: '${root}/x'\n"
+                                   "start_order: [a]\nprocesses:\n  a:\n    command: [x, '${v}']\n");
   EXPECT_EQ(LaunchConfig::load(ok, {}, kBuiltins).processes[0].command[1], "/repo/x");
   EXPECT_EQ(LaunchConfig::load(ok, {{"v", "y"}}, kBuiltins).processes[0].command[1], "y");
-  EXPECT_THAT([&] { LaunchConfig::load(ok, {{"w", "y"}}, kBuiltins); },
-              ThrowsMessage<ConfigError>(HasSubstr("'w' is not a variable")));
-  const std::string typo = writeFile("typo.yaml", "start_order: [a]\nprocesses:\n  a:\n    command: [x]\n    requird: false\n");
+  EXPECT_THAT(
+      [&] {
+        LaunchConfig::load(ok, {{"w", "y"}}, kBuiltins);
+      },
+      ThrowsMessage<ConfigError>(HasSubstr("'w' is not a variable")));
+  const std::string typo =
+      writeFile("typo.yaml", "start_order: [a]\nprocesses:\n  a:\n    command: [x]\n    requird: false\n");
   EXPECT_THAT([&] { LaunchConfig::load(typo, {}, kBuiltins); },
               ThrowsMessage<ConfigError>(HasSubstr("processes.a.requird")));
   const std::string missing = writeFile("missing.yaml", "start_order: [a, b]\nprocesses:\n  a:\n    command: [x]\n");
   EXPECT_THAT([&] { LaunchConfig::load(missing, {}, kBuiltins); }, ThrowsMessage<ConfigError>(HasSubstr("b")));
-  const std::string env = writeFile("env.yaml", "start_order: [a]\nprocesses:\n  a:\n    command: [x]\n    env: [NOEQUALS]\n");
+  const std::string env =
+      writeFile("env.yaml", "start_order: [a]\nprocesses:\n  a:\n    command: [x]\n    env: [NOEQUALS]\n");
   EXPECT_THAT([&] { LaunchConfig::load(env, {}, kBuiltins); }, ThrowsMessage<ConfigError>(HasSubstr("NAME=value")));
 }
 

@@ -148,9 +148,8 @@ flow_t toMessage(const pipeline::FlowFrame& frame, const cv::Size& image_size) {
   const flow::QuantizedFlow& q = frame.quantized;
   if (frame.previous_frame >= 0 && (q.image_width != image_size.width || q.image_height != image_size.height)) {
     throw std::invalid_argument("FlowFrame " + std::to_string(frame.header.frame) + ": flow computed on " +
-                                std::to_string(q.image_width) + " x " + std::to_string(q.image_height) +
-                                ", image is " + std::to_string(image_size.width) + " x " +
-                                std::to_string(image_size.height));
+                                std::to_string(q.image_width) + " x " + std::to_string(q.image_height) + ", image is " +
+                                std::to_string(image_size.width) + " x " + std::to_string(image_size.height));
   }
   flow_t msg;
   msg.header = toMessage(frame.header);
@@ -228,8 +227,8 @@ pipeline::TrackFrame toTrackFrame(const track_list_t& tracks) {
   pipeline::TrackFrame frame;
   frame.header = toFrameHeader(tracks.header);
   for (const track_t& t : tracks.tracks) {
-    frame.tracks.push_back({t.id, Box{t.box[0], t.box[1], t.box[2], t.box[3]}, t.score,
-                            static_cast<tracking::TrackState>(t.state)});
+    frame.tracks.push_back(
+        {t.id, Box{t.box[0], t.box[1], t.box[2], t.box[3]}, t.score, static_cast<tracking::TrackState>(t.state)});
   }
   return frame;
 }
@@ -241,8 +240,8 @@ pipeline::TrackFrame toTrackFrame(const sample_set_t& samples) {
   for (std::size_t i = 0; i < samples.targets.size(); ++i) {
     const target_samples_t& m = samples.targets[i];
     if (!ids.insert(m.target_id).second) {
-      throw MessageError("field targets[" + std::to_string(i) + "].target_id: target " +
-                         std::to_string(m.target_id) + " appears twice in one frame");
+      throw MessageError("field targets[" + std::to_string(i) + "].target_id: target " + std::to_string(m.target_id) +
+                         " appears twice in one frame");
     }
     tracking::SampleBoxes s;
     s.target_id = m.target_id;
@@ -335,11 +334,12 @@ void requireCompatible(const pipeline::ModelFrame& frame, const features::Featur
     const int dim = extractor.dimension(m.geometry);
     if (m.weights.size() != dim) {
       throw MessageError("MODELS of frame " + std::to_string(frame.header.frame) + ": " + which + " has " +
-                         std::to_string(m.weights.size()) + " weights, its " + std::to_string(m.geometry.rows) +
-                         " x " + std::to_string(m.geometry.cols) + " template needs " + std::to_string(dim));
+                         std::to_string(m.weights.size()) + " weights, its " + std::to_string(m.geometry.rows) + " x " +
+                         std::to_string(m.geometry.cols) + " template needs " + std::to_string(dim));
     }
   };
-  for (std::size_t c = 0; c < frame.models.category.size(); ++c) check(frame.models.category[c], "component " + std::to_string(c));
+  for (std::size_t c = 0; c < frame.models.category.size(); ++c)
+    check(frame.models.category[c], "component " + std::to_string(c));
   for (const auto& [id, m] : frame.models.targets) check(m, "target " + std::to_string(id));
 }
 

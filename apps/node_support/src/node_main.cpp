@@ -12,7 +12,9 @@ std::string nodeUsage(const std::string& exe, const std::string& what) {
   return "usage: " + exe +
          " --config PROFILE.yaml [--lcm-url URL] [--prefix P] [--delivery in_order|newest] [--mode M]\n"
          "        [--set key=value]...\n"
-         "  " + what + "\n"
+         "  " +
+         what +
+         "\n"
          "  --config FILE     the pipeline profile (config/fast.yaml, config/paper.yaml); optional sections\n"
          "                    `transport` and `inputs` configure the node's bus and input buffer\n"
          "  --lcm-url URL     LCM URL (default: transport.url, else $LCM_DEFAULT_URL, else the ODAMOT default)\n"
@@ -100,8 +102,8 @@ int runNode(int argc, char** argv, const std::string& name, const std::string& w
   try {
     cv::setNumThreads(setup.pipeline.runtime.opencv_threads);
     transport::Node node(name, setup.transport);
-    std::cerr << name << ": " << pipeline::modeName(setup.pipeline.mode) << " profile " << setup.config_file
-              << " on " << node.url() << (setup.transport.channel_prefix.empty() ? "" : " prefix ")
+    std::cerr << name << ": " << pipeline::modeName(setup.pipeline.mode) << " profile " << setup.config_file << " on "
+              << node.url() << (setup.transport.channel_prefix.empty() ? "" : " prefix ")
               << setup.transport.channel_prefix << ", inputs "
               << (setup.inputs.delivery == transport::Delivery::kNewest ? "newest" : "in_order") << "\n";
     const int code = body(node, setup);

@@ -79,12 +79,18 @@ RunTiming measureRunTiming(const std::string& log, const std::string& prefix) {
     const auto name = base(e->channel);
     if (!name) continue;
     std::optional<int> frame;
-    if (*name == channels::kImage) frame = frameOf<image_t>(*e);
-    else if (*name == channels::kFeatures) frame = frameOf<features_t>(*e);
-    else if (*name == channels::kFlow) frame = frameOf<flow_t>(*e);
-    else if (*name == channels::kTracks) frame = frameOf<track_list_t>(*e);
-    else if (*name == channels::kSamples) frame = frameOf<sample_set_t>(*e);
-    else if (*name == channels::kModels) frame = frameOf<model_set_t>(*e);
+    if (*name == channels::kImage)
+      frame = frameOf<image_t>(*e);
+    else if (*name == channels::kFeatures)
+      frame = frameOf<features_t>(*e);
+    else if (*name == channels::kFlow)
+      frame = frameOf<flow_t>(*e);
+    else if (*name == channels::kTracks)
+      frame = frameOf<track_list_t>(*e);
+    else if (*name == channels::kSamples)
+      frame = frameOf<sample_set_t>(*e);
+    else if (*name == channels::kModels)
+      frame = frameOf<model_set_t>(*e);
     else if (*name == channels::kStatus) {
       try {
         const auto s = transport::decodeMessage<module_status_t>(e->data, static_cast<std::size_t>(e->datalen));
@@ -127,8 +133,8 @@ std::string formatRunTiming(const RunTiming& timing) {
   }
   out += "module       processed  dropped  errors  last error\n";
   for (const auto& [module, c] : timing.modules) {
-    std::snprintf(line, sizeof line, "%-12s %9lld %8lld %7lld  ", module.c_str(), c.frames_processed,
-                  c.frames_dropped, c.errors);
+    std::snprintf(line, sizeof line, "%-12s %9lld %8lld %7lld  ", module.c_str(), c.frames_processed, c.frames_dropped,
+                  c.errors);
     out += line + c.last_error + "\n";
   }
   return out;

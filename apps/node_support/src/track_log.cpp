@@ -32,16 +32,17 @@ RecordedTracks readTrackLog(const std::string& path, const std::string& channel)
     }
     if (out.sequence.empty()) out.sequence = msg.header.sequence;
     if (msg.header.sequence != out.sequence) {
-      throw InputError(path, 0, where + ": sequence '" + msg.header.sequence + "' after '" + out.sequence +
-                                    "' (one log, one sequence)");
+      throw InputError(
+          path, 0,
+          where + ": sequence '" + msg.header.sequence + "' after '" + out.sequence + "' (one log, one sequence)");
     }
     const auto* bytes = static_cast<const uint8_t*>(event->data);
     std::vector<uint8_t> payload(bytes, bytes + event->datalen);
     const auto it = frames.find(msg.header.frame);
     if (it != frames.end()) {
       if (it->second.first != payload) {
-        throw InputError(path, 0, where + ": a second, different track list for frame " +
-                                      std::to_string(msg.header.frame));
+        throw InputError(path, 0,
+                         where + ": a second, different track list for frame " + std::to_string(msg.header.frame));
       }
       ++out.repeats;
       continue;
@@ -53,8 +54,7 @@ RecordedTracks readTrackLog(const std::string& path, const std::string& channel)
   return out;
 }
 
-std::vector<io::KittiObject> kittiResultRows(const std::vector<pipeline::TrackFrame>& frames,
-                                             const std::string& type) {
+std::vector<io::KittiObject> kittiResultRows(const std::vector<pipeline::TrackFrame>& frames, const std::string& type) {
   std::vector<io::KittiObject> rows;
   for (const pipeline::TrackFrame& f : frames) pipeline::appendKittiResults(f, type, rows);
   return rows;

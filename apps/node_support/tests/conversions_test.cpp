@@ -55,9 +55,7 @@ void expectSameMap(const features::FeatureMap& a, const features::FeatureMap& b)
   }
 }
 
-TEST(Conversions, HeaderRoundTrips) {
-  EXPECT_EQ(toFrameHeader(overTheWire(toMessage(kHeader))), kHeader);
-}
+TEST(Conversions, HeaderRoundTrips) { EXPECT_EQ(toFrameHeader(overTheWire(toMessage(kHeader))), kHeader); }
 
 TEST(Conversions, FeatureFrameOfTheRealStageRoundTrips) {
   pipeline::FeatureStageParams params;
@@ -235,8 +233,7 @@ TEST(Conversions, ImagesDecodeFromEveryEncoding) {
               ::testing::ThrowsMessage<transport::MessageError>(HasSubstr("decodes to 64 x 48")));
   msg.data.resize(40);
   msg.size = 40;
-  EXPECT_THAT([&] { decodeImage(msg); },
-              ::testing::ThrowsMessage<transport::MessageError>(HasSubstr("do not decode")));
+  EXPECT_THAT([&] { decodeImage(msg); }, ::testing::ThrowsMessage<transport::MessageError>(HasSubstr("do not decode")));
 }
 
 }  // namespace

@@ -79,7 +79,8 @@ TEST(MinifvTraining, RanksHeldOutCarsAboveBackground) {
 
   std::vector<TrainingImage> images;
   for (int i = 0; i < kTrain; ++i) {
-    for (const bool flip : {false, true}) images.push_back({cars[static_cast<size_t>(i)], flip, {Box{0, 0, 100, 40}}, {}});
+    for (const bool flip : {false, true})
+      images.push_back({cars[static_cast<size_t>(i)], flip, {Box{0, 0, 100, 40}}, {}});
     images.push_back({background[static_cast<size_t>(i)], false, {}, {}});
   }
   TrainingParams params;

@@ -51,8 +51,8 @@ std::vector<int> nonMaximumSuppression(const std::vector<Box>& boxes, const std:
   std::vector<int> kept;
   for (int i : order) {
     if (max_kept >= 0 && static_cast<int>(kept.size()) >= max_kept) break;
-    const bool suppressed = std::any_of(kept.begin(), kept.end(),
-                                        [&](int k) { return iou(boxes[i], boxes[k]) > iou_threshold; });
+    const bool suppressed =
+        std::any_of(kept.begin(), kept.end(), [&](int k) { return iou(boxes[i], boxes[k]) > iou_threshold; });
     if (!suppressed) kept.push_back(i);
   }
   return kept;

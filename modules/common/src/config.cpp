@@ -15,11 +15,16 @@ int lineOf(const YAML::Node& n) { return n.Mark().line >= 0 ? n.Mark().line + 1 
 
 std::string describe(const YAML::Node& n) {
   switch (n.Type()) {
-    case YAML::NodeType::Map: return "a mapping";
-    case YAML::NodeType::Sequence: return "a list";
-    case YAML::NodeType::Null: return "nothing (null)";
-    case YAML::NodeType::Scalar: return "'" + n.Scalar() + "'";
-    default: return "an undefined value";
+    case YAML::NodeType::Map:
+      return "a mapping";
+    case YAML::NodeType::Sequence:
+      return "a list";
+    case YAML::NodeType::Null:
+      return "nothing (null)";
+    case YAML::NodeType::Scalar:
+      return "'" + n.Scalar() + "'";
+    default:
+      return "an undefined value";
   }
 }
 
@@ -65,7 +70,9 @@ void applyOverride(YAML::Node& root, const std::string& override_text) {
 
 ConfigSection::ConfigSection(std::shared_ptr<const std::string> file, std::string path,
                              std::unique_ptr<YAML::Node> node)
-    : file_(std::move(file)), path_(std::move(path)), node_(std::move(node)),
+    : file_(std::move(file)),
+      path_(std::move(path)),
+      node_(std::move(node)),
       used_(std::make_shared<std::set<std::string>>()) {}
 
 ConfigSection::ConfigSection(const ConfigSection& o)
@@ -186,12 +193,8 @@ void ConfigSection::read(const std::string& key, double& value) const {
   if (has(key) && std::isnan(value)) throw ConfigError(where(key) + ": expected a number, got NaN");
 }
 
-void ConfigSection::read(const std::string& key, std::vector<int>& value) const {
-  readList(key, value, "integers");
-}
-void ConfigSection::read(const std::string& key, std::vector<double>& value) const {
-  readList(key, value, "numbers");
-}
+void ConfigSection::read(const std::string& key, std::vector<int>& value) const { readList(key, value, "integers"); }
+void ConfigSection::read(const std::string& key, std::vector<double>& value) const { readList(key, value, "numbers"); }
 void ConfigSection::read(const std::string& key, std::vector<std::string>& value) const {
   readList(key, value, "strings");
 }

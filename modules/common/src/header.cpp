@@ -7,8 +7,7 @@ namespace odamot {
 
 int64_t frameTimestampUs(int frame, double fps) {
   if (!(fps > 0) || !std::isfinite(fps)) {
-    throw std::invalid_argument("frameTimestampUs: frame rate must be positive and finite, got " +
-                                std::to_string(fps));
+    throw std::invalid_argument("frameTimestampUs: frame rate must be positive and finite, got " + std::to_string(fps));
   }
   return std::llround(frame * 1e6 / fps);
 }

@@ -12,8 +12,7 @@ PrecisionRecall averagePrecision(const std::vector<ImageGroundTruth>& truth, con
   for (const ImageGroundTruth& t : truth) out.ground_truth += static_cast<int>(t.objects.size());
   std::vector<int> order(detections.size());
   std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(),
-                   [&](int a, int b) { return detections[a].score > detections[b].score; });
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return detections[a].score > detections[b].score; });
   std::vector<std::vector<bool>> used(truth.size());
   for (size_t i = 0; i < truth.size(); ++i) used[i].assign(truth[i].objects.size(), false);
 
@@ -53,7 +52,8 @@ PrecisionRecall averagePrecision(const std::vector<ImageGroundTruth>& truth, con
   out.max_recall = recall.empty() ? 0.0 : recall.back();
   if (out.ground_truth == 0) return out;
   // Area under the precision envelope (precision made monotone from the right).
-  for (int i = static_cast<int>(precision.size()) - 2; i >= 0; --i) precision[i] = std::max(precision[i], precision[i + 1]);
+  for (int i = static_cast<int>(precision.size()) - 2; i >= 0; --i)
+    precision[i] = std::max(precision[i], precision[i + 1]);
   double previous_recall = 0;
   for (size_t i = 0; i < precision.size(); ++i) {
     out.average_precision += (recall[i] - previous_recall) * precision[i];

@@ -44,9 +44,8 @@ void CategoryModel::validate(const features::FeatureExtractor& extractor) const 
     const int dim = extractor.dimension(m.geometry);
     if (m.weights.size() != dim) {
       throw std::invalid_argument(where + " (" + std::to_string(m.geometry.rows) + "x" +
-                                  std::to_string(m.geometry.cols) + " cells) has " +
-                                  std::to_string(m.weights.size()) + " weights, the features need " +
-                                  std::to_string(dim));
+                                  std::to_string(m.geometry.cols) + " cells) has " + std::to_string(m.weights.size()) +
+                                  " weights, the features need " + std::to_string(dim));
     }
     if (!m.weights.allFinite() || !std::isfinite(m.bias) ||
         (m.calibration && (!std::isfinite(m.calibration->a) || !std::isfinite(m.calibration->b)))) {

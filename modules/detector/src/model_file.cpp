@@ -59,7 +59,8 @@ class StrictReader {
     if (!n.IsSequence()) throw error(n, name, "expected a list of numbers");
     std::vector<double> values;
     values.reserve(n.size());
-    for (size_t i = 0; i < n.size(); ++i) values.push_back(number<double>(n[i], name + "[" + std::to_string(i) + "]", "a number"));
+    for (size_t i = 0; i < n.size(); ++i)
+      values.push_back(number<double>(n[i], name + "[" + std::to_string(i) + "]", "a number"));
     return values;
   }
 
@@ -123,9 +124,8 @@ CategoryModel loadModelFile(const std::string& path) {
   CategoryModel model;
   model.category = r.text(r.required(root, "category", "category"), "category");
   model.feature_kind = r.text(r.required(root, "feature_kind", "feature_kind"), "feature_kind");
-  model.feature_params_hash =
-      r.number<uint64_t>(r.required(root, "feature_params_hash", "feature_params_hash"), "feature_params_hash",
-                         "an unsigned integer");
+  model.feature_params_hash = r.number<uint64_t>(r.required(root, "feature_params_hash", "feature_params_hash"),
+                                                 "feature_params_hash", "an unsigned integer");
   if (root["source"]) model.source = r.text(root["source"], "source");
   const YAML::Node components = r.required(root, "components", "components");
   if (!components.IsSequence() || components.size() == 0) {

@@ -22,8 +22,8 @@ void ModelStack::check(const LinearModel& model) const {
   if (model.feature_kind != feature_kind_ || !(model.geometry == geometry_) || model.weights.size() != dimension_) {
     throw std::invalid_argument("ModelStack: a '" + model.feature_kind + "' model of geometry " +
                                 geometryText(model.geometry) + " and " + std::to_string(model.weights.size()) +
-                                " weights does not fit a stack of '" + feature_kind_ + "' " +
-                                geometryText(geometry_) + " with " + std::to_string(dimension_));
+                                " weights does not fit a stack of '" + feature_kind_ + "' " + geometryText(geometry_) +
+                                " with " + std::to_string(dimension_));
   }
 }
 

@@ -47,7 +47,8 @@ std::string inputErrorOf(F&& f) {
 }
 
 TEST(DpmImport, InriaPersonHasTwoRootFilters) {
-  if (!std::filesystem::exists(kPersonModel)) GTEST_SKIP() << kPersonModel << " not installed (apt-get install opencv-doc)";
+  if (!std::filesystem::exists(kPersonModel))
+    GTEST_SKIP() << kPersonModel << " not installed (apt-get install opencv-doc)";
   const DpmImport person = importDpmModel(kPersonModel, "pedestrian");
   ASSERT_EQ(person.model.components.size(), 2u);
   EXPECT_EQ(person.interval, 5);
@@ -151,7 +152,8 @@ TEST(ModelFile, CorruptFilesGiveFileLineAndKey) {
   EXPECT_THAT(withEdit("bias:", "bais:"), AllOf(HasSubstr(path + ":"), HasSubstr("components[0].bais': unknown key")));
   EXPECT_THAT(withEdit("format: [^\n]*", "format: other"), HasSubstr("is not odamot-linear-model-1"));
   EXPECT_THAT(withEdit("rows: 1", "rows: one"), HasSubstr("components[0].rows': expected an integer"));
-  EXPECT_THAT(withEdit("weights: \\[[-0-9.e]+", "weights: [.nan"), HasSubstr("components[0].weights[0]': not a finite"));
+  EXPECT_THAT(withEdit("weights: \\[[-0-9.e]+", "weights: [.nan"),
+              HasSubstr("components[0].weights[0]': not a finite"));
   EXPECT_THAT(withEdit("  category: [^\n]*\n|category: [^\n]*\n", ""), HasSubstr("missing key 'category'"));
   EXPECT_THAT(withEdit("weights: \\[", "weights: {"), HasSubstr(path));
   EXPECT_THAT(inputErrorOf([&] { loadModelFile(tempPath("nope.yaml")); }), HasSubstr("not found"));

@@ -26,8 +26,8 @@ double bestScoreNear(const features::FhogExtractor& extractor, const features::F
   for (const double s : {0.9, 1.0, 1.1}) {
     for (const double dx : {-0.1, 0.0, 0.1}) {
       for (const double dy : {-0.1, 0.0, 0.1}) {
-        around.push_back({box.cx() - s * box.w / 2 + dx * box.w, box.cy() - s * box.h / 2 + dy * box.h, s * box.w,
-                          s * box.h});
+        around.push_back(
+            {box.cx() - s * box.w / 2 + dx * box.w, box.cy() - s * box.h / 2 + dy * box.h, s * box.w, s * box.h});
       }
     }
   }
@@ -83,7 +83,8 @@ TEST(DpmOnRealImages, CarRootFiltersPreferKittiCars) {
   const features::FeatureMap map =
       extractor.computeMap(cv::imread((shared / "data/kitti_car_frames/0001/000010.png").string()));
   std::vector<Box> cars;
-  for (const io::KittiObject& o : io::readKittiFile((shared / "data/kitti_tracking/training/label_02/0001.txt").string())) {
+  for (const io::KittiObject& o :
+       io::readKittiFile((shared / "data/kitti_tracking/training/label_02/0001.txt").string())) {
     if (o.frame == 10 && o.type == "Car" && o.occluded <= 1 && o.truncated == 0 && o.box.h >= 25) cars.push_back(o.box);
   }
   ASSERT_GE(cars.size(), 2u);

@@ -47,8 +47,11 @@ TEST(ModelStack, OneProductEqualsEachModelsDotProducts) {
 
 TEST(ModelStack, RefusesModelsOfAnotherGeometryOrKind) {
   ModelStack stack("fhog", {2, 3}, 192);
-  EXPECT_THAT([&] { stack.add(randomModel({3, 2}, 192, 1)); },
-              ::testing::ThrowsMessage<std::invalid_argument>(::testing::HasSubstr("geometry 3x2")));
+  EXPECT_THAT(
+      [&] {
+        stack.add(randomModel({3, 2}, 192, 1));
+      },
+      ::testing::ThrowsMessage<std::invalid_argument>(::testing::HasSubstr("geometry 3x2")));
   LinearModel other = randomModel({2, 3}, 192, 1);
   other.feature_kind = "minifv";
   EXPECT_THROW(stack.add(other), std::invalid_argument);

@@ -129,7 +129,7 @@ ClearMotCounts kittiClearMot(const SequenceBoxes& gt, const SequenceBoxes& resul
     for (const auto& [i, j] : matchWithGate(cost, 0.5)) {
       gt_match[i] = j;
       result_matched[j] = 1;
-      ++c.tp;                     // 2. global TP, ignored TPs included (the devkit's quirk)
+      ++c.tp;                       // 2. global TP, ignored TPs included (the devkit's quirk)
       c.iou_sum += 1 - cost(i, j);  // the devkit sums 1 - cost, not the IoU itself
     }
 
@@ -140,9 +140,8 @@ ClearMotCounts kittiClearMot(const SequenceBoxes& gt, const SequenceBoxes& resul
     for (std::size_t j = 0; j < r.size(); ++j) {
       if (result_matched[j]) continue;
       const Box& b = r[j].box;
-      const bool in_dont_care = std::any_of(dont_care.begin(), dont_care.end(), [&](const Box& d) {
-        return intersectionOverOwnArea(b, d) > 0.5;
-      });
+      const bool in_dont_care = std::any_of(dont_care.begin(), dont_care.end(),
+                                            [&](const Box& d) { return intersectionOverOwnArea(b, d) > 0.5; });
       if (r[j].type == neighbour || std::abs(b.h) <= 25 || in_dont_care) ++ignored_results;
     }
 

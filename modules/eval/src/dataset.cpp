@@ -76,7 +76,8 @@ GroundTruthSet findGroundTruth(const std::string& gt_path, FileFormat format, co
   if (!seqmap.empty()) {
     ranges = readSeqmap(seqmap);
     for (const auto& r : ranges) {
-      if (!files.count(r.name)) throw InputError(seqmap, 0, "sequence " + r.name + " has no ground truth in " + gt_path);
+      if (!files.count(r.name))
+        throw InputError(seqmap, 0, "sequence " + r.name + " has no ground truth in " + gt_path);
     }
     set.frame_counts_from = "seqmap " + seqmap;
   } else {
@@ -104,8 +105,9 @@ std::string resultFileFor(const std::string& results, const std::string& sequenc
   if (!fs::exists(results)) throw InputError(results, 0, "results not found");
   if (!fs::is_directory(results)) {
     if (num_sequences != 1) {
-      throw InputError(results, 0, "is one file, but the ground truth has " + std::to_string(num_sequences) +
-                                       " sequences: pass a folder of <sequence>.txt");
+      throw InputError(results, 0,
+                       "is one file, but the ground truth has " + std::to_string(num_sequences) +
+                           " sequences: pass a folder of <sequence>.txt");
     }
     return results;
   }

@@ -25,9 +25,7 @@ HotaCounts::PerAlpha& operator+=(HotaCounts::PerAlpha& a, const HotaCounts::PerA
   return a;
 }
 
-double mean(const HotaCounts::PerAlpha& a) {
-  return std::accumulate(a.begin(), a.end(), 0.0) / kNumHotaAlphas;
-}
+double mean(const HotaCounts::PerAlpha& a) { return std::accumulate(a.begin(), a.end(), 0.0) / kNumHotaAlphas; }
 
 }  // namespace
 

@@ -57,8 +57,10 @@ std::vector<std::pair<ResultRow, int>> readResultRows(const std::string& path) {
     for (std::string field; fields >> field;) f.push_back(field);
     if (f.empty()) continue;
     if (f.size() != 17 && f.size() != 18) {
-      throw InputError(path, n, "expected 17 or 18 fields (frame id type truncated occluded alpha x1 y1 x2 y2 h w l "
-                                "X Y Z ry [score]), got " + std::to_string(f.size()));
+      throw InputError(path, n,
+                       "expected 17 or 18 fields (frame id type truncated occluded alpha x1 y1 x2 y2 h w l "
+                       "X Y Z ry [score]), got " +
+                           std::to_string(f.size()));
     }
     double v[18] = {};
     for (std::size_t i = 0; i < f.size(); ++i) {
@@ -67,14 +69,15 @@ std::vector<std::pair<ResultRow, int>> readResultRows(const std::string& path) {
       const char* begin = t.c_str() + (t[0] == '+' ? 1 : 0);
       const auto [end, ec] = std::from_chars(begin, t.c_str() + t.size(), v[i]);
       if (ec != std::errc() || end != t.c_str() + t.size() || !std::isfinite(v[i])) {
-        throw InputError(path, n, std::string("field '") + kResultFields[i] + "': expected a finite number, got '" +
-                                      t + "'");
+        throw InputError(path, n,
+                         std::string("field '") + kResultFields[i] + "': expected a finite number, got '" + t + "'");
       }
     }
     for (int i : {0, 1, 4}) {
       if (v[i] != std::floor(v[i])) {
-        throw InputError(path, n, std::string("field '") + kResultFields[i] + "': expected an integer, got '" +
-                                      f[static_cast<std::size_t>(i)] + "'");
+        throw InputError(path, n,
+                         std::string("field '") + kResultFields[i] + "': expected an integer, got '" +
+                             f[static_cast<std::size_t>(i)] + "'");
       }
     }
     if (v[0] < 0) throw InputError(path, n, "field 'frame': expected >= 0, got '" + f[0] + "'");

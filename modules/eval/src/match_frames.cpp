@@ -143,9 +143,8 @@ MatchSequence trackEvalKittiFrames(const SequenceBoxes& gt, const SequenceBoxes&
       if (matched[j]) continue;
       const Box& b = tracker_boxes[j]->box;
       const bool too_small = b.h <= 25 + kEps;  // signed, as TrackEval computes it
-      const bool in_dont_care = std::any_of(dont_care.begin(), dont_care.end(), [&](const Box& d) {
-        return intersectionOverOwnArea(b, d) > 0.5 + kEps;
-      });
+      const bool in_dont_care = std::any_of(dont_care.begin(), dont_care.end(),
+                                            [&](const Box& d) { return intersectionOverOwnArea(b, d) > 0.5 + kEps; });
       if (too_small || in_dont_care) removed[j] = 1;
     }
     for (std::size_t j = 0; j < tracker_boxes.size(); ++j) {

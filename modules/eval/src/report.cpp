@@ -25,10 +25,10 @@ struct Column {
 
 const std::vector<Column>& columns() {
   static const std::vector<Column> c = {
-      {"mota", "MOTA", Kind::Percent},   {"motp", "MOTP", Kind::Percent},   {"mt", "MT", Kind::Percent},
-      {"ml", "ML", Kind::Percent},       {"recall", "Rec", Kind::Percent},  {"precision", "Prec", Kind::Percent},
-      {"far", "FAR", Kind::Percent},     {"ids", "IDS", Kind::Count},       {"frag", "FRG", Kind::Count},
-      {"hota", "HOTA", Kind::Percent},   {"det_a", "DetA", Kind::Percent},  {"ass_a", "AssA", Kind::Percent},
+      {"mota", "MOTA", Kind::Percent}, {"motp", "MOTP", Kind::Percent},  {"mt", "MT", Kind::Percent},
+      {"ml", "ML", Kind::Percent},     {"recall", "Rec", Kind::Percent}, {"precision", "Prec", Kind::Percent},
+      {"far", "FAR", Kind::Percent},   {"ids", "IDS", Kind::Count},      {"frag", "FRG", Kind::Count},
+      {"hota", "HOTA", Kind::Percent}, {"det_a", "DetA", Kind::Percent}, {"ass_a", "AssA", Kind::Percent},
       {"idf1", "IDF1", Kind::Percent}};
   return c;
 }
@@ -61,13 +61,27 @@ Fields countFields(const SequenceScores& s) {
 Fields figureFields(const Figures& f) {
   const ClearMotFigures& c = f.clear;
   const HotaFigures& h = f.hota;
-  return {{"mota", c.mota},           {"motp", c.motp},           {"moda", c.moda},
-          {"motal", c.motal},         {"recall", c.recall},       {"precision", c.precision},
-          {"f1", c.f1},               {"far", c.far},             {"mt", c.mt},
-          {"pt", c.pt},               {"ml", c.ml},               {"hota", h.mean_hota},
-          {"det_a", h.mean_det_a},    {"ass_a", h.mean_ass_a},    {"det_re", h.mean_det_re},
-          {"det_pr", h.mean_det_pr},  {"ass_re", h.mean_ass_re},  {"ass_pr", h.mean_ass_pr},
-          {"loc_a", h.mean_loc_a},    {"idf1", f.identity.idf1},  {"idp", f.identity.idp},
+  return {{"mota", c.mota},
+          {"motp", c.motp},
+          {"moda", c.moda},
+          {"motal", c.motal},
+          {"recall", c.recall},
+          {"precision", c.precision},
+          {"f1", c.f1},
+          {"far", c.far},
+          {"mt", c.mt},
+          {"pt", c.pt},
+          {"ml", c.ml},
+          {"hota", h.mean_hota},
+          {"det_a", h.mean_det_a},
+          {"ass_a", h.mean_ass_a},
+          {"det_re", h.mean_det_re},
+          {"det_pr", h.mean_det_pr},
+          {"ass_re", h.mean_ass_re},
+          {"ass_pr", h.mean_ass_pr},
+          {"loc_a", h.mean_loc_a},
+          {"idf1", f.identity.idf1},
+          {"idp", f.identity.idp},
           {"idr", f.identity.idr}};
 }
 
@@ -116,9 +130,11 @@ std::string sequenceJson(const SequenceScores& s, const std::string& indent) {
   std::string out = "{\n" + in + "\"name\": " + jsonString(s.name) + ",\n";
   out += in + "\"counts\": " + jsonObject(countFields(s), in) + ",\n";
   out += in + "\"figures\": " + jsonObject(figureFields(f), in) + ",\n";
-  const std::vector<std::pair<std::string, const HotaCounts::PerAlpha*>> per_alpha = {
-      {"alpha", nullptr}, {"hota", &f.hota.hota}, {"det_a", &f.hota.det_a}, {"ass_a", &f.hota.ass_a},
-      {"loc_a", &f.hota.loc_a}};
+  const std::vector<std::pair<std::string, const HotaCounts::PerAlpha*>> per_alpha = {{"alpha", nullptr},
+                                                                                      {"hota", &f.hota.hota},
+                                                                                      {"det_a", &f.hota.det_a},
+                                                                                      {"ass_a", &f.hota.ass_a},
+                                                                                      {"loc_a", &f.hota.loc_a}};
   const auto alphas = hotaAlphas();
   out += in + "\"hota_per_alpha\": {";
   for (std::size_t i = 0; i < per_alpha.size(); ++i) {

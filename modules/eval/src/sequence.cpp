@@ -23,8 +23,8 @@ void SequenceBoxes::add(int frame, TrackBox box) {
   if (frame >= range.end_frame) {
     throw InputError(source, box.record,
                      "frame " + std::to_string(frame) + " is beyond the end of sequence " + range.name + " (" +
-                         std::to_string(range.numFrames()) + " frames, " + std::to_string(range.first_frame) +
-                         " .. " + std::to_string(range.end_frame - 1) + ")");
+                         std::to_string(range.numFrames()) + " frames, " + std::to_string(range.first_frame) + " .. " +
+                         std::to_string(range.end_frame - 1) + ")");
   }
   const Box& b = box.box;
   if (!std::isfinite(b.x) || !std::isfinite(b.y) || !std::isfinite(b.w) || !std::isfinite(b.h)) {

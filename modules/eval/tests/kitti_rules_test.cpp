@@ -54,9 +54,9 @@ TEST(KittiRules, ResultMoreThanHalfInsideDontCareIsIgnored) {
 
 TEST(KittiRules, ResultsAtMost25PixelsHighAreIgnored) {
   auto gt = sequence(1), results = sequence(1);
-  put(results, 0, 5, "car", 0, 0, 100, 25);      // 25 px: ignored
-  put(results, 0, 6, "car", 200, 0, 300, 26);    // 26 px: a false positive
-  put(results, 0, 7, "car", 400, 40, 500, 15);   // inverted, |y2 - y1| = 25: ignored
+  put(results, 0, 5, "car", 0, 0, 100, 25);     // 25 px: ignored
+  put(results, 0, 6, "car", 200, 0, 300, 26);   // 26 px: a false positive
+  put(results, 0, 7, "car", 400, 40, 500, 15);  // inverted, |y2 - y1| = 25: ignored
   const ClearMotCounts c = kittiCar(gt, results);
   EXPECT_EQ(c.ignored_results, 2);
   EXPECT_EQ(c.fp, 1);
@@ -68,8 +68,8 @@ TEST(KittiRules, TruncatedOrOccludedGroundTruthIsIgnored) {
   put(gt, 0, 2, "car", 200, 0, 300, 100, /*truncation=*/1);
   put(gt, 0, 3, "car", 400, 0, 500, 100, 0, /*occlusion=*/3);
   put(gt, 0, 4, "car", 600, 0, 700, 100, 0, /*occlusion=*/2);  // occlusion 2 still counts
-  put(results, 0, 11, "car", 0, 0, 100, 100);    // matches the truncated car: an ignored TP
-  put(results, 0, 14, "car", 600, 0, 700, 100);  // matches car 4
+  put(results, 0, 11, "car", 0, 0, 100, 100);                  // matches the truncated car: an ignored TP
+  put(results, 0, 14, "car", 600, 0, 700, 100);                // matches car 4
   const ClearMotCounts c = kittiCar(gt, results);
   EXPECT_EQ(c.ignored_tp, 1);
   EXPECT_EQ(c.ignored_fn, 2);  // cars 2 and 3, unmatched and ignored

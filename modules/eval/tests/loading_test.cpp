@@ -33,11 +33,10 @@ void expectError(const std::function<void()>& load, const std::string& where, co
 }
 
 TEST(KittiLoading, KeepsTheClassItsNeighbourAndDontCareBySubstring) {
-  const auto file = writeText(freshDir() / "r.txt", row(0, 1, "Car", "0 0 10 10") + row(0, 2, "VAN", "0 0 10 10") +
-                                                       row(0, 3, "Pedestrian", "0 0 10 10") +
-                                                       row(1, 1, "SuperCar", "0 0 10 10") +
-                                                       row(1, -1, "Car", "0 0 10 10") +
-                                                       row(1, -1, "DontCare", "0 0 10 10"));
+  const auto file =
+      writeText(freshDir() / "r.txt", row(0, 1, "Car", "0 0 10 10") + row(0, 2, "VAN", "0 0 10 10") +
+                                          row(0, 3, "Pedestrian", "0 0 10 10") + row(1, 1, "SuperCar", "0 0 10 10") +
+                                          row(1, -1, "Car", "0 0 10 10") + row(1, -1, "DontCare", "0 0 10 10"));
   const SequenceBoxes s = loadKittiFile(file, kRange, KittiClass::Car, FileRole::Results);
   ASSERT_EQ(s.frames[0].size(), 2u);
   EXPECT_EQ(s.frames[0][1].type, "van");
@@ -56,7 +55,8 @@ TEST(KittiLoading, MalformedLineIsAnError) {
 }
 
 TEST(KittiLoading, FrameBeyondTheSequenceIsAnError) {
-  const auto file = writeText(freshDir() / "r.txt", "\n" + row(0, 1, "Car", "0 0 10 10") + row(3, 1, "Car", "0 0 10 10"));
+  const auto file =
+      writeText(freshDir() / "r.txt", "\n" + row(0, 1, "Car", "0 0 10 10") + row(3, 1, "Car", "0 0 10 10"));
   expectError([&] { loadKittiFile(file, kRange, KittiClass::Car, FileRole::Results); }, file + ":3",
               "frame 3 is beyond the end of sequence 0000 (3 frames");
   expectError([&] { loadKittiFile(file, kRange, KittiClass::Car, FileRole::GroundTruth); }, file + ":3",
@@ -68,7 +68,8 @@ TEST(KittiLoading, DuplicateFrameAndIdInAResultIsAnError) {
   expectError([&] { loadKittiFile(file, kRange, KittiClass::Car, FileRole::Results); }, file + ":2",
               "id 4 appears twice in frame 1 (first at " + file + ":1)");
   // A row of another class does not count: the devkit skips it before its check.
-  const auto other = writeText(freshDir() / "o.txt", row(1, 4, "Car", "0 0 10 10") + row(1, 4, "Pedestrian", "0 0 1 1"));
+  const auto other =
+      writeText(freshDir() / "o.txt", row(1, 4, "Car", "0 0 10 10") + row(1, 4, "Pedestrian", "0 0 1 1"));
   EXPECT_NO_THROW(loadKittiFile(other, kRange, KittiClass::Car, FileRole::Results));
 }
 
@@ -85,8 +86,8 @@ TEST(KittiLoading, NanIsAnErrorAnInvertedResultBoxAWarning) {
 
 TEST(KittiLoading, EmptyResultFileMissesEveryGroundTruth) {
   const auto dir = freshDir();
-  const auto gt_file = writeText(dir / "gt.txt", row(0, 1, "Car", "0 0 100 100", false) +
-                                                     row(2, 1, "Car", "0 0 100 100", false));
+  const auto gt_file =
+      writeText(dir / "gt.txt", row(0, 1, "Car", "0 0 100 100", false) + row(2, 1, "Car", "0 0 100 100", false));
   const auto empty = writeText(dir / "r.txt", "");
   const auto gt = loadKittiFile(gt_file, kRange, KittiClass::Car, FileRole::GroundTruth);
   const auto s = evaluateSequence(gt, loadKittiFile(empty, kRange, KittiClass::Car, FileRole::Results), {});
@@ -124,8 +125,11 @@ TEST(MotLoading, OneBasedFramesAndIgnoredGroundTruth) {
   EXPECT_TRUE(gt.frames[1].empty());  // conf 0: not evaluated
   EXPECT_EQ(gt.frames[0][0].box, (Box{10, 10, 20, 40}));
   const auto beyond = writeText(dir / "r.txt", "3,1,10,10,20,40,1,-1,-1,-1\n");
-  expectError([&] { loadMotFile(beyond, {"s", 0, 2}, FileRole::Results); }, beyond + ":1",
-              "frame 2 is beyond the end of sequence s");
+  expectError(
+      [&] {
+        loadMotFile(beyond, {"s", 0, 2}, FileRole::Results);
+      },
+      beyond + ":1", "frame 2 is beyond the end of sequence s");
   const auto dup = writeText(dir / "d.txt", "1,1,10,10,20,40,1\n1,1,50,10,20,40,1\n");
   expectError([&] { loadMotFile(dup, {"s", 0, 2}, FileRole::Results); }, dup + ":2", "id 1 appears twice");
 }

@@ -294,8 +294,8 @@ FhogExtractor::FhogExtractor(FhogParams params) : params_(params) {
 uint64_t FhogExtractor::paramsHash() const {
   // Over the parameters that change the map.
   Fingerprint f;
-  for (const int32_t v : {params_.cell_size, params_.levels_per_octave, params_.upsampled_octave ? 1 : 0,
-                          params_.min_level_cells}) {
+  for (const int32_t v :
+       {params_.cell_size, params_.levels_per_octave, params_.upsampled_octave ? 1 : 0, params_.min_level_cells}) {
     f.add(v);
   }
   return f.value();

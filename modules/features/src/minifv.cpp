@@ -30,7 +30,8 @@ MiniFvParams MiniFvParams::fromConfig(const ConfigSection& section) {
   return p;
 }
 
-MiniFvExtractor::MiniFvExtractor(const MiniFvParams& params) : MiniFvExtractor(MiniFvModel::load(params.model), params.step) {}
+MiniFvExtractor::MiniFvExtractor(const MiniFvParams& params)
+    : MiniFvExtractor(MiniFvModel::load(params.model), params.step) {}
 
 MiniFvExtractor::MiniFvExtractor(MiniFvModel model, int step) : model_(std::move(model)), step_(step) {
   if (step_ < 1) throw std::invalid_argument("MiniFvExtractor: step must be >= 1, got " + std::to_string(step_));
@@ -100,18 +101,20 @@ MiniFvIntegral MiniFvExtractor::integrate(const FeatureMap& map) const {
                                 " (computed with another model or step?)");
   }
   if (map.levels.size() != 1) {
-    throw std::invalid_argument("MiniFvExtractor: a minifv map has one level, got " + std::to_string(map.levels.size()));
+    throw std::invalid_argument("MiniFvExtractor: a minifv map has one level, got " +
+                                std::to_string(map.levels.size()));
   }
   const FeatureLevel& level = map.levels[0];
-  const int expected_rows = (map.image_height + step_ - 1) / step_, expected_cols = (map.image_width + step_ - 1) / step_;
+  const int expected_rows = (map.image_height + step_ - 1) / step_,
+            expected_cols = (map.image_width + step_ - 1) / step_;
   if (level.channels != 2 * model_.components() || level.rows != expected_rows || level.cols != expected_cols ||
       level.data.size() != static_cast<size_t>(level.rows) * level.cols * level.channels) {
     throw std::invalid_argument("MiniFvExtractor: map level of " + std::to_string(level.rows) + "x" +
                                 std::to_string(level.cols) + "x" + std::to_string(level.channels) + " with " +
                                 std::to_string(level.data.size()) + " values, expected " +
                                 std::to_string(expected_rows) + "x" + std::to_string(expected_cols) + "x" +
-                                std::to_string(2 * model_.components()) + " for a " +
-                                std::to_string(map.image_width) + "x" + std::to_string(map.image_height) + " image");
+                                std::to_string(2 * model_.components()) + " for a " + std::to_string(map.image_width) +
+                                "x" + std::to_string(map.image_height) + " image");
   }
   MiniFvIntegral integral;
   integral.rows = level.rows;

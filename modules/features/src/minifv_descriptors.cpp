@@ -44,7 +44,8 @@ std::vector<cv::Mat> orientationEnergy(const cv::Mat& grey, int bin_size) {
     }
   }
   cv::Mat tent(1, 2 * bin_size - 1, CV_32F);
-  for (int i = 0; i < tent.cols; ++i) tent.at<float>(i) = static_cast<float>(bin_size - std::abs(i - (bin_size - 1))) / bin_size;
+  for (int i = 0; i < tent.cols; ++i)
+    tent.at<float>(i) = static_cast<float>(bin_size - std::abs(i - (bin_size - 1))) / bin_size;
   for (auto& e : energy) cv::sepFilter2D(e, e, CV_32F, tent, tent, cv::Point(-1, -1), 0, cv::BORDER_CONSTANT);
   return energy;
 }
@@ -95,7 +96,8 @@ void normaliseGradientPart(float* h, float mean_gradient, float min_gradient) {
 DenseDescriptorParams DenseDescriptorParams::fromConfig(const ConfigSection& section) {
   DenseDescriptorParams p;
   section.read("bin_size", p.bin_size, Range<int>{2, 32});
-  if (p.bin_size % 2 != 0) throw ConfigError(section.where("bin_size") + ": must be even, got " + std::to_string(p.bin_size));
+  if (p.bin_size % 2 != 0)
+    throw ConfigError(section.where("bin_size") + ": must be even, got " + std::to_string(p.bin_size));
   section.read("colour", p.colour);
   section.read("min_gradient", p.min_gradient, Range<double>{1e-6, 1.0});
   section.finish();

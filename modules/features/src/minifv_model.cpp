@@ -53,8 +53,8 @@ MiniFvModel parse(const ConfigSection& root) {
   int version = 0;
   root.readRequired("version", version);
   if (version != kVersion) {
-    throw InputError(root.where("version") + ": unsupported version " + std::to_string(version) + " (this build reads " +
-                     std::to_string(kVersion) + ")");
+    throw InputError(root.where("version") + ": unsupported version " + std::to_string(version) +
+                     " (this build reads " + std::to_string(kVersion) + ")");
   }
   MiniFvModel m;
   m.descriptor = DenseDescriptorParams::fromConfig(root.section("descriptor"));
@@ -62,8 +62,8 @@ MiniFvModel parse(const ConfigSection& root) {
   root.readRequired("input_dimension", input_dimension);
   if (input_dimension != m.descriptor.dimension()) {
     throw InputError(root.where("input_dimension") + ": is " + std::to_string(input_dimension) +
-                     " but the descriptor parameters (colour " + (m.descriptor.colour ? "true" : "false") +
-                     ") give " + std::to_string(m.descriptor.dimension()));
+                     " but the descriptor parameters (colour " + (m.descriptor.colour ? "true" : "false") + ") give " +
+                     std::to_string(m.descriptor.dimension()));
   }
   root.readRequired("components", components, Range<int>{1, input_dimension});
   int training = 0;
@@ -129,11 +129,12 @@ MiniFvModel MiniFvModel::fit(const DescriptorRows& descriptors, const DenseDescr
   const Eigen::MatrixXd projection = axes * deviation.cwiseInverse().asDiagonal();
   m.projection = projection.cast<float>();
   // The projections of the training descriptors, as the extractor computes them.
-  const Eigen::MatrixXd y = (m.projection.cast<double>() * (x.rowwise() - m.mean.cast<double>().transpose()).transpose());
+  const Eigen::MatrixXd y =
+      (m.projection.cast<double>() * (x.rowwise() - m.mean.cast<double>().transpose()).transpose());
   const Eigen::VectorXd y_mean = y.rowwise().mean();
   Eigen::VectorXd y_variance = (y.colwise() - y_mean).rowwise().squaredNorm() / static_cast<double>(n);
-  y_variance = y_variance.cwiseMax(std::max(y_variance.maxCoeff() * kRelativeVarianceFloor,
-                                            std::numeric_limits<double>::min()));
+  y_variance =
+      y_variance.cwiseMax(std::max(y_variance.maxCoeff() * kRelativeVarianceFloor, std::numeric_limits<double>::min()));
   m.gaussian_mean = y_mean.cast<float>();
   m.gaussian_variance = y_variance.cast<float>();
   m.training_descriptors = n;

@@ -56,8 +56,8 @@ FeatureLevel dequantizeLevel(const QuantizedLevel& q, const std::string& name) {
   }
   if (q.channel_scale.size() != static_cast<size_t>(q.channels)) {
     throw std::invalid_argument("dequantize: " + name + ": channel_scale has " +
-                                std::to_string(q.channel_scale.size()) + " entries for " +
-                                std::to_string(q.channels) + " channels");
+                                std::to_string(q.channel_scale.size()) + " entries for " + std::to_string(q.channels) +
+                                " channels");
   }
   if (q.data.size() != gridValues(q.rows, q.cols, q.channels)) {
     throw std::invalid_argument("dequantize: " + name + ": data holds " + std::to_string(q.data.size()) +

@@ -179,8 +179,11 @@ TEST_F(FhogPooling, HalfCellShiftAveragesNeighboursAndOutsideIsTruncation) {
 TEST_F(FhogPooling, RejectsForeignMapsAndBadInput) {
   FhogParams other = params();
   other.levels_per_octave = 4;
-  EXPECT_THAT([&] { FhogExtractor(other).pool(map_, {Box{0, 0, 40, 24}}, {3, 5}); },
-              ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("params hash")));
+  EXPECT_THAT(
+      [&] {
+        FhogExtractor(other).pool(map_, {Box{0, 0, 40, 24}}, {3, 5});
+      },
+      ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("params hash")));
   EXPECT_THROW(extractor_.pool(map_, {Box{0, 0, 40, 24}}, {0, 5}), std::invalid_argument);
   EXPECT_THROW(extractor_.pool(map_, {Box{0, 0, NAN, 24}}, {3, 5}), std::invalid_argument);
   EXPECT_EQ(extractor_.pool(map_, {}, {3, 5}).rows(), 0);
@@ -203,12 +206,13 @@ TEST_F(FhogPooling, DenseScoresEqualPooledWindowScores) {
     const DenseScores& s = dense[f];
     ASSERT_EQ(s.scores.rows, map_.levels[l].rows + 4 - filters[f].geometry.rows + 1);
     ASSERT_EQ(s.scores.cols, map_.levels[l].cols + 6 - filters[f].geometry.cols + 1);
-    for (const auto& [i, j] : std::vector<std::pair<int, int>>{{0, 0}, {3, 4}, {s.scores.rows - 1, s.scores.cols - 1}}) {
+    for (const auto& [i, j] :
+         std::vector<std::pair<int, int>>{{0, 0}, {3, 4}, {s.scores.rows - 1, s.scores.cols - 1}}) {
       const Box box = s.placementBox(i, j);
       ASSERT_EQ(FhogExtractor::bestLevel(map_, box, filters[f].geometry), l);
       const DescriptorMatrix d = extractor_.pool(map_, {box}, filters[f].geometry);
-      const float pooled = Eigen::Map<const Eigen::VectorXf>(filters[f].weights.data(), d.cols()).dot(d.row(0)) +
-                           filters[f].bias;
+      const float pooled =
+          Eigen::Map<const Eigen::VectorXf>(filters[f].weights.data(), d.cols()).dot(d.row(0)) + filters[f].bias;
       EXPECT_NEAR(s.scores.at<float>(i, j), pooled, 1e-4) << "filter " << f << " placement " << i << "," << j;
     }
   }

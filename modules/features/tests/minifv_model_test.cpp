@@ -121,7 +121,8 @@ TEST_F(CorruptModel, WrongFormatOrVersion) {
 TEST_F(CorruptModel, SizesThatDoNotMatch) {
   EXPECT_THAT(errorWith("components: 4", "components: 5"),
               HasSubstr("key 'projection': expected 640 values (components x input_dimension, row-major), got 512"));
-  EXPECT_THAT(errorWith("gaussian_mean: [", "gaussian_mean: [1, "), HasSubstr("key 'gaussian_mean': expected 4 values"));
+  EXPECT_THAT(errorWith("gaussian_mean: [", "gaussian_mean: [1, "),
+              HasSubstr("key 'gaussian_mean': expected 4 values"));
   EXPECT_THAT(errorWith("  colour: false", "  colour: true"),
               HasSubstr("key 'input_dimension': is 128 but the descriptor parameters (colour true) give 224"));
 }
@@ -131,7 +132,8 @@ TEST_F(CorruptModel, BadValuesAndUnknownKeys) {
               HasSubstr("key 'gaussian_variance': element 1 is not finite"));
   EXPECT_THAT(errorWith("gaussian_variance: [", "gaussian_variance: [0, 1, 1, 1]\nx: ["),
               HasSubstr("key 'gaussian_variance': element 0 is 0.000000, variances must be positive"));
-  EXPECT_THAT(errorWith("mean: [", "mean: [0.5, "), HasSubstr("key 'mean': expected 128 values (input_dimension), got 129"));
+  EXPECT_THAT(errorWith("mean: [", "mean: [0.5, "),
+              HasSubstr("key 'mean': expected 128 values (input_dimension), got 129"));
   EXPECT_THAT(errorWith("version: 1", "version: 1\ncomment: x"), HasSubstr("unknown key 'comment'"));
 }
 

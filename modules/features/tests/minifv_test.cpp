@@ -76,10 +76,11 @@ TEST_F(MiniFv, MapHoldsOneCellPerDescriptor) {
 TEST_F(MiniFv, PoolingWithIntegralImagesEqualsDirectComputation) {
   const FeatureMap map = extractor().computeMap(testing::texture(150, 100, 6));
   Rng rng(7);
-  std::vector<Box> boxes{{0, 0, 150, 100},   {-20, -10, 60, 50},  {120, 70, 80, 80}, {33.3, 41.7, 2.5, 3.1},
+  std::vector<Box> boxes{{0, 0, 150, 100},      {-20, -10, 60, 50}, {120, 70, 80, 80}, {33.3, 41.7, 2.5, 3.1},
                          {10.2, 20.9, 7.3, 30}, {300, 300, 10, 10}, {5, 5, 0, 10}};
   for (int i = 0; i < 40; ++i) {
-    boxes.push_back({rng.uniform() * 170 - 20, rng.uniform() * 120 - 20, 2 + rng.uniform() * 100, 2 + rng.uniform() * 80});
+    boxes.push_back(
+        {rng.uniform() * 170 - 20, rng.uniform() * 120 - 20, 2 + rng.uniform() * 100, 2 + rng.uniform() * 80});
   }
   const DescriptorMatrix pooled = extractor().pool(map, boxes);
   ASSERT_EQ(pooled.rows(), static_cast<Eigen::Index>(boxes.size()));

@@ -21,8 +21,8 @@ int disPreset(const std::string& name) {
 cv::Mat toGrey(const cv::Mat& image, const char* which) {
   if (image.empty()) throw std::invalid_argument(std::string("flow: the ") + which + " image is empty");
   if (image.depth() != CV_8U || (image.channels() != 1 && image.channels() != 3)) {
-    throw std::invalid_argument(std::string("flow: the ") + which +
-                                " image must be 8-bit grey or BGR, got type " + cv::typeToString(image.type()));
+    throw std::invalid_argument(std::string("flow: the ") + which + " image must be 8-bit grey or BGR, got type " +
+                                cv::typeToString(image.type()));
   }
   if (image.channels() == 1) return image;
   cv::Mat grey;
@@ -45,8 +45,7 @@ FlowParams FlowParams::fromConfig(const ConfigSection& section) {
 
 OpticalFlow::OpticalFlow(const FlowParams& params) : params_(params) {
   if (!(params_.resize_factor > 0 && params_.resize_factor <= 1)) {
-    throw std::invalid_argument("flow: resize_factor must be in (0, 1], got " +
-                                std::to_string(params_.resize_factor));
+    throw std::invalid_argument("flow: resize_factor must be in (0, 1], got " + std::to_string(params_.resize_factor));
   }
   if (params_.method == "deepflow") {
     algorithm_ = cv::optflow::createOptFlow_DeepFlow();
@@ -80,8 +79,8 @@ FlowField OpticalFlow::compute(const cv::Mat& previous, const cv::Mat& current) 
   cv::resize(to, small_to, small, 0, 0, cv::INTER_AREA);
   algorithm_->calc(small_from, small_to, small_flow);
   cv::resize(small_flow, field.vectors, from.size(), 0, 0, cv::INTER_LINEAR);
-  field.vectors = field.vectors.mul(cv::Scalar(static_cast<double>(from.cols) / small.width,
-                                               static_cast<double>(from.rows) / small.height));
+  field.vectors = field.vectors.mul(
+      cv::Scalar(static_cast<double>(from.cols) / small.width, static_cast<double>(from.rows) / small.height));
   return field;
 }
 

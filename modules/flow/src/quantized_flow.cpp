@@ -49,8 +49,8 @@ QuantizedFlow quantize(const FlowField& flow, int step, float scale) {
       const auto* row = flow.vectors.ptr<cv::Point2f>(y);
       for (int x = 0; x < flow.image_width; ++x) {
         if (!std::isfinite(row[x].x) || !std::isfinite(row[x].y)) {
-          throw std::invalid_argument("quantize: flow at pixel (x " + std::to_string(x) + ", y " +
-                                      std::to_string(y) + ") is not finite");
+          throw std::invalid_argument("quantize: flow at pixel (x " + std::to_string(x) + ", y " + std::to_string(y) +
+                                      ") is not finite");
         }
         sum_x[x / step] += row[x].x;
         sum_y[x / step] += row[x].y;
@@ -68,18 +68,17 @@ QuantizedFlow quantize(const FlowField& flow, int step, float scale) {
 }
 
 FlowField dequantize(const QuantizedFlow& m) {
-  requireField(m.image_width > 0 && m.image_height > 0,
-               "image_width and image_height must be positive, got " + std::to_string(m.image_width) + "x" +
-                   std::to_string(m.image_height));
+  requireField(m.image_width > 0 && m.image_height > 0, "image_width and image_height must be positive, got " +
+                                                            std::to_string(m.image_width) + "x" +
+                                                            std::to_string(m.image_height));
   requireField(m.step >= 1, "step must be >= 1, got " + std::to_string(m.step));
-  requireField(m.rows == ceilDiv(m.image_height, m.step),
-               "rows is " + std::to_string(m.rows) + " but image_height " + std::to_string(m.image_height) +
-                   " with step " + std::to_string(m.step) + " needs " +
-                   std::to_string(ceilDiv(m.image_height, m.step)));
+  requireField(m.rows == ceilDiv(m.image_height, m.step), "rows is " + std::to_string(m.rows) + " but image_height " +
+                                                              std::to_string(m.image_height) + " with step " +
+                                                              std::to_string(m.step) + " needs " +
+                                                              std::to_string(ceilDiv(m.image_height, m.step)));
   requireField(m.cols == ceilDiv(m.image_width, m.step),
                "cols is " + std::to_string(m.cols) + " but image_width " + std::to_string(m.image_width) +
-                   " with step " + std::to_string(m.step) + " needs " +
-                   std::to_string(ceilDiv(m.image_width, m.step)));
+                   " with step " + std::to_string(m.step) + " needs " + std::to_string(ceilDiv(m.image_width, m.step)));
   requireField(m.scale > 0 && std::isfinite(m.scale),
                "scale must be positive and finite, got " + std::to_string(m.scale));
   const size_t expected = static_cast<size_t>(m.rows) * m.cols * 2;

@@ -30,8 +30,7 @@ cv::Point2d blockMean(const FlowField& f, int step, int br, int bc) {
   cv::Point2d sum(0, 0);
   int n = 0;
   for (int y = br * step; y < std::min((br + 1) * step, f.image_height); ++y)
-    for (int x = bc * step; x < std::min((bc + 1) * step, f.image_width); ++x, ++n)
-      sum += cv::Point2d(f.at(y, x));
+    for (int x = bc * step; x < std::min((bc + 1) * step, f.image_width); ++x, ++n) sum += cv::Point2d(f.at(y, x));
   return sum / n;
 }
 

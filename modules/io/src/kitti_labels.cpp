@@ -22,7 +22,8 @@ KittiObject parseRow(const std::vector<std::string_view>& f, const LineRef& wher
   if (f.size() != 17 && f.size() != 18) {
     throw InputError(where.file, where.line,
                      "expected 17 fields (frame id type truncated occluded alpha x1 y1 x2 y2 h w l X Y Z ry) "
-                     "or 18 (with score), got " + std::to_string(f.size()));
+                     "or 18 (with score), got " +
+                         std::to_string(f.size()));
   }
   KittiObject o;
   auto number = [&](int i) { return parseNumber(f[i], where, kColumnNames[i]); };
@@ -54,10 +55,9 @@ void checkWritable(const KittiObject& row, std::size_t index, bool with_score) {
   if (row.type.empty() || row.type.find_first_of(" \t\r\n") != std::string::npos) {
     throw std::invalid_argument(what + "type '" + row.type + "' must be one word");
   }
-  const double values[] = {row.truncated,      row.alpha,          row.box.x,          row.box.y,
-                           row.box.w,          row.box.h,          row.box3d.height,   row.box3d.width,
-                           row.box3d.length,   row.box3d.x,        row.box3d.y,        row.box3d.z,
-                           row.box3d.rotation_y};
+  const double values[] = {row.truncated, row.alpha,        row.box.x,           row.box.y,        row.box.w,
+                           row.box.h,     row.box3d.height, row.box3d.width,     row.box3d.length, row.box3d.x,
+                           row.box3d.y,   row.box3d.z,      row.box3d.rotation_y};
   for (double v : values) {
     if (!std::isfinite(v)) throw std::invalid_argument(what + "non-finite value");
   }

@@ -20,15 +20,15 @@ const char* const kColumnNames[] = {"frame", "id", "x", "y", "w", "h", "conf", "
 
 MotObject parseRow(const std::vector<std::string_view>& f, const LineRef& where) {
   if (f.size() < 7 || f.size() > 10) {
-    throw InputError(where.file, where.line,
-                     "expected 7 to 10 comma-separated fields (frame,id,x,y,w,h,conf[,x,y,z]), got " +
-                         std::to_string(f.size()));
+    throw InputError(
+        where.file, where.line,
+        "expected 7 to 10 comma-separated fields (frame,id,x,y,w,h,conf[,x,y,z]), got " + std::to_string(f.size()));
   }
   MotObject o;
   o.frame = parseInteger(f[0], where, "frame");
   if (o.frame < 1) {
-    throw InputError(where.file, where.line, "field 'frame': expected >= 1 (frames are 1-based), got " +
-                                                 std::string(f[0]));
+    throw InputError(where.file, where.line,
+                     "field 'frame': expected >= 1 (frames are 1-based), got " + std::string(f[0]));
   }
   o.id = parseInteger(f[1], where, "id");
   const double x = parseNumber(f[2], where, "x"), y = parseNumber(f[3], where, "y");
@@ -65,17 +65,16 @@ void writeMotResults(const std::string& path, const std::vector<MotObject>& rows
   std::string text;
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const MotObject& r = rows[i];
-    const std::string what = "MOT row " + std::to_string(i) + " (frame " + std::to_string(r.frame) + ", id " +
-                             std::to_string(r.id) + "): ";
+    const std::string what =
+        "MOT row " + std::to_string(i) + " (frame " + std::to_string(r.frame) + ", id " + std::to_string(r.id) + "): ";
     if (r.frame < 1) throw std::invalid_argument(what + "frames are 1-based");
     for (double v : {r.box.x, r.box.y, r.box.w, r.box.h, r.confidence}) {
       if (!std::isfinite(v)) throw std::invalid_argument(what + "non-finite value");
     }
     if (!seen.insert({r.frame, r.id}).second) throw std::invalid_argument(what + "appears twice");
     auto fixed3 = [](double v) { return detail::formatFixed(v, 3); };
-    text += std::to_string(r.frame) + ',' + std::to_string(r.id) + ',' + fixed3(r.box.x) + ',' + fixed3(r.box.y) +
-            ',' + fixed3(r.box.w) + ',' + fixed3(r.box.h) + ',' + detail::formatFixed(r.confidence, 6) +
-            ",-1,-1,-1\n";
+    text += std::to_string(r.frame) + ',' + std::to_string(r.id) + ',' + fixed3(r.box.x) + ',' + fixed3(r.box.y) + ',' +
+            fixed3(r.box.w) + ',' + fixed3(r.box.h) + ',' + detail::formatFixed(r.confidence, 6) + ",-1,-1,-1\n";
   }
   detail::writeTextFile(path, text);
 }

@@ -94,8 +94,9 @@ std::vector<fs::path> listNumberedImages(const std::string& dir, int first_numbe
     digits = static_cast<int>(p.stem().string().size());
     const auto [it, inserted] = by_number.emplace(number, p);
     if (!inserted) {
-      throw InputError(dir, 0, "frame " + std::to_string(number) + " appears twice: " + it->second.filename().string() +
-                                   " and " + p.filename().string());
+      throw InputError(dir, 0,
+                       "frame " + std::to_string(number) + " appears twice: " + it->second.filename().string() +
+                           " and " + p.filename().string());
     }
   }
   if (by_number.empty()) {
@@ -103,8 +104,9 @@ std::vector<fs::path> listNumberedImages(const std::string& dir, int first_numbe
   }
   const int last = by_number.rbegin()->first;
   if (by_number.begin()->first < first_number) {
-    throw InputError(dir, 0, "frame numbers start at " + std::to_string(by_number.begin()->first) + ", expected " +
-                                 std::to_string(first_number));
+    throw InputError(dir, 0,
+                     "frame numbers start at " + std::to_string(by_number.begin()->first) + ", expected " +
+                         std::to_string(first_number));
   }
   if (static_cast<int>(by_number.size()) != last - first_number + 1) {
     throw InputError(dir, 0,
@@ -149,8 +151,9 @@ class ImageFolderSource : public SequenceSource {
     const fs::path& file = files_[next_];
     cv::Mat image = next_ == 0 ? std::exchange(first_image_, cv::Mat()) : decodeImage(file);
     if (image.size() != size_) {
-      throw InputError(file.string(), 0, "image is " + sizeText(image.size()) + ", expected " + sizeText(size_) +
-                                             " like " + files_.front().filename().string());
+      throw InputError(file.string(), 0,
+                       "image is " + sizeText(image.size()) + ", expected " + sizeText(size_) + " like " +
+                           files_.front().filename().string());
     }
     frame.index = static_cast<int>(next_);
     frame.utime = frameTimestampUs(frame.index, fps_);
@@ -200,8 +203,9 @@ class VideoFileSource : public SequenceSource {
       return false;
     }
     if (image.size() != size_) {
-      throw InputError(path_, 0, "frame " + std::to_string(index_) + " is " + sizeText(image.size()) + ", expected " +
-                                     sizeText(size_));
+      throw InputError(
+          path_, 0,
+          "frame " + std::to_string(index_) + " is " + sizeText(image.size()) + ", expected " + sizeText(size_));
     }
     if (image.type() != CV_8UC3) {
       throw InputError(path_, 0, "frame " + std::to_string(index_) + " is not 8-bit BGR");
@@ -268,16 +272,21 @@ SourceKind detectSourceKind(const std::string& path) {
   if (hasNumberedImages(p)) {
     return folderPath(path).parent_path().filename() == "image_02" ? SourceKind::kKitti : SourceKind::kImageFolder;
   }
-  throw InputError(path, 0, "not a sequence: expected a video file, a KITTI image_02/SSSS folder, a MOTChallenge "
-                            "sequence folder (seqinfo.ini, img1/) or a folder of numbered .png/.jpg images");
+  throw InputError(path, 0,
+                   "not a sequence: expected a video file, a KITTI image_02/SSSS folder, a MOTChallenge "
+                   "sequence folder (seqinfo.ini, img1/) or a folder of numbered .png/.jpg images");
 }
 
 std::unique_ptr<SequenceSource> openSequence(const std::string& path, const SequenceSourceParams& params) {
   switch (detectSourceKind(path)) {
-    case SourceKind::kKitti: return openKittiSequence(path, params);
-    case SourceKind::kMot: return openMotSequence(path, params);
-    case SourceKind::kImageFolder: return openImageFolder(path, params);
-    case SourceKind::kVideo: return openVideoFile(path, params);
+    case SourceKind::kKitti:
+      return openKittiSequence(path, params);
+    case SourceKind::kMot:
+      return openMotSequence(path, params);
+    case SourceKind::kImageFolder:
+      return openImageFolder(path, params);
+    case SourceKind::kVideo:
+      return openVideoFile(path, params);
   }
   throw InputError(path, 0, "unknown source kind");
 }
@@ -307,14 +316,16 @@ std::unique_ptr<SequenceSource> openMotSequence(const std::string& sequence_dir,
   const MotSequenceInfo info = readMotSequenceInfo(ini.string());
   auto files = listNumberedImages((dir / info.image_dir).string(), 1, info.image_ext);
   if (static_cast<int>(files.size()) != info.length) {
-    throw InputError(ini.string(), 0, "seqLength is " + std::to_string(info.length) + " but " + info.image_dir +
-                                          "/ holds " + std::to_string(files.size()) + " images");
+    throw InputError(ini.string(), 0,
+                     "seqLength is " + std::to_string(info.length) + " but " + info.image_dir + "/ holds " +
+                         std::to_string(files.size()) + " images");
   }
   auto source = std::make_unique<ImageFolderSource>(info.name, params.fps > 0 ? params.fps : info.frame_rate,
                                                     std::move(files), params);
   if (source->size() != cv::Size(info.width, info.height)) {
-    throw InputError(ini.string(), 0, "imWidth x imHeight is " + sizeText({info.width, info.height}) +
-                                          " but the images are " + sizeText(source->size()));
+    throw InputError(ini.string(), 0,
+                     "imWidth x imHeight is " + sizeText({info.width, info.height}) + " but the images are " +
+                         sizeText(source->size()));
   }
   return source;
 }

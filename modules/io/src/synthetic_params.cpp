@@ -8,7 +8,7 @@ namespace odamot::io {
 SyntheticStyle SyntheticStyle::source() {
   SyntheticStyle s;
   s.name = "source";
-  s.body_colors = {{40, 40, 200},  {170, 70, 30},  {40, 200, 230}, {225, 225, 225},
+  s.body_colors = {{40, 40, 200},   {170, 70, 30}, {40, 200, 230}, {225, 225, 225},
                    {175, 175, 170}, {35, 35, 35},  {50, 140, 40},  {30, 110, 220}};
   s.window_color = {90, 60, 40};
   s.tyre_color = {25, 25, 25};

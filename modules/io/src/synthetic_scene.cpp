@@ -40,8 +40,8 @@ cv::Mat smoothNoise(cv::Size size, double wavelength, Rng& rng) {
       for (int j = 0; j < coarse.cols; ++j) coarse.at<float>(i, j) = static_cast<float>(2 * rng.uniform() - 1);
     }
     cv::Mat fine;
-    cv::resize(coarse, fine, cv::Size(static_cast<int>(grid.width * step), static_cast<int>(grid.height * step)), 0,
-               0, cv::INTER_CUBIC);
+    cv::resize(coarse, fine, cv::Size(static_cast<int>(grid.width * step), static_cast<int>(grid.height * step)), 0, 0,
+               cv::INTER_CUBIC);
     sum += weight * fine(cv::Rect(cv::Point(0, 0), size));
     total += weight;
   }
@@ -360,8 +360,8 @@ struct SyntheticScene::Impl {
       SyntheticObject o;
       o.id = t->id;
       o.full_box = imageBox(*t, frame);
-      const cv::Rect box(static_cast<int>(o.full_box.x), static_cast<int>(o.full_box.y),
-                         static_cast<int>(o.full_box.w), static_cast<int>(o.full_box.h));
+      const cv::Rect box(static_cast<int>(o.full_box.x), static_cast<int>(o.full_box.y), static_cast<int>(o.full_box.w),
+                         static_cast<int>(o.full_box.h));
       const Sprite& sprite = sprites[t->id];
       const int interpolation = box.height < kSpriteHeight ? cv::INTER_AREA : cv::INTER_LINEAR;
       cv::Mat colour, alpha;

@@ -59,8 +59,8 @@ std::vector<std::string_view> splitCommas(std::string_view line) {
   std::size_t pos = 0;
   while (true) {
     const auto comma = line.find(',', pos);
-    fields.push_back(trimBlanks(line.substr(pos, comma == std::string_view::npos ? std::string_view::npos
-                                                                                  : comma - pos)));
+    fields.push_back(
+        trimBlanks(line.substr(pos, comma == std::string_view::npos ? std::string_view::npos : comma - pos)));
     if (comma == std::string_view::npos) break;
     pos = comma + 1;
   }

@@ -15,8 +15,8 @@
 namespace odamot::io {
 namespace {
 
-using ::testing::HasSubstr;
 using testing::freshTestDir;
+using ::testing::HasSubstr;
 using testing::readText;
 using testing::writeText;
 
@@ -80,8 +80,7 @@ TEST(KittiLabels, MalformedRowsNameFileLineAndField) {
   EXPECT_THAT(errorReading("0 1 Car 0 0 0 10 10 20 30 1 1 1 1 1 1 1 nan\n"),
               HasSubstr("field 'score': expected a finite number, got 'nan'"));
   EXPECT_THAT(errorReading("0 1 Car 0 0 0 10 10 20 30 1 1 1 1 inf 1 1\n"), HasSubstr("field 'Y'"));
-  EXPECT_THAT(errorReading("0 1 Car 0 0 0 30 10 20 40 1 1 1 1 1 1 1\n"),
-              HasSubstr("field 'x2': 20 is left of x1 30"));
+  EXPECT_THAT(errorReading("0 1 Car 0 0 0 30 10 20 40 1 1 1 1 1 1 1\n"), HasSubstr("field 'x2': 20 is left of x1 30"));
   EXPECT_THAT(errorReading("0 1 Car 0 0 0 10 50 20 40 1 1 1 1 1 1 1\n"), HasSubstr("field 'y2'"));
   EXPECT_THAT(errorReading("0.5 1 Car 0 0 0 10 10 20 30 1 1 1 1 1 1 1\n"),
               HasSubstr("field 'frame': expected an integer, got '0.5'"));

@@ -12,8 +12,8 @@
 namespace odamot::io {
 namespace {
 
-using ::testing::HasSubstr;
 using testing::freshTestDir;
+using ::testing::HasSubstr;
 using testing::readText;
 using testing::writeText;
 
@@ -23,10 +23,10 @@ std::string errorReading(const std::string& content) {
 
 TEST(MotFormat, ReadsRowsOfEveryLayout) {
   const std::string content =
-      "1,1,399,182,121,229,1,-1,-1,-1\n"      // MOT15 gt
+      "1,1,399,182,121,229,1,-1,-1,-1\n"            // MOT15 gt
       "2, -1, 198, 203, 62.22, 141.19, 42.848\r\n"  // a det row with blanks and CRLF, 7 fields
       "\n"
-      "3,4,10.5,20,30,40,1,1,0.75\n";         // MOT16+ gt: class, visibility
+      "3,4,10.5,20,30,40,1,1,0.75\n";  // MOT16+ gt: class, visibility
   const auto rows = readMotFile(writeText(freshTestDir() / "gt.txt", content));
   ASSERT_EQ(rows.size(), 3u);
   EXPECT_EQ(rows[0].frame, 1);
@@ -59,8 +59,9 @@ TEST(MotFormat, ResultsRoundTripWithFixedFormatting) {
   rows[1] = {2, 3, {-4.25, 0, 10, 20}, 1, {}};
   const auto path = (dir / "res" / "TUD-Campus.txt").string();
   writeMotResults(path, rows);
-  EXPECT_EQ(readText(path), "1,3,113.840,274.500,57.307,130.050,0.500000,-1,-1,-1\n"
-                            "2,3,-4.250,0.000,10.000,20.000,1.000000,-1,-1,-1\n");
+  EXPECT_EQ(readText(path),
+            "1,3,113.840,274.500,57.307,130.050,0.500000,-1,-1,-1\n"
+            "2,3,-4.250,0.000,10.000,20.000,1.000000,-1,-1,-1\n");
   auto back = readMotFile(path);
   for (auto& r : back) r.extra.clear();
   EXPECT_EQ(back, rows);

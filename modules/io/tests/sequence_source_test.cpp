@@ -20,8 +20,8 @@ namespace odamot::io {
 namespace {
 
 namespace fs = std::filesystem;
-using ::testing::HasSubstr;
 using testing::freshTestDir;
+using ::testing::HasSubstr;
 using testing::writeText;
 
 std::string numbered(int n, const char* ext) {
@@ -97,8 +97,7 @@ TEST(SequenceSource, ParamsOverrideRateAndLimitFrames) {
   const auto frames = readAll(*source);
   ASSERT_EQ(frames.size(), 3u);
   EXPECT_EQ(frames[2].utime, frameTimestampUs(2, 4.0));
-  EXPECT_THROW(SequenceSourceParams::fromConfig(ConfigSection::loadString("s:\n  fsp: 4\n").section("s")),
-               ConfigError);
+  EXPECT_THROW(SequenceSourceParams::fromConfig(ConfigSection::loadString("s:\n  fsp: 4\n").section("s")), ConfigError);
 }
 
 TEST(SequenceSource, GapInFrameNumbersListsTheMissingFrames) {
@@ -157,8 +156,9 @@ TEST(SequenceSource, MissingAndEmptyFoldersAreErrors) {
 TEST(SequenceSource, MotFolderUsesSeqinfoAndOneBasedImages) {
   const auto seq = freshTestDir() / "MOT-X";
   writeFrames(seq / "img1", 1, 4, ".jpg");
-  writeText(seq / "seqinfo.ini", "[Sequence]\nname=MOT-X\nimDir=img1\nframeRate=25\nseqLength=4\n"
-                                 "imWidth=32\nimHeight=24\nimExt=.jpg\n");
+  writeText(seq / "seqinfo.ini",
+            "[Sequence]\nname=MOT-X\nimDir=img1\nframeRate=25\nseqLength=4\n"
+            "imWidth=32\nimHeight=24\nimExt=.jpg\n");
   EXPECT_EQ(detectSourceKind(seq.string()), SourceKind::kMot);
   auto source = openSequence(seq.string());
   EXPECT_EQ(source->name(), "MOT-X");

@@ -134,8 +134,8 @@ TEST(Synthetic, LabelsAgreeWithWhatIsDrawn) {
       EXPECT_LE(bounds.br().y, l.box.y2());
       const double hidden_fraction = 1.0 - static_cast<double>(visible) / o.pixels_in_image;
       EXPECT_EQ(l.occluded, hidden_fraction < 0.05 ? 0 : hidden_fraction <= 0.5 ? 1 : 2) << hidden_fraction;
-      const bool inside = o.full_box.x >= 0 && o.full_box.y >= 0 && o.full_box.x2() <= p.width &&
-                          o.full_box.y2() <= p.height;
+      const bool inside =
+          o.full_box.x >= 0 && o.full_box.y >= 0 && o.full_box.x2() <= p.width && o.full_box.y2() <= p.height;
       if (inside) {
         EXPECT_EQ(l.truncated, 0);
       }

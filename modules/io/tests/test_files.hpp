@@ -22,8 +22,7 @@ inline std::filesystem::path testRootDir() {
 
 inline std::filesystem::path freshTestDir() {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const auto dir = testRootDir() /
-                   (std::string(info->test_suite_name()) + "." + info->name());
+  const auto dir = testRootDir() / (std::string(info->test_suite_name()) + "." + info->name());
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;

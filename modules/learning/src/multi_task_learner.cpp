@@ -86,13 +86,14 @@ double MultiTaskLearner::targetObjective(const LinearModel& model, const TargetS
   const auto data = weightedSamples(samples);
   const int dim = static_cast<int>(model.weights.size());
   double loss = 0;
-  for (const auto& d : data) loss += d.weight * logisticLoss(model.score(Eigen::Map<const Eigen::RowVectorXf>(d.x, dim)), d.label);
+  for (const auto& d : data)
+    loss += d.weight * logisticLoss(model.score(Eigen::Map<const Eigen::RowVectorXf>(d.x, dim)), d.label);
   if (!data.empty()) loss /= static_cast<double>(data.size());
   return loss + 0.5 * regularisation() * (model.weights - anchor.weights).squaredNorm();
 }
 
 LinearModel MultiTaskLearner::targetGradient(const LinearModel& model, const TargetSamples& samples,
-                                                  const LinearModel& anchor) const {
+                                             const LinearModel& anchor) const {
   const auto data = weightedSamples(samples);
   const int dim = static_cast<int>(model.weights.size());
   LinearModel g;
@@ -160,8 +161,7 @@ void MultiTaskLearner::update(const std::vector<TargetSamples>& frame_samples) {
       throw std::invalid_argument("MultiTaskLearner: samples for target " + std::to_string(s.target_id) +
                                   ", which was never announced as new");
     } else if (target_component_.at(s.target_id) != s.component) {
-      throw std::invalid_argument("MultiTaskLearner: target " + std::to_string(s.target_id) +
-                                  " changed component");
+      throw std::invalid_argument("MultiTaskLearner: target " + std::to_string(s.target_id) + " changed component");
     }
   }
 

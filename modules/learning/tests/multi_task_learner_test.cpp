@@ -56,7 +56,8 @@ TEST(MultiTaskLearner, GradientMatchesFiniteDifferences) {
     LinearModel plus = model, minus = model;
     plus.weights[i] += h;
     minus.weights[i] -= h;
-    const double numeric = (learner.targetObjective(plus, s, anchor) - learner.targetObjective(minus, s, anchor)) / (2 * h);
+    const double numeric =
+        (learner.targetObjective(plus, s, anchor) - learner.targetObjective(minus, s, anchor)) / (2 * h);
     EXPECT_NEAR(g.weights[i], numeric, 1e-6) << "weight " << i;
   }
   LinearModel plus = model, minus = model;
@@ -193,8 +194,8 @@ TEST(MultiTaskLearner, RejectsInconsistentInput) {
               ::testing::ThrowsMessage<std::invalid_argument>(::testing::HasSubstr("never announced as new")));
   TargetSamples bad = samplesFor(5, rng, true);
   bad.negatives(0, 2) = std::numeric_limits<float>::quiet_NaN();
-  EXPECT_THAT([&] { learner.update({bad}); },
-              ::testing::ThrowsMessage<std::invalid_argument>(::testing::HasSubstr("target 5: negatives contain non-finite")));
+  EXPECT_THAT([&] { learner.update({bad}); }, ::testing::ThrowsMessage<std::invalid_argument>(
+                                                  ::testing::HasSubstr("target 5: negatives contain non-finite")));
   TargetSamples wide = samplesFor(6, rng, true);
   wide.positives = features::DescriptorMatrix::Zero(1, kDim + 1);
   EXPECT_THROW(learner.update({wide}), std::invalid_argument);

@@ -17,8 +17,6 @@ std::vector<Box> FeatureFrame::proposalBoxes() const {
   return boxes;
 }
 
-void FlowFrame::decode() {
-  field = previous_frame >= 0 ? flow::dequantize(quantized) : flow::FlowField{};
-}
+void FlowFrame::decode() { field = previous_frame >= 0 ? flow::dequantize(quantized) : flow::FlowField{}; }
 
 }  // namespace odamot::pipeline

@@ -14,10 +14,14 @@ Mode parseMode(const std::string& name) {
 
 std::string modeName(Mode mode) {
   switch (mode) {
-    case Mode::kOdamot: return "odamot";
-    case Mode::kCit: return "cit";
-    case Mode::kCft: return "cft";
-    case Mode::kSort: return "sort";
+    case Mode::kOdamot:
+      return "odamot";
+    case Mode::kCit:
+      return "cit";
+    case Mode::kCft:
+      return "cft";
+    case Mode::kSort:
+      return "sort";
   }
   return "?";
 }

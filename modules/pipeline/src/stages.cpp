@@ -43,8 +43,9 @@ detector::CategoryModel loadGenericDetector(const DetectorParams& params, const 
     model = detector::importDpmModel(params.model, params.category).model;
     const std::size_t pairs = params.calibration.size() / 2;
     if (pairs != 1 && pairs != model.components.size()) {
-      throw InputError(params.model, 0, "detector.calibration has " + std::to_string(pairs) + " pairs, the model " +
-                                            std::to_string(model.components.size()) + " components");
+      throw InputError(params.model, 0,
+                       "detector.calibration has " + std::to_string(pairs) + " pairs, the model " +
+                           std::to_string(model.components.size()) + " components");
     }
     for (std::size_t c = 0; c < model.components.size(); ++c) {
       const std::size_t k = pairs == 1 ? 0 : c;
@@ -69,7 +70,8 @@ std::unique_ptr<features::FeatureExtractor> createExtractor(const FeatureStagePa
 FeatureStage::FeatureStage(const FeatureStageParams& params, const DetectorParams& detector)
     : extractor_(createExtractor(params)) {
   std::vector<features::GridFilter> filters;
-  if (params.proposals.method == "dense_windows") filters = detector::gridFilters(loadGenericDetector(detector, *extractor_));
+  if (params.proposals.method == "dense_windows")
+    filters = detector::gridFilters(loadGenericDetector(detector, *extractor_));
   proposer_ = proposals::createProposalGenerator(params.proposals, std::move(filters));
 }
 
@@ -106,8 +108,11 @@ FlowFrame FlowStage::process(const FrameHeader& header, const cv::Mat& image) {
 }
 
 TrackerStage::TrackerStage(const PipelineParams& params)
-    : mode_(params.mode), params_(params.tracker), extractor_(createExtractor(params.features)),
-      tracker_(params.tracker.odamot), sort_(params.tracker.sort) {}
+    : mode_(params.mode),
+      params_(params.tracker),
+      extractor_(createExtractor(params.features)),
+      tracker_(params.tracker.odamot),
+      sort_(params.tracker.sort) {}
 
 TrackFrame TrackerStage::process(const FeatureFrame& features, const FlowFrame& flow, const ModelFrame& models) {
   TrackFrame out;
@@ -145,9 +150,7 @@ ModelFrame LearnerStage::snapshot(const FrameHeader& header) const {
   return out;
 }
 
-ModelFrame LearnerStage::initialModels(const std::string& sequence) const {
-  return snapshot({0, sequence, -1});
-}
+ModelFrame LearnerStage::initialModels(const std::string& sequence) const { return snapshot({0, sequence, -1}); }
 
 ModelFrame LearnerStage::process(const FeatureFrame& features, const TrackFrame& tracks) {
   std::vector<learning::TargetSamples> samples;

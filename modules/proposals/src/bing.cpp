@@ -62,8 +62,8 @@ std::vector<Proposal> BingProposals::propose(const ProposalInput& input) const {
   }
   const std::vector<float> values = bing.getobjectnessValues();
   if (values.size() != corners.size()) {
-    throw std::runtime_error("bing: " + std::to_string(corners.size()) + " boxes but " +
-                             std::to_string(values.size()) + " objectness values");
+    throw std::runtime_error("bing: " + std::to_string(corners.size()) + " boxes but " + std::to_string(values.size()) +
+                             " objectness values");
   }
   // The boxes come best first with ascending values: despite the header's
   // wording, a lower value is more object-like (the implementation sorts

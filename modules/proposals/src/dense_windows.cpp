@@ -41,8 +41,8 @@ void validateFilters(const std::vector<features::GridFilter>& filters) {
   if (filters.empty()) throw std::invalid_argument("dense windows: no filters (the category model's are needed)");
   for (size_t i = 0; i < filters.size(); ++i) {
     const features::GridFilter& f = filters[i];
-    const auto expected = static_cast<size_t>(std::max(f.geometry.rows, 0)) * std::max(f.geometry.cols, 0) *
-                          features::kFhogChannels;
+    const auto expected =
+        static_cast<size_t>(std::max(f.geometry.rows, 0)) * std::max(f.geometry.cols, 0) * features::kFhogChannels;
     if (f.geometry.rows < 1 || f.geometry.cols < 1 || f.weights.size() != expected) {
       throw std::invalid_argument("dense windows: filter " + std::to_string(i) + " of " +
                                   std::to_string(f.geometry.rows) + "x" + std::to_string(f.geometry.cols) +

@@ -66,8 +66,8 @@ void checkStructuredEdgeModel(const std::string& path) {
                           "numberOfTreesToEvaluate", "numberOfOutputChannels"}) {
     const cv::FileNode n = options[key];
     if (!n.isInt() || static_cast<int>(n) <= 0) {
-      throw InputError(path, 0, std::string("not a structured-edge model: options.") + key +
-                                    " must be a positive integer");
+      throw InputError(path, 0,
+                       std::string("not a structured-edge model: options.") + key + " must be a positive integer");
     }
   }
   for (const char* key : {"childs", "featureIds", "thresholds", "edgeBoundaries", "edgeBins"}) {

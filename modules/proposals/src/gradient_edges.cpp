@@ -36,8 +36,8 @@ void GradientEdgeParams::validate() const {
   require(saturation > 0, "saturation must be > 0");
   require(nms_radius >= 1, "nms_radius must be >= 1");
   require(low_threshold >= 0 && low_threshold <= high_threshold && high_threshold <= 1,
-          "thresholds must satisfy 0 <= low_threshold <= high_threshold <= 1, got " +
-              std::to_string(low_threshold) + " and " + std::to_string(high_threshold));
+          "thresholds must satisfy 0 <= low_threshold <= high_threshold <= 1, got " + std::to_string(low_threshold) +
+              " and " + std::to_string(high_threshold));
   require(min_pixels >= 1, "min_pixels must be >= 1");
 }
 

@@ -13,12 +13,11 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-#define REQUIRE_BING_MODELS()                                                                         \
-  do {                                                                                                \
-    if (!fs::is_directory(BingParams{}.model_dir)) {                                                  \
-      GTEST_SKIP() << "BING models not installed at " << BingParams{}.model_dir                       \
-                   << " (apt-get install opencv-doc)";                                                \
-    }                                                                                                 \
+#define REQUIRE_BING_MODELS()                                                                                       \
+  do {                                                                                                              \
+    if (!fs::is_directory(BingParams{}.model_dir)) {                                                                \
+      GTEST_SKIP() << "BING models not installed at " << BingParams{}.model_dir << " (apt-get install opencv-doc)"; \
+    }                                                                                                               \
   } while (0)
 
 TEST(Bing, ReturnsRankedBoxesInsideTheImage) {
@@ -84,7 +83,8 @@ TEST(Bing, MissingModelFileIsNamed) {
 
 TEST(Bing, ConfigResolvesRelativeFolderAndChecksCount) {
   const auto p = BingParams::fromConfig(
-      ConfigSection::loadString("bing:\n  model_dir: models/bing\n  count: 50\n", "/etc/odamot/p.yaml").section("bing"));
+      ConfigSection::loadString("bing:\n  model_dir: models/bing\n  count: 50\n", "/etc/odamot/p.yaml")
+          .section("bing"));
   EXPECT_EQ(p.model_dir, "/etc/odamot/models/bing");
   EXPECT_EQ(p.count, 50);
   EXPECT_THROW(BingParams::fromConfig(ConfigSection::loadString("bing:\n  count: 0\n").section("bing")), ConfigError);

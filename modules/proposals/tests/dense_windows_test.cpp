@@ -148,7 +148,7 @@ TEST(DenseWindows, SamplingIsSeededPerFrameAndDeterministic) {
     differs += a[i].box != c[i].box;
   }
   EXPECT_EQ(sampled, 20);
-  EXPECT_GT(differs, 0);  // another frame draws other negatives
+  EXPECT_GT(differs, 0);                                          // another frame draws other negatives
   for (size_t i = 0; i < 40; ++i) EXPECT_EQ(a[i].box, c[i].box);  // the top windows do not depend on the frame
   // Sampled windows cover several scales.
   std::set<double> widths;
@@ -171,8 +171,11 @@ TEST(DenseWindows, BadInputsGiveClearErrors) {
   const DenseWindowProposals ok(params, {randomFilter(2, 2, rng)});
   EXPECT_THROW(ok.propose({cv::Mat(), nullptr, 0}), std::invalid_argument);
   map.kind = "minifv";
-  EXPECT_THAT([&] { ok.propose({cv::Mat(), &map, 0}); },
-              ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("needs an fhog feature map, got 'minifv'")));
+  EXPECT_THAT(
+      [&] {
+        ok.propose({cv::Mat(), &map, 0});
+      },
+      ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("needs an fhog feature map, got 'minifv'")));
   DenseWindowParams bad;
   bad.top_k = 0;
   EXPECT_THROW(DenseWindowProposals(bad, {randomFilter(2, 2, rng)}), ConfigError);

@@ -96,8 +96,8 @@ TEST(GradientEdges, ThinEdgesWithNormalOrientation) {
 
 TEST(GradientEdges, DropsShortAndWeakChains) {
   cv::Mat image(60, 60, CV_8UC1, cv::Scalar(100));
-  image(cv::Rect(10, 10, 2, 2)).setTo(180);    // a speck: too short a chain
-  image(cv::Rect(30, 5, 25, 50)).setTo(106);   // faint contrast: below high_threshold
+  image(cv::Rect(10, 10, 2, 2)).setTo(180);   // a speck: too short a chain
+  image(cv::Rect(30, 5, 25, 50)).setTo(106);  // faint contrast: below high_threshold
   GradientEdgeParams params;
   params.min_pixels = 12;
   const EdgeMap edges = computeGradientEdges(image, params);

@@ -25,8 +25,9 @@ TEST(ProposalFactory, ReadsTheMethodAndItsSection) {
 TEST(ProposalFactory, RejectsUnknownMethodsKeysAndMissingFilters) {
   EXPECT_THAT([] { load("proposals:\n  method: selective_search\n"); },
               ::testing::ThrowsMessage<ConfigError>(HasSubstr("'selective_search' is not one of")));
-  EXPECT_THAT([] { load("proposals:\n  edge_boxes:\n    cout: 4\n"); },
-              ::testing::ThrowsMessage<ConfigError>(HasSubstr("profile.yaml:3: unknown key 'proposals.edge_boxes.cout'")));
+  EXPECT_THAT(
+      [] { load("proposals:\n  edge_boxes:\n    cout: 4\n"); },
+      ::testing::ThrowsMessage<ConfigError>(HasSubstr("profile.yaml:3: unknown key 'proposals.edge_boxes.cout'")));
   EXPECT_THROW(createProposalGenerator(load("proposals:\n  method: dense_windows\n")), std::invalid_argument);
 }
 

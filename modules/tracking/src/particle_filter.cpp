@@ -28,11 +28,11 @@ ParticleFilterParams ParticleFilterParams::fromConfig(const ConfigSection& s) {
   return p;
 }
 
-ParticleFilter::ParticleFilter(const ParticleFilterParams& params, const Box& initial, uint64_t seed,
-                               int target_id, int frame)
+ParticleFilter::ParticleFilter(const ParticleFilterParams& params, const Box& initial, uint64_t seed, int target_id,
+                               int frame)
     : params_(params), seed_(seed), target_id_(target_id) {
-  if (!initial.isValid()) throw std::invalid_argument("ParticleFilter: invalid initial box for target " +
-                                                      std::to_string(target_id));
+  if (!initial.isValid())
+    throw std::invalid_argument("ParticleFilter: invalid initial box for target " + std::to_string(target_id));
   scatter(initial, params_.initial_relative_sigma, streamOf(frame, kScatter));
 }
 
@@ -74,14 +74,15 @@ void ParticleFilter::predict(const flow::FlowField& flow, int frame) {
 
 void ParticleFilter::weigh(const std::vector<double>& likelihoods) {
   if (likelihoods.size() != particles_.size()) {
-    throw std::invalid_argument("ParticleFilter::weigh: " + std::to_string(likelihoods.size()) +
-                                " likelihoods for " + std::to_string(particles_.size()) + " particles");
+    throw std::invalid_argument("ParticleFilter::weigh: " + std::to_string(likelihoods.size()) + " likelihoods for " +
+                                std::to_string(particles_.size()) + " particles");
   }
   double total = 0;
   for (std::size_t i = 0; i < weights_.size(); ++i) {
     const double l = likelihoods[i];
     if (!(l >= 0) || !std::isfinite(l)) {
-      throw std::invalid_argument("ParticleFilter::weigh: likelihood " + std::to_string(i) + " is not a finite "
+      throw std::invalid_argument("ParticleFilter::weigh: likelihood " + std::to_string(i) +
+                                  " is not a finite "
                                   "non-negative number");
     }
     weights_[i] *= l;

@@ -20,7 +20,9 @@ SortParams SortParams::fromConfig(const ConfigSection& s) {
   return p;
 }
 
-Box SortTracker::Track::box() const { return {x[0] - x[2] / 2, x[1] - x[3] / 2, std::max(x[2], 1.0), std::max(x[3], 1.0)}; }
+Box SortTracker::Track::box() const {
+  return {x[0] - x[2] / 2, x[1] - x[3] / 2, std::max(x[2], 1.0), std::max(x[3], 1.0)};
+}
 
 SortTracker::Track SortTracker::create(const Detection& d) {
   Track t;
@@ -51,7 +53,8 @@ void SortTracker::correct(Track& t, const Box& m) const {
   H.leftCols<4>().setIdentity();
   const Eigen::Vector4d z(m.cx(), m.cy(), m.w, m.h);
   const double s = std::max(m.w, m.h);
-  const Eigen::Matrix4d R = Eigen::Vector4d::Constant(params_.measurement_noise * s).array().square().matrix().asDiagonal();
+  const Eigen::Matrix4d R =
+      Eigen::Vector4d::Constant(params_.measurement_noise * s).array().square().matrix().asDiagonal();
   const Eigen::Matrix4d S = H * t.P * H.transpose() + R;
   const Eigen::Matrix<double, 8, 4> K = t.P * H.transpose() * S.inverse();
   t.x += K * (z - H * t.x);
@@ -80,9 +83,9 @@ std::vector<TrackedObject> SortTracker::update(const std::vector<Detection>& det
   for (std::size_t j = 0; j < detections.size(); ++j) {
     if (!detection_matched[j]) tracks_.push_back(create(detections[j]));
   }
-  tracks_.erase(std::remove_if(tracks_.begin(), tracks_.end(),
-                               [&](const Track& t) { return t.misses > params_.max_age; }),
-                tracks_.end());
+  tracks_.erase(
+      std::remove_if(tracks_.begin(), tracks_.end(), [&](const Track& t) { return t.misses > params_.max_age; }),
+      tracks_.end());
 
   std::vector<TrackedObject> out;
   for (const Track& t : tracks_) {

@@ -54,14 +54,14 @@ Tracker::Tracker(Tracker&&) noexcept = default;
 Tracker& Tracker::operator=(Tracker&&) noexcept = default;
 
 int Tracker::liveTargets() const {
-  return static_cast<int>(std::count_if(targets_.begin(), targets_.end(),
-                                        [](const auto& t) { return t->state != TrackState::kEnded; }));
+  return static_cast<int>(
+      std::count_if(targets_.begin(), targets_.end(), [](const auto& t) { return t->state != TrackState::kEnded; }));
 }
 
 FrameOutput Tracker::update(const FrameInput& in, const AppearanceScorer& scorer) {
-  targets_.erase(std::remove_if(targets_.begin(), targets_.end(),
-                                [](const auto& t) { return t->state == TrackState::kEnded; }),
-                 targets_.end());
+  targets_.erase(
+      std::remove_if(targets_.begin(), targets_.end(), [](const auto& t) { return t->state == TrackState::kEnded; }),
+      targets_.end());
   for (auto& t : targets_) t->is_new = false;
   moveTargets(in, scorer);
   reacquireLost(in, scorer);
@@ -113,7 +113,8 @@ void Tracker::reacquireLost(const FrameInput& in, const AppearanceScorer& scorer
     Target& t = *lost[k];
     int best = -1;
     for (std::size_t i = 0; i < scores[k].target.size(); ++i) {
-      if (scores[k].target[i] > params_.reacquire_threshold && (best < 0 || scores[k].target[i] > scores[k].target[best])) {
+      if (scores[k].target[i] > params_.reacquire_threshold &&
+          (best < 0 || scores[k].target[i] > scores[k].target[best])) {
         best = static_cast<int>(i);
       }
     }
@@ -133,17 +134,18 @@ void Tracker::detectNewTargets(const FrameInput& in, const AppearanceScorer& sco
   const std::vector<CategoryScore> scores = scorer.scoreCategory(in.proposals);
   proposal_scores_.clear();
   for (const auto& c : scores) proposal_scores_.push_back(c.probability);
-  for (const Detection& d : detectionsAbove(in.proposals, scores, params_.detection_threshold,
-                                           params_.detection_nms_iou)) {
+  for (const Detection& d :
+       detectionsAbove(in.proposals, scores, params_.detection_threshold, params_.detection_nms_iou)) {
     const Box& box = d.box;
     const bool overlaps = std::any_of(targets_.begin(), targets_.end(), [&](const auto& t) {
       return t->state != TrackState::kEnded && iou(t->box, box) > params_.new_target_max_iou;
     });
     if (overlaps) continue;
     const int id = next_id_++;
-    auto t = std::unique_ptr<Target>(new Target{
-        id, d.component, ParticleFilter(params_.particle_filter, box, static_cast<uint64_t>(params_.seed), id, in.frame),
-        TrackState::kTracked, box, d.score, 0, true});
+    auto t = std::unique_ptr<Target>(
+        new Target{id, d.component,
+                   ParticleFilter(params_.particle_filter, box, static_cast<uint64_t>(params_.seed), id, in.frame),
+                   TrackState::kTracked, box, d.score, 0, true});
     targets_.push_back(std::move(t));
   }
 }
@@ -215,8 +217,8 @@ FrameOutput Tracker::collectOutput(const FrameInput& in) {
         return b.isValid() && intersectionOverOwnArea(b, frame_box) > 0.5 && iou(b, t->box) < params_.negative_max_iou;
       };
       // No teleportation: windows around the target that do not cover it.
-      for (int attempt = 0; attempt < 10 * params_.negatives_near &&
-                            static_cast<int>(s.negatives.size()) < params_.negatives_near;
+      for (int attempt = 0;
+           attempt < 10 * params_.negatives_near && static_cast<int>(s.negatives.size()) < params_.negatives_near;
            ++attempt) {
         const double scale = std::exp((rng.uniform() - 0.5) * 0.8);
         const double w = t->box.w * scale, h = t->box.h * scale;

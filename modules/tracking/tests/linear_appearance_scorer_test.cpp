@@ -13,8 +13,9 @@ namespace {
 cv::Mat frameWithObject(const Box& object) {
   cv::Mat img(160, 320, CV_8UC3);
   cv::randu(img, cv::Scalar::all(0), cv::Scalar::all(60));
-  cv::rectangle(img, cv::Rect(static_cast<int>(object.x), static_cast<int>(object.y), static_cast<int>(object.w),
-                              static_cast<int>(object.h)),
+  cv::rectangle(img,
+                cv::Rect(static_cast<int>(object.x), static_cast<int>(object.y), static_cast<int>(object.w),
+                         static_cast<int>(object.h)),
                 cv::Scalar(220, 200, 180), cv::FILLED);
   cv::circle(img, cv::Point(static_cast<int>(object.cx()), static_cast<int>(object.cy())), 8, cv::Scalar(10, 10, 10),
              cv::FILLED);

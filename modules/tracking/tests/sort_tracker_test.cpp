@@ -32,9 +32,9 @@ TEST(SortTracker, BridgesShortGapsAndNeverReusesIds) {
   auto det = [](int f) { return std::vector<Detection>{{Box{10.0 + 5 * f, 50, 30, 60}, 0.9}}; };
   int first_id = -1;
   for (int f = 0; f < 5; ++f) first_id = tracker.update(det(f)).at(0).id;
-  EXPECT_TRUE(tracker.update({}).empty());  // missed frame
+  EXPECT_TRUE(tracker.update({}).empty());               // missed frame
   EXPECT_EQ(tracker.update(det(6)).at(0).id, first_id);  // the velocity carried it over the gap
-  for (int f = 0; f < 4; ++f) tracker.update({});    // aged out
+  for (int f = 0; f < 4; ++f) tracker.update({});        // aged out
   EXPECT_GT(tracker.update(det(11)).at(0).id, first_id);
 }
 

@@ -57,7 +57,8 @@ std::vector<Box> proposalsFor(const std::vector<Box>& objects, int frame) {
   for (const Box& o : objects) {
     for (int k = 0; k < 5; ++k) out.push_back({o.x + rng.normal() * 3, o.y + rng.normal() * 3, o.w, o.h});
   }
-  for (int k = 0; k < 40; ++k) out.push_back({rng.uniform() * 560, rng.uniform() * 160, 20 + rng.uniform() * 60, 40 + rng.uniform() * 40});
+  for (int k = 0; k < 40; ++k)
+    out.push_back({rng.uniform() * 560, rng.uniform() * 160, 20 + rng.uniform() * 60, 40 + rng.uniform() * 40});
   return out;
 }
 
@@ -100,7 +101,8 @@ ScriptRun runScript(TrackerParams params, std::vector<Box> objects, int frames, 
 }
 
 TEST(Tracker, KeepsStableIdsAndFollowsTheObjects) {
-  const ScriptRun run = runScript(TrackerParams{}, {{20, 40, 40, 80}, {300, 60, 50, 100}}, 25, [](int, int) { return false; });
+  const ScriptRun run =
+      runScript(TrackerParams{}, {{20, 40, 40, 80}, {300, 60, 50, 100}}, 25, [](int, int) { return false; });
   EXPECT_EQ(run.idsTracking(0), (std::set<int>{1, 2}));
   for (int f = 0; f < 25; ++f) EXPECT_EQ(run.idsTracking(f), (std::set<int>{1, 2})) << "frame " << f;
   const Box last = run.frames[24].tracks[0].box;
@@ -148,9 +150,8 @@ TEST(Tracker, MergesTracksThatOverlapForMoreThanTFrames) {
     if (f == 0) proposals = {{100, 40, 40, 80}, {104, 40, 40, 80}};
     FrameInput in{f, 640, 240, proposals, f > 0 ? &flow : nullptr};
     const FrameOutput out = tracker.update(in, scorer);
-    tracked_count.push_back(static_cast<int>(std::count_if(out.tracks.begin(), out.tracks.end(), [](const auto& t) {
-      return t.state == TrackState::kTracked;
-    })));
+    tracked_count.push_back(static_cast<int>(std::count_if(
+        out.tracks.begin(), out.tracks.end(), [](const auto& t) { return t.state == TrackState::kTracked; })));
   }
   // Overlapping in frames 0, 1, 2 (= T frames) is tolerated; the 4th frame merges.
   EXPECT_EQ(tracked_count[0], 2);
@@ -160,7 +161,8 @@ TEST(Tracker, MergesTracksThatOverlapForMoreThanTFrames) {
 }
 
 TEST(Tracker, MinesPositivesAndNegativesForTrackedTargets) {
-  const ScriptRun run = runScript(TrackerParams{}, {{20, 40, 40, 80}, {300, 60, 50, 100}}, 3, [](int, int) { return false; });
+  const ScriptRun run =
+      runScript(TrackerParams{}, {{20, 40, 40, 80}, {300, 60, 50, 100}}, 3, [](int, int) { return false; });
   const auto& samples = run.frames[2].samples;
   ASSERT_EQ(samples.size(), 2u);
   for (const auto& s : samples) {
@@ -174,7 +176,8 @@ TEST(Tracker, MinesPositivesAndNegativesForTrackedTargets) {
 
 TEST(Tracker, SameInputSameOutput) {
   auto once = [] {
-    return runScript(TrackerParams{}, {{20, 40, 40, 80}, {300, 60, 50, 100}}, 10, [](int f, int i) { return i == 1 && f == 4; });
+    return runScript(TrackerParams{}, {{20, 40, 40, 80}, {300, 60, 50, 100}}, 10,
+                     [](int f, int i) { return i == 1 && f == 4; });
   };
   const ScriptRun a = once(), b = once();
   for (int f = 0; f < 10; ++f) {

@@ -24,8 +24,7 @@ FrameSchedule::FrameSchedule(std::vector<FrameInput> inputs, FrameBufferParams p
     throw std::invalid_argument("FrameSchedule: a stage needs at least one input");
   }
   if (params_.max_pending < 1) {
-    throw std::invalid_argument("FrameSchedule: max_pending must be >= 1, got " +
-                                std::to_string(params_.max_pending));
+    throw std::invalid_argument("FrameSchedule: max_pending must be >= 1, got " + std::to_string(params_.max_pending));
   }
 }
 
@@ -146,7 +145,8 @@ std::optional<FrameHandover> FrameSchedule::takeNewest() {
     if (it->first > next_) {
       giveUp(next_, it->first - 1, "no input arrived");
     }
-    giveUp(it->first, it->first, complete(it->first, it->second) ? superseded : "missing " + missing(it->first, &it->second));
+    giveUp(it->first, it->first,
+           complete(it->first, it->second) ? superseded : "missing " + missing(it->first, &it->second));
     next_ = it->first + 1;
     it = pending_.erase(it);
   }

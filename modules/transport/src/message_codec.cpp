@@ -21,8 +21,8 @@ std::string hex(int64_t fingerprint) {
 
 void checkFingerprint(const void* data, std::size_t size, const char* type_name, int64_t expected) {
   if (size < 8) {
-    throw MessageError("payload of " + std::to_string(size) + " bytes is too short for an " +
-                       std::string(type_name) + " (an LCM message starts with an 8-byte fingerprint)");
+    throw MessageError("payload of " + std::to_string(size) + " bytes is too short for an " + std::string(type_name) +
+                       " (an LCM message starts with an 8-byte fingerprint)");
   }
   const int64_t got = readFingerprint(data);
   if (got != expected) {

@@ -24,8 +24,7 @@ int64_t wallMicros() {
 }  // namespace
 
 int64_t monotonicMicros() {
-  return std::chrono::duration_cast<std::chrono::microseconds>(
-             std::chrono::steady_clock::now().time_since_epoch())
+  return std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now().time_since_epoch())
       .count();
 }
 
@@ -53,8 +52,11 @@ struct Node::Subscriber {
 };
 
 Node::Node(std::string name, TransportParams params)
-    : name_(std::move(name)), params_(std::move(params)), url_(params_.resolvedUrl()),
-      lcm_(std::make_unique<lcm::LCM>(url_)), sequence_(params_.sequence) {
+    : name_(std::move(name)),
+      params_(std::move(params)),
+      url_(params_.resolvedUrl()),
+      lcm_(std::make_unique<lcm::LCM>(url_)),
+      sequence_(params_.sequence) {
   if (!lcm_->good()) {
     throw TransportError(name_ + ": cannot open LCM with URL '" + url_ +
                          "' (for udpm: is there a multicast route, e.g. `ip route add 224.0.0.0/4 dev lo`?)");
@@ -198,9 +200,8 @@ void Node::publishStatus() {
   msg.frames_dropped = counters_.frames_dropped;
   msg.errors = counters_.errors;
   msg.last_error = counters_.last_error;
-  next_heartbeat_ = std::chrono::steady_clock::now() +
-                    std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                        std::chrono::duration<double>(params_.heartbeat_period_s));
+  next_heartbeat_ = std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                                           std::chrono::duration<double>(params_.heartbeat_period_s));
   const std::vector<uint8_t> bytes = encodeMessage(msg);
   // A heartbeat that cannot go out must not take the node down with it.
   lcm_->publish(channel(channels::kStatus), bytes.data(), static_cast<unsigned int>(bytes.size()));
@@ -233,7 +234,8 @@ bool Node::spinOnce(int timeout_ms) {
   const auto now = std::chrono::steady_clock::now();
   const auto until_heartbeat =
       std::max<int64_t>(0, std::chrono::duration_cast<std::chrono::milliseconds>(next_heartbeat_ - now).count() + 1);
-  const int wait_ms = static_cast<int>(timeout_ms < 0 ? until_heartbeat : std::min<int64_t>(timeout_ms, until_heartbeat));
+  const int wait_ms =
+      static_cast<int>(timeout_ms < 0 ? until_heartbeat : std::min<int64_t>(timeout_ms, until_heartbeat));
 
   pollfd fds[2] = {{lcm_->getFileno(), POLLIN, 0}, {shutdownFd(), POLLIN, 0}};
   const nfds_t count = params_.handle_signals && shutdownFd() >= 0 ? 2 : 1;

@@ -84,8 +84,8 @@ void requireBoxes(const std::string& field, const std::vector<std::vector<float>
 void requireGridSize(const std::string& field, int64_t rows, int64_t cols, int64_t per_cell, int64_t size) {
   if (rows < 0 || cols < 0 || per_cell < 0 || rows * cols * per_cell != size) {
     fail(field, "is " + std::to_string(size) + " but rows x cols x " + std::to_string(per_cell) + " = " +
-                    std::to_string(rows) + " x " + std::to_string(cols) + " x " + std::to_string(per_cell) +
-                    " = " + std::to_string(rows * cols * per_cell));
+                    std::to_string(rows) + " x " + std::to_string(cols) + " x " + std::to_string(per_cell) + " = " +
+                    std::to_string(rows * cols * per_cell));
   }
 }
 

@@ -28,8 +28,7 @@ struct Message {
 // What a stage saw: the frame and its inputs joined, e.g. "2:F2|W2|M1".
 std::string describe(const TrackerBuffer::Frame& f) {
   const auto& [features, flow, models] = f.inputs;
-  return std::to_string(f.frame) + ":" + features.value_or("-") + "|" + flow.value_or("-") + "|" +
-         models.value_or("-");
+  return std::to_string(f.frame) + ":" + features.value_or("-") + "|" + flow.value_or("-") + "|" + models.value_or("-");
 }
 
 Offer offerMessage(TrackerBuffer& buffer, const Message& m) {
@@ -148,7 +147,8 @@ TEST(FrameBuffer, GivesUpAFrameWhenTooManyWaitBehindIt) {
 TEST(FrameBuffer, WaitsForALostMessageWhileTheWindowAllows) {
   TrackerBuffer buffer(kTrackerInputs, {});
   std::vector<Message> messages = allInputs(4);
-  messages.erase(std::find_if(messages.begin(), messages.end(), [](const Message& m) { return m.slot == 1 && m.frame == 1; }));
+  messages.erase(
+      std::find_if(messages.begin(), messages.end(), [](const Message& m) { return m.slot == 1 && m.frame == 1; }));
   EXPECT_THAT(feed(buffer, messages), ElementsAre("0:F0|W0|-"));
   EXPECT_EQ(buffer.schedule().pendingFrames(), 3);
   // The re-sent FLOW(1) releases the frames that waited behind it, in order.
@@ -187,7 +187,8 @@ TEST(FrameBuffer, EndOfSequenceFlushesAndFinishes) {
   TrackerBuffer buffer(kTrackerInputs, {});
   // Frame 2's FLOW never comes; the sequence ends at frame 3.
   std::vector<Message> messages = allInputs(4);
-  messages.erase(std::find_if(messages.begin(), messages.end(), [](const Message& m) { return m.slot == 1 && m.frame == 2; }));
+  messages.erase(
+      std::find_if(messages.begin(), messages.end(), [](const Message& m) { return m.slot == 1 && m.frame == 2; }));
   EXPECT_EQ(feed(buffer, messages).size(), 2u);
   buffer.endAt(3);
   EXPECT_FALSE(buffer.schedule().finished());
@@ -220,7 +221,8 @@ TEST(FrameBufferParams, ReadsConfigStrictly) {
   EXPECT_EQ(p.max_pending, 8);
   EXPECT_EQ(p.first_frame, 0);
   try {
-    FrameBufferParams::fromConfig(ConfigSection::loadString("inputs:\n  delivery: fastest\n", "n.yaml").section("inputs"));
+    FrameBufferParams::fromConfig(
+        ConfigSection::loadString("inputs:\n  delivery: fastest\n", "n.yaml").section("inputs"));
     FAIL();
   } catch (const ConfigError& e) {
     EXPECT_THAT(e.what(), HasSubstr("'fastest' is not one of: in_order, newest"));

@@ -102,14 +102,14 @@ struct LaunchRun {
 // Runs `profile` (a config/launch name or a file) with `variables` on this
 // test's own port, with the prefix `run_name`_ (every run of a test its own).
 inline LaunchRun launch(const std::string& profile, const std::string& run_name,
-                        const std::map<std::string, std::string>& variables,
-                        const std::vector<std::string>& extra = {},
+                        const std::map<std::string, std::string>& variables, const std::vector<std::string>& extra = {},
                         std::chrono::seconds timeout = std::chrono::seconds(120)) {
   LaunchRun run;
   run.run_dir = scratchDir() / run_name;
   run.prefix = uniqueChannelPrefix() + run_name + "_";
-  std::vector<std::string> args{binPath("odamot-launch"), profile, "--logs", scratchDir().string(), "--run-id",
-                                run_name, "--url", uniqueTestUrl(), "--prefix", run.prefix, "--no-status"};
+  std::vector<std::string> args{
+      binPath("odamot-launch"), profile,    "--logs",   scratchDir().string(), "--run-id", run_name, "--url",
+      uniqueTestUrl(),          "--prefix", run.prefix, "--no-status"};
   for (const auto& [k, v] : variables) {
     args.push_back("--set");
     args.push_back(k + "=" + v);

@@ -33,9 +33,9 @@ struct ChannelSize {
 };
 
 struct RunTiming {
-  std::map<std::string, ChannelSize> channels;      // base channel name -> its messages (first copy of each frame)
+  std::map<std::string, ChannelSize> channels;  // base channel name -> its messages (first copy of each frame)
   std::vector<StageLatency> stages;
-  std::map<std::string, ModuleCounts> modules;      // the last STATUS of each module
+  std::map<std::string, ModuleCounts> modules;  // the last STATUS of each module
 };
 
 // Reads the log; `prefix` is the run's channel prefix. Throws InputError for

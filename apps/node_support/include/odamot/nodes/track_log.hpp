@@ -25,7 +25,6 @@ struct RecordedTracks {
 RecordedTracks readTrackLog(const std::string& path, const std::string& channel);
 
 // The KITTI result rows of the tracked (output) boxes, as odamot-run writes them.
-std::vector<io::KittiObject> kittiResultRows(const std::vector<pipeline::TrackFrame>& frames,
-                                             const std::string& type);
+std::vector<io::KittiObject> kittiResultRows(const std::vector<pipeline::TrackFrame>& frames, const std::string& type);
 
 }  // namespace odamot::nodes

@@ -14,8 +14,8 @@ namespace odamot::detector {
 
 struct DpmImport {
   CategoryModel model;
-  int interval = 0;               // the model's pyramid levels per octave
-  std::vector<int> parts_ignored; // part count of each component
+  int interval = 0;                // the model's pyramid levels per octave
+  std::vector<int> parts_ignored;  // part count of each component
 };
 
 // Throws InputError naming the file and the node for a missing or unparsable

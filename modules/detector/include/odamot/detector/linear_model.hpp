@@ -26,9 +26,9 @@ struct Calibration {
 double sigmoid(double x);
 
 struct LinearModel {
-  std::string feature_kind;               // "fhog" or "minifv"
-  features::TemplateGeometry geometry;    // 0 x 0 for features without a grid
-  Eigen::VectorXd weights;                // layout of the feature's pooled descriptor
+  std::string feature_kind;             // "fhog" or "minifv"
+  features::TemplateGeometry geometry;  // 0 x 0 for features without a grid
+  Eigen::VectorXd weights;              // layout of the feature's pooled descriptor
   double bias = 0;
   // Absent: probability = sigmoid(score) (a logistic-regression model).
   std::optional<Calibration> calibration;
@@ -47,13 +47,13 @@ struct LinearModel {
 // score, so one pooled descriptor per geometry serves the category and all
 // its targets (see ModelStack). New detections take the max over components.
 struct CategoryModel {
-  std::string category;                   // "car", "pedestrian", ...
+  std::string category;  // "car", "pedestrian", ...
   std::string feature_kind;
   // Fingerprint of the feature extractor's parameters the weights need, or 0
   // when any parameters of the kind fit (fhog cells do not depend on the
   // pyramid settings).
   uint64_t feature_params_hash = 0;
-  std::string source;                     // provenance, e.g. the imported file
+  std::string source;  // provenance, e.g. the imported file
   std::vector<LinearModel> components;
 
   // Throws std::invalid_argument naming the component for an empty model, a

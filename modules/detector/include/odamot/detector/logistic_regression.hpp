@@ -17,8 +17,8 @@
 namespace odamot::detector {
 
 struct LogisticRegressionParams {
-  double lambda = 1.0;           // L2 weight
-  bool balance_classes = true;   // c_i = N / (2 N_class)
+  double lambda = 1.0;          // L2 weight
+  bool balance_classes = true;  // c_i = N / (2 N_class)
   int max_iterations = 300;
   double gradient_tolerance = 1e-4;  // stop when |grad| <= tol * |grad at 0|
   int memory = 10;                   // L-BFGS history

@@ -43,8 +43,8 @@ class ModelStack {
   std::string feature_kind_;
   features::TemplateGeometry geometry_;
   int dimension_;
-  Eigen::MatrixXf weights_;   // dimension x models
-  Eigen::RowVectorXf bias_;   // one per model
+  Eigen::MatrixXf weights_;  // dimension x models
+  Eigen::RowVectorXf bias_;  // one per model
 };
 
 // Scores of `boxes` under every model: pools once per distinct geometry and

@@ -31,9 +31,9 @@ struct SlidingWindowParams {
 };
 
 struct Detection {
-  Box box;             // clipped to the image
-  double score = 0;    // raw linear score of its component
-  double log_odds = 0; // a * score + b with the component's calibration, else the score
+  Box box;              // clipped to the image
+  double score = 0;     // raw linear score of its component
+  double log_odds = 0;  // a * score + b with the component's calibration, else the score
   int component = 0;
 };
 

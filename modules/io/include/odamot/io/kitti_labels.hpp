@@ -22,15 +22,15 @@ struct KittiBox3d {
 
 // One row of a KITTI tracking file.
 struct KittiObject {
-  int frame = 0;               // 0-based frame index
-  int id = -1;                 // track id; -1 for DontCare regions
-  std::string type;            // "Car", "Pedestrian", "DontCare", ... (no blanks)
-  double truncated = -1;       // tracking labels: level 0, 1, 2 (more of the object outside); -1 unknown
-  int occluded = -1;           // 0 visible, 1 partly, 2 largely occluded, 3 unknown; -1 unknown
-  double alpha = -10;          // observation angle, radians; -10 unknown
-  Box box;                     // 2-D box in pixels, from x1 y1 x2 y2
+  int frame = 0;          // 0-based frame index
+  int id = -1;            // track id; -1 for DontCare regions
+  std::string type;       // "Car", "Pedestrian", "DontCare", ... (no blanks)
+  double truncated = -1;  // tracking labels: level 0, 1, 2 (more of the object outside); -1 unknown
+  int occluded = -1;      // 0 visible, 1 partly, 2 largely occluded, 3 unknown; -1 unknown
+  double alpha = -10;     // observation angle, radians; -10 unknown
+  Box box;                // 2-D box in pixels, from x1 y1 x2 y2
   KittiBox3d box3d;
-  std::optional<double> score; // the 18th column, in result files only
+  std::optional<double> score;  // the 18th column, in result files only
 
   bool operator==(const KittiObject& o) const;
   bool operator!=(const KittiObject& o) const { return !(*this == o); }

@@ -13,10 +13,10 @@ namespace odamot::io {
 
 // One row of a MOTChallenge file.
 struct MotObject {
-  int frame = 1;            // 1-based frame number, as in the file
-  int id = -1;              // track id; -1 for detections
-  Box box;                  // top-left x, y and w, h in pixels (image origin at (1, 1) in MOT files, kept as is)
-  double confidence = 1;    // detection score; in gt, 1 = evaluate, 0 = ignore
+  int frame = 1;          // 1-based frame number, as in the file
+  int id = -1;            // track id; -1 for detections
+  Box box;                // top-left x, y and w, h in pixels (image origin at (1, 1) in MOT files, kept as is)
+  double confidence = 1;  // detection score; in gt, 1 = evaluate, 0 = ignore
   // Columns 8 onwards as read: world x, y, z (-1 when unknown) in MOT15 and
   // det files; class id and visibility in MOT16+ ground truth.
   std::vector<double> extra;
@@ -44,8 +44,8 @@ void writeMotResults(const std::string& path, const std::vector<MotObject>& rows
 struct MotSequenceInfo {
   std::string name;
   std::string image_dir = "img1";
-  double frame_rate = 0;   // frames per second
-  int length = 0;          // number of frames
+  double frame_rate = 0;  // frames per second
+  int length = 0;         // number of frames
   int width = 0, height = 0;
   std::string image_ext = ".jpg";
 };

@@ -59,9 +59,9 @@ enum class SourceKind { kKitti, kMot, kImageFolder, kVideo };
 
 // The paths of one KITTI tracking sequence.
 struct KittiSequencePaths {
-  std::string name;         // "0017"
-  std::string image_dir;    // <root>/image_02/0017
-  std::string label_file;   // <root>/label_02/0017.txt (may not exist, e.g. for testing/)
+  std::string name;        // "0017"
+  std::string image_dir;   // <root>/image_02/0017
+  std::string label_file;  // <root>/label_02/0017.txt (may not exist, e.g. for testing/)
 };
 
 // `root` is a split folder (.../training or .../testing) holding image_02/.

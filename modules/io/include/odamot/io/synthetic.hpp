@@ -108,20 +108,20 @@ struct SyntheticSceneParams {
 // One car in one frame.
 struct SyntheticObject {
   int id = 0;
-  Box full_box;                 // the whole car in image pixels (integer corners), maybe outside the image
-  int pixels = 0;               // pixels of its silhouette
-  int pixels_in_image = 0;      // ... inside the image
-  int pixels_visible = 0;       // ... inside the image and not covered by a nearer car
-  bool labelled = false;        // visible enough to be in the ground truth
-  KittiObject label;            // its ground-truth row (when labelled)
+  Box full_box;             // the whole car in image pixels (integer corners), maybe outside the image
+  int pixels = 0;           // pixels of its silhouette
+  int pixels_in_image = 0;  // ... inside the image
+  int pixels_visible = 0;   // ... inside the image and not covered by a nearer car
+  bool labelled = false;    // visible enough to be in the ground truth
+  KittiObject label;        // its ground-truth row (when labelled)
 };
 
 // One rendered frame.
 struct SyntheticFrame {
   int index = 0;
-  cv::Mat image;                        // 8-bit BGR
-  cv::Mat object_index;                 // CV_16U: 0 background, k + 1 where objects[k] is the visible surface
-  std::vector<SyntheticObject> objects; // every car in the scene, farthest first
+  cv::Mat image;                         // 8-bit BGR
+  cv::Mat object_index;                  // CV_16U: 0 background, k + 1 where objects[k] is the visible surface
+  std::vector<SyntheticObject> objects;  // every car in the scene, farthest first
   std::vector<KittiObject> labels() const;
 };
 
@@ -153,8 +153,8 @@ struct SyntheticSequenceOutput {
   std::string image_dir;   // <out>/image_02/SSSS
   std::string label_file;  // <out>/label_02/SSSS.txt
   int frames = 0;
-  int labels = 0;          // label rows written
-  int tracks = 0;          // distinct labelled ids
+  int labels = 0;  // label rows written
+  int tracks = 0;  // distinct labelled ids
 };
 
 // Writes <out_dir>/image_02/SSSS/NNNNNN.png and <out_dir>/label_02/SSSS.txt

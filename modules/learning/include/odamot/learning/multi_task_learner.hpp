@@ -100,10 +100,8 @@ class MultiTaskLearner {
 
   // The frame objective of one target (Eq. 1-2 without the 1/N_t factor),
   // and its gradient w.r.t. (weights, bias); exposed for tests.
-  double targetObjective(const LinearModel& model, const TargetSamples& samples,
-                         const LinearModel& anchor) const;
-  LinearModel targetGradient(const LinearModel& model, const TargetSamples& samples,
-                                  const LinearModel& anchor) const;
+  double targetObjective(const LinearModel& model, const TargetSamples& samples, const LinearModel& anchor) const;
+  LinearModel targetGradient(const LinearModel& model, const TargetSamples& samples, const LinearModel& anchor) const;
 
  private:
   struct WeightedSample {
@@ -112,8 +110,7 @@ class MultiTaskLearner {
     double weight;
   };
   std::vector<WeightedSample> weightedSamples(const TargetSamples& samples) const;
-  void runSgd(LinearModel& model, const TargetSamples& samples, const LinearModel& anchor,
-              uint64_t stream) const;
+  void runSgd(LinearModel& model, const TargetSamples& samples, const LinearModel& anchor, uint64_t stream) const;
 
   LearnerParams params_;
   std::vector<LinearModel> category_;

@@ -19,8 +19,7 @@ namespace odamot::pipeline {
 
 // The generic detector of `params`, validated against the extractor; DPM
 // models get the configured calibration.
-detector::CategoryModel loadGenericDetector(const DetectorParams& params,
-                                            const features::FeatureExtractor& extractor);
+detector::CategoryModel loadGenericDetector(const DetectorParams& params, const features::FeatureExtractor& extractor);
 std::unique_ptr<features::FeatureExtractor> createExtractor(const FeatureStageParams& params);
 
 // Proposals and the dense feature map of a frame (process `features`).

@@ -14,17 +14,17 @@ namespace odamot::proposals {
 // A candidate object window (paper §3.1: category-agnostic proposals that the
 // category model and every target model then score).
 struct Proposal {
-  Box box;                 // image pixels
-  double objectness = 0;   // the method's own score; higher is more object-like
-  int component = -1;      // dense windows: index of the filter that scored it; -1 otherwise
-  bool sampled = false;    // dense windows: drawn at random for negatives, not for its score
+  Box box;                // image pixels
+  double objectness = 0;  // the method's own score; higher is more object-like
+  int component = -1;     // dense windows: index of the filter that scored it; -1 otherwise
+  bool sampled = false;   // dense windows: drawn at random for negatives, not for its score
 };
 
 // What a generator may look at for one frame.
 struct ProposalInput {
-  cv::Mat image;                                       // 8-bit BGR or grey
-  const features::FeatureMap* feature_map = nullptr;   // required by dense windows only
-  uint64_t frame = 0;                                  // seeds per-frame sampling (dense windows)
+  cv::Mat image;                                      // 8-bit BGR or grey
+  const features::FeatureMap* feature_map = nullptr;  // required by dense windows only
+  uint64_t frame = 0;                                 // seeds per-frame sampling (dense windows)
 };
 
 // One proposal method. propose() is const and keeps no per-frame state, so the

@@ -12,8 +12,8 @@ namespace odamot::tracking {
 // The appearance models of frame t-1, as the learner publishes them (MODELS).
 // Probabilities are sigma(score) or the model's calibration.
 struct AppearanceModels {
-  std::vector<detector::LinearModel> category;    // w_bar(t-1), one per component
-  std::map<int, detector::LinearModel> targets;   // w_i(t-1), by target id
+  std::vector<detector::LinearModel> category;   // w_bar(t-1), one per component
+  std::map<int, detector::LinearModel> targets;  // w_i(t-1), by target id
 };
 
 // AppearanceScorer over one frame's feature map: windows are pooled once per

@@ -42,13 +42,13 @@ Msg decodeMessage(const void* data, std::size_t size) {
                        " bytes: " + e.what());
   }
   if (used < 0) {
-    throw MessageError(std::string("truncated or corrupt ") + Msg::getTypeName() + " payload: " +
-                       std::to_string(size) + " bytes do not hold the fields their counts announce");
+    throw MessageError(std::string("truncated or corrupt ") + Msg::getTypeName() + " payload: " + std::to_string(size) +
+                       " bytes do not hold the fields their counts announce");
   }
   if (static_cast<std::size_t>(used) != size) {
     throw MessageError(std::string(Msg::getTypeName()) + " payload has " + std::to_string(size - used) +
-                       " bytes after the message's end (" + std::to_string(used) + " of " +
-                       std::to_string(size) + " used)");
+                       " bytes after the message's end (" + std::to_string(used) + " of " + std::to_string(size) +
+                       " used)");
   }
   return msg;
 }

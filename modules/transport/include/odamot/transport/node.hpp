@@ -160,18 +160,18 @@ class Node {
 
 template <class Msg>
 void Node::subscribe(std::string_view base, Handler<Msg> handler, SubscribeOptions options, Validator<Msg> validator) {
-  subscribeRaw(base, options.queue_capacity, Msg::getTypeName(),
-               [this, handler = std::move(handler), validator = std::move(validator)](const void* data,
-                                                                                      std::size_t size) {
-                 Msg msg = decodeMessage<Msg>(data, size);
-                 if (validator) {
-                   validator(msg);
-                 } else {
-                   validate(msg);
-                 }
-                 checkSequence(msg.header);
-                 handler(std::move(msg));
-               });
+  subscribeRaw(
+      base, options.queue_capacity, Msg::getTypeName(),
+      [this, handler = std::move(handler), validator = std::move(validator)](const void* data, std::size_t size) {
+        Msg msg = decodeMessage<Msg>(data, size);
+        if (validator) {
+          validator(msg);
+        } else {
+          validate(msg);
+        }
+        checkSequence(msg.header);
+        handler(std::move(msg));
+      });
 }
 
 template <class Msg>
