@@ -1,7 +1,8 @@
 # Modules, bottom floor first (docs/architecture.md). A module uses only
 # modules on lower floors; modules on one floor are independent.
-#   floor 0: common (and the generated lcmtypes)
+#   floor 0: common (and the generated lcmtypes), process (POSIX child processes)
 add_subdirectory(common)
+add_subdirectory(process)
 #   floor 1: io, features, flow, transport (the only module that knows LCM)
 add_subdirectory(io)
 add_subdirectory(features)

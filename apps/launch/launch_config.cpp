@@ -83,6 +83,7 @@ LaunchConfig LaunchConfig::load(const std::string& path, const std::map<std::str
     s.read("heartbeat", p.heartbeat);
     s.read("required", p.required);
     s.finish();
+    p.role = p.heartbeat.empty() ? ProcessRole::kTool : ProcessRole::kNode;
     if (p.command.empty()) throw ConfigError(s.where("command") + ": empty command");
     for (std::string& arg : p.command) arg = expandVariables(arg, variables, s.where("command"));
     for (std::string& e : p.env) {

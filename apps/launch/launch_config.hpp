@@ -9,8 +9,23 @@
 #include <vector>
 
 #include "odamot/common/config.hpp"
+#include "odamot/transport/channels.hpp"
 
 namespace odamot::launch {
+
+// What a launched process is to the run; it decides when the process counts
+// as up, whether the run waits for it to finish, and when it is stopped.
+enum class ProcessRole {
+  // A process that reports a heartbeat on STATUS (ProcessSpec::heartbeat): up
+  // once its module reports RUNNING.
+  kNode,
+  // A process without a heartbeat: up once spawned.
+  kTool,
+  // The launcher's own lcm-logger: up once it has created its log file; the
+  // run does not wait for it to finish; stopped after everything else, so
+  // that it records the final statuses.
+  kRecorder,
+};
 
 struct ProcessSpec {
   std::string name;
@@ -25,13 +40,17 @@ struct ProcessSpec {
   // A required process that exits non-zero (or is killed) fails the run; the
   // run is complete when every required process has exited with 0.
   bool required = true;
+  // kNode with a heartbeat, kTool without (load() sets it).
+  ProcessRole role = ProcessRole::kTool;
 };
 
 struct LoggerSpec {
   // Record the output channels with lcm-logger into <run dir>/outputs.lcmlog.
   bool enabled = true;
   // Channels recorded (before the prefix).
-  std::vector<std::string> channels{"TRACKS", "MODELS", "STATUS"};
+  std::vector<std::string> channels{std::string(transport::channels::kTracks),
+                                    std::string(transport::channels::kModels),
+                                    std::string(transport::channels::kStatus)};
 };
 
 struct LaunchConfig {

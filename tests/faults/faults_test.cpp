@@ -19,6 +19,8 @@
 namespace odamot::testing {
 namespace {
 
+using process::ChildProcess;
+
 using std::chrono::milliseconds;
 using std::chrono::seconds;
 using ::testing::HasSubstr;

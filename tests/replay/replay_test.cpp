@@ -15,6 +15,8 @@
 namespace odamot::testing {
 namespace {
 
+using process::ChildProcess;
+
 using std::chrono::seconds;
 
 const char* const kInria = "/usr/share/doc/opencv-doc/examples/dpm/data/inriaperson.xml";

@@ -13,13 +13,14 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "odamot/image_t.hpp"
+#include "odamot/process/child_process.hpp"
 #include "odamot/transport.hpp"
-#include "odamot_test/child_process.hpp"
+#include "odamot_test/unique_bus.hpp"
 
 namespace odamot::transport {
 namespace {
 
-using odamot::testing::ChildProcess;
+using odamot::process::ChildProcess;
 using std::chrono::milliseconds;
 namespace fs = std::filesystem;
 

@@ -17,13 +17,14 @@
 #include "odamot/common/header.hpp"
 #include "odamot/features_t.hpp"
 #include "odamot/image_t.hpp"
+#include "odamot/process/child_process.hpp"
 #include "odamot/transport.hpp"
-#include "odamot_test/child_process.hpp"
+#include "odamot_test/unique_bus.hpp"
 
 namespace odamot::transport {
 namespace {
 
-using odamot::testing::ChildProcess;
+using odamot::process::ChildProcess;
 using std::chrono::milliseconds;
 using ::testing::HasSubstr;
 

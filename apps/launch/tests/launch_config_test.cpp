@@ -35,6 +35,7 @@ TEST(LaunchConfig, ShippedProfilesLoadWithTheirVariablesExpanded) {
     EXPECT_THAT(c.processes.back().command, ::testing::Contains("/data/0017"));
     for (const ProcessSpec& p : c.processes) {
       for (const std::string& arg : p.command) EXPECT_EQ(arg.find("${"), std::string::npos) << p.name << ": " << arg;
+      EXPECT_EQ(p.role, ProcessRole::kNode) << p.name << " reports a heartbeat";
     }
   }
 }
@@ -59,6 +60,7 @@ TEST(LaunchConfig, UnknownVariablesAndKeysAreErrorsNamingThem) {
                                    "variables:\n  names: [v]\n  v: '${root}/x'\n"
                                    "start_order: [a]\nprocesses:\n  a:\n    command: [x, '${v}']\n");
   EXPECT_EQ(LaunchConfig::load(ok, {}, kBuiltins).processes[0].command[1], "/repo/x");
+  EXPECT_EQ(LaunchConfig::load(ok, {}, kBuiltins).processes[0].role, ProcessRole::kTool);  // no heartbeat
   EXPECT_EQ(LaunchConfig::load(ok, {{"v", "y"}}, kBuiltins).processes[0].command[1], "y");
   EXPECT_THAT(
       [&] {

@@ -20,8 +20,9 @@
 #include "odamot/features/fhog.hpp"
 #include "odamot/io/kitti_labels.hpp"
 #include "odamot/io/synthetic.hpp"
+#include "odamot/process/child_process.hpp"
 #include "odamot/transport/message_codec.hpp"
-#include "odamot_test/child_process.hpp"
+#include "odamot_test/unique_bus.hpp"
 
 namespace odamot::testing {
 
@@ -115,7 +116,7 @@ inline LaunchRun launch(const std::string& profile, const std::string& run_name,
     args.push_back(k + "=" + v);
   }
   args.insert(args.end(), extra.begin(), extra.end());
-  ChildProcess launcher(args);
+  process::ChildProcess launcher(args);
   run.exit_code = launcher.waitExit(timeout);
   return run;
 }

@@ -1,0 +1,1 @@
+odamot_add_module(process)

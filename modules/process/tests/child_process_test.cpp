@@ -1,0 +1,136 @@
+// Real child processes (/bin/sh, sleep): exit codes, signals, captured output,
+// environment, process groups, and the kill-on-destruction guarantee.
+#include <signal.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "odamot/process.hpp"
+
+namespace odamot::process {
+namespace {
+
+using std::chrono::milliseconds;
+using std::chrono::seconds;
+using ::testing::HasSubstr;
+
+std::vector<std::string> shell(const std::string& script) { return {"/bin/sh", "-c", script}; }
+
+// Every line of `pipe` until the writer closes it.
+std::vector<std::string> readAll(ChildProcess& child, OutputPipe* pipe) {
+  std::vector<std::string> lines;
+  const auto deadline = std::chrono::steady_clock::now() + seconds(10);
+  while (pipe->open() && std::chrono::steady_clock::now() < deadline) {
+    pipe->drain([&](const std::string& line) { lines.push_back(line); });
+    child.poll();
+  }
+  return lines;
+}
+
+// Running (not gone, not a zombie that nobody has reaped yet).
+bool alive(pid_t pid) {
+  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+  std::string pid_field, command, state;
+  if (!(stat >> pid_field >> command >> state)) return false;
+  return state != "Z";
+}
+
+TEST(ChildProcess, ReportsTheExitCode) {
+  ChildProcess child(shell("exit 3"));
+  EXPECT_EQ(child.waitExit(seconds(10)), 3);
+  ASSERT_TRUE(child.status());
+  EXPECT_FALSE(child.status()->succeeded());
+  EXPECT_EQ(child.status()->describe(), "exited with code 3");
+  EXPECT_FALSE(child.running());
+}
+
+TEST(ChildProcess, ReportsTheSignalThatKilledIt) {
+  ChildProcess child({"/bin/sleep", "60"});
+  EXPECT_FALSE(child.waitExit(milliseconds(0)).has_value());
+  EXPECT_TRUE(child.running());
+  child.signal(SIGKILL);
+  EXPECT_EQ(child.waitExit(seconds(10)), 128 + SIGKILL);
+  EXPECT_THAT(child.status()->describe(), HasSubstr("was killed by signal 9"));
+}
+
+TEST(ChildProcess, CapturesStdoutAndStderrLineByLine) {
+  SpawnOptions options;
+  options.capture_output = true;
+  ChildProcess child(shell("echo one; echo two; printf 'no newline' >&2"), options);
+  EXPECT_EQ(readAll(child, child.output()), (std::vector<std::string>{"one", "two"}));
+  EXPECT_EQ(readAll(child, child.errors()), std::vector<std::string>{"no newline"});
+  EXPECT_EQ(child.waitExit(seconds(10)), 0);
+  EXPECT_TRUE(child.status()->succeeded());
+}
+
+TEST(ChildProcess, WithoutCaptureHasNoPipes) {
+  ChildProcess child(shell("exit 0"));
+  EXPECT_EQ(child.output(), nullptr);
+  EXPECT_EQ(child.errors(), nullptr);
+  EXPECT_EQ(child.waitExit(seconds(10)), 0);
+}
+
+TEST(ChildProcess, AddsItsEnvironmentToOurs) {
+  ::setenv("ODAMOT_PROCESS_TEST_INHERITED", "inherited", 1);
+  SpawnOptions options;
+  options.capture_output = true;
+  options.env = {"ODAMOT_PROCESS_TEST_ADDED=added"};
+  ChildProcess child(shell("echo $ODAMOT_PROCESS_TEST_INHERITED $ODAMOT_PROCESS_TEST_ADDED"), options);
+  EXPECT_EQ(readAll(child, child.output()), std::vector<std::string>{"inherited added"});
+}
+
+TEST(ChildProcess, OwnGroupSignalsReachItsChildren) {
+  SpawnOptions options;
+  options.own_process_group = true;
+  options.capture_output = true;
+  // The shell waits for a grandchild; a signal to the process alone would leave that one running.
+  ChildProcess child(shell("sleep 60 & echo $!; wait"), options);
+  std::string grandchild;
+  const auto deadline = std::chrono::steady_clock::now() + seconds(10);
+  while (grandchild.empty() && std::chrono::steady_clock::now() < deadline) {
+    child.output()->drain([&](const std::string& line) { grandchild = line; });
+  }
+  ASSERT_FALSE(grandchild.empty());
+  EXPECT_EQ(::getpgid(child.pid()), child.pid());
+  child.signal(SIGTERM);
+  EXPECT_EQ(child.waitExit(seconds(10)), 128 + SIGTERM);
+  const pid_t sleeper = static_cast<pid_t>(std::stoi(grandchild));
+  bool gone = false;
+  for (int i = 0; i < 200 && !gone; ++i) {
+    gone = !alive(sleeper);
+    if (!gone) ::usleep(10000);
+  }
+  EXPECT_TRUE(gone) << "the grandchild " << sleeper << " survived a signal to the group";
+}
+
+TEST(ChildProcess, DestructionKillsAndReapsARunningChild) {
+  pid_t pid = -1;
+  {
+    ChildProcess child({"/bin/sleep", "60"});
+    pid = child.pid();
+    ASSERT_EQ(::kill(pid, 0), 0);
+  }
+  EXPECT_EQ(::kill(pid, 0), -1);
+  EXPECT_EQ(errno, ESRCH);
+}
+
+TEST(ChildProcess, AMissingExecutableIsNamed) {
+  EXPECT_THAT([] { ChildProcess child({"/nonexistent/odamot-nothing"}); },
+              ::testing::ThrowsMessage<std::runtime_error>(HasSubstr("cannot start /nonexistent/odamot-nothing")));
+}
+
+TEST(ChildProcess, CommandLineJoinsTheArguments) {
+  ChildProcess child(shell("exit 0"));
+  EXPECT_EQ(child.commandLine(), "/bin/sh -c exit 0");
+  EXPECT_EQ(child.waitExit(seconds(10)), 0);
+}
+
+}  // namespace
+}  // namespace odamot::process
