@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -22,9 +23,9 @@ const char* const kUsage = R"(usage: odamot-eval --gt PATH (--results PATH | --l
        odamot-eval --compare A.json B.json ... [--markdown]
 
 Scores one tracker's output. KITTI ground truth is scored with the KITTI
-devkit's CLEAR MOT rules, MOTChallenge ground truth with TrackEval's; HOTA and
-IDF1 are computed as TrackEval computes them. Combined figures come from counts
-summed over the sequences.
+devkit's CLEAR MOT rules, MOTChallenge ground truth with TrackEval's rules of
+its benchmark (MOT15, MOT16/17, MOT20); HOTA and IDF1 are computed as TrackEval
+computes them. Combined figures come from counts summed over the sequences.
 
   --gt PATH        KITTI label folder (label_02, <seq>.txt) or one label file;
                    MOTChallenge folder of <seq>/gt/gt.txt or one gt.txt
@@ -32,6 +33,10 @@ summed over the sequences.
   --log FILE       an lcm-logger log of odamot::track_list_t messages instead of files
   --channel NAME   the log's track channel (default TRACKS)
   --format F       kitti, mot or auto (default: auto, from the ground truth)
+  --convention C   MOTChallenge rules: mot15, mot16 (= mot17) or mot20, or auto (default:
+                   auto: 9-column ground truth (class, visibility) is mot16, and mot20 when
+                   the sequence's seqinfo.ini name or folder starts with MOT20; 10 columns
+                   (world coordinates) is mot15)
   --class C        car or pedestrian (KITTI; default car)
   --seqmap FILE    KITTI devkit seqmap ("0000 empty 000000 000154"): the sequences and
                    their frame counts (default: every label file, counted to its last
@@ -45,7 +50,8 @@ summed over the sequences.
 )";
 
 struct Options {
-  std::string gt, results, log, channel = "TRACKS", format = "auto", cls = "car", seqmap, name, json;
+  std::string gt, results, log, channel = "TRACKS", format = "auto", convention = "auto", cls = "car", seqmap, name,
+                                json;
   std::vector<std::string> sequences, compare;
   bool markdown = false, per_sequence = false;
 };
@@ -80,6 +86,8 @@ Options parseArgs(int argc, char** argv) {
       o.channel = value(i);
     } else if (a == "--format") {
       o.format = value(i);
+    } else if (a == "--convention") {
+      o.convention = value(i);
     } else if (a == "--class") {
       o.cls = value(i);
     } else if (a == "--seqmap") {
@@ -107,6 +115,7 @@ Options parseArgs(int argc, char** argv) {
   if (o.format != "auto" && o.format != "kitti" && o.format != "mot") {
     throw std::invalid_argument("--format must be kitti, mot or auto, got '" + o.format + "'");
   }
+  if (o.convention != "auto") conventionFromName(o.convention);  // names the bad value
   return o;
 }
 
@@ -123,12 +132,14 @@ MethodScores evaluate(const Options& o) {
                                                   : FileFormat::Mot;
   if (!o.seqmap.empty() && format != FileFormat::Kitti)
     throw std::invalid_argument("--seqmap is for KITTI ground truth");
+  std::optional<Convention> forced;
+  if (o.convention != "auto") forced = conventionFromName(o.convention);
+  GroundTruthSet set = findGroundTruth(o.gt, format, o.seqmap, o.sequences, forced);
   MethodScores scores;
   scores.method = defaultName(o);
-  scores.options.convention = conventionFor(format);
+  scores.options.convention = set.convention;
   scores.options.kitti_class = kittiClassFromName(o.cls);
   const KittiClass cls = scores.options.kitti_class;
-  GroundTruthSet set = findGroundTruth(o.gt, format, o.seqmap, o.sequences);
 
   odamot::eval_app::TrackLog log;
   if (!o.log.empty()) {
@@ -149,8 +160,9 @@ MethodScores evaluate(const Options& o) {
     }
   }
   std::cerr << "odamot-eval: "
-            << (format == FileFormat::Kitti ? "KITTI devkit rules, class " + kittiClassName(cls)
-                                            : std::string("MOTChallenge rules"))
+            << (format == FileFormat::Kitti
+                    ? "KITTI devkit rules, class " + kittiClassName(cls)
+                    : "MOTChallenge " + conventionName(set.convention) + " rules (from " + set.convention_from + ")")
             << ", " << set.sequences.size() << " sequence(s), frame counts from " << set.frame_counts_from << "\n";
 
   for (const auto& seq : set.sequences) {

@@ -1,10 +1,13 @@
 #pragma once
 
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <string>
 
+#include "odamot/common/error.hpp"
 #include "odamot/eval/dataset.hpp"
+#include "odamot/eval/mot.hpp"
 #include "odamot/eval/report.hpp"
 #include "odamot/io/kitti_labels.hpp"
 #include "odamot/io/mot_format.hpp"
@@ -29,30 +32,43 @@ inline int evaluateRun(const std::string& source, io::SourceKind kind, const std
   }
   eval::GroundTruthSet set;
   set.format = kind == io::SourceKind::kMot ? eval::FileFormat::Mot : eval::FileFormat::Kitti;
-  // MOTChallenge frame numbers are 1-based.
-  const int first = kind == io::SourceKind::kMot ? 1 : 0;
+  // MOTChallenge file frames are 1-based; the evaluator's frames are 0-based for both formats.
+  const int first_file_frame = kind == io::SourceKind::kMot ? 1 : 0;
   // The ground truth of the frames that were run (a --max-frames run stops early).
   const std::string clipped = (std::filesystem::path(out_dir) / (sequence + ".gt.txt")).string();
   if (kind == io::SourceKind::kMot) {
-    std::vector<io::MotObject> rows;
-    for (const auto& r : io::readMotFile(gt)) {
-      if (r.frame < first + frames) rows.push_back(r);
+    // The rows as written, so that MOT16+ class and visibility columns stay.
+    const std::vector<io::MotObject> rows = io::readMotFile(gt);
+    std::ifstream in(gt);
+    std::ofstream kept(clipped, std::ios::binary | std::ios::trunc);
+    std::size_t row = 0;
+    for (std::string line; std::getline(in, line);) {
+      if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+      if (row < rows.size() && rows[row].frame < first_file_frame + frames) kept << line << '\n';
+      ++row;
     }
-    io::writeMotResults(clipped, rows);
+    if (!kept) throw InputError(clipped, 0, "cannot write the clipped ground truth");
+    const std::filesystem::path seqinfo = std::filesystem::path(source) / "seqinfo.ini";
+    set.convention = eval::detectMotConvention(
+        gt, std::filesystem::exists(seqinfo) ? io::readMotSequenceInfo(seqinfo.string()).name : sequence);
   } else {
     std::vector<io::KittiObject> rows;
     for (const auto& r : io::readKittiFile(gt)) {
-      if (r.frame < first + frames) rows.push_back(r);
+      if (r.frame < first_file_frame + frames) rows.push_back(r);
     }
     io::writeKittiLabels(clipped, rows);
+    set.convention = eval::Convention::Kitti;
   }
   gt = clipped;
-  set.sequences.push_back({{sequence, first, first + frames}, gt});
+  eval::GroundTruthSequence run;
+  run.range = {sequence, 0, frames};
+  run.file = gt;
+  set.sequences.push_back(run);
   set.frame_counts_from = "the frames run";
   const eval::KittiClass cls = eval::kittiClassFromName(params.detector.category);
   eval::MethodScores scores;
   scores.method = pipeline::modeName(params.mode);
-  scores.options.convention = eval::conventionFor(set.format);
+  scores.options.convention = set.convention;
   scores.options.kitti_class = cls;
   const eval::SequenceBoxes truth = eval::loadGroundTruth(set, set.sequences[0], cls);
   const eval::SequenceBoxes results = eval::loadResults(set, set.sequences[0], result_file, cls);

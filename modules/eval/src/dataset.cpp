@@ -4,9 +4,11 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <stdexcept>
 
 #include "odamot/common/error.hpp"
 #include "odamot/eval/mot.hpp"
+#include "odamot/io/mot_format.hpp"
 
 namespace odamot::eval {
 namespace fs = std::filesystem;
@@ -34,6 +36,42 @@ fs::path motSeqinfo(const fs::path& gt_file) {
   return (folder.filename() == "gt" ? folder.parent_path() : folder) / "seqinfo.ini";
 }
 
+// The name a MOTChallenge sequence gives itself: seqinfo.ini's, else its folder's.
+std::string motOwnName(const std::string& gt_file, const std::string& sequence) {
+  const fs::path seqinfo = motSeqinfo(gt_file);
+  return fs::exists(seqinfo) ? io::readMotSequenceInfo(seqinfo.string()).name : sequence;
+}
+
+void chooseConvention(GroundTruthSet& set, std::optional<Convention> forced) {
+  if (forced) {
+    if ((set.format == FileFormat::Kitti) != (*forced == Convention::Kitti)) {
+      throw std::invalid_argument("convention " + conventionName(*forced) + " does not apply to " +
+                                  (set.format == FileFormat::Kitti ? "KITTI" : "MOTChallenge") + " ground truth");
+    }
+    set.convention = *forced;
+    set.convention_from = "given";
+    return;
+  }
+  if (set.format == FileFormat::Kitti) {
+    set.convention = Convention::Kitti;
+    set.convention_from = "KITTI ground truth";
+    return;
+  }
+  const GroundTruthSequence* first = nullptr;
+  for (const GroundTruthSequence& seq : set.sequences) {
+    const Convention c = detectMotConvention(seq.file, motOwnName(seq.file, seq.range.name));
+    if (first && c != set.convention) {
+      throw InputError(seq.file, 0,
+                       "sequence " + seq.range.name + " follows " + conventionName(c) + " rules, but " +
+                           first->range.name + " follows " + conventionName(set.convention) +
+                           ": score them separately, or pass --convention");
+    }
+    if (!first) first = &seq;
+    set.convention = c;
+  }
+  set.convention_from = "the ground truth's columns and sequence names";
+}
+
 }  // namespace
 
 FileFormat detectFormat(const std::string& gt_path) {
@@ -46,12 +84,8 @@ FileFormat detectFormat(const std::string& gt_path) {
   return firstNonBlankLine(gt_path).find(',') != std::string::npos ? FileFormat::Mot : FileFormat::Kitti;
 }
 
-Convention conventionFor(FileFormat format) {
-  return format == FileFormat::Kitti ? Convention::Kitti : Convention::MotChallenge;
-}
-
 GroundTruthSet findGroundTruth(const std::string& gt_path, FileFormat format, const std::string& seqmap,
-                               const std::vector<std::string>& only) {
+                               const std::vector<std::string>& only, std::optional<Convention> forced) {
   if (!fs::exists(gt_path)) throw InputError(gt_path, 0, "ground truth not found");
   GroundTruthSet set;
   set.format = format;
@@ -98,6 +132,7 @@ GroundTruthSet findGroundTruth(const std::string& gt_path, FileFormat format, co
       set.sequences.push_back({r, files.at(r.name)});
     }
   }
+  chooseConvention(set, forced);
   return set;
 }
 
@@ -118,13 +153,13 @@ std::string resultFileFor(const std::string& results, const std::string& sequenc
 
 SequenceBoxes loadGroundTruth(const GroundTruthSet& set, const GroundTruthSequence& seq, KittiClass cls) {
   return set.format == FileFormat::Kitti ? loadKittiFile(seq.file, seq.range, cls, FileRole::GroundTruth)
-                                         : loadMotFile(seq.file, seq.range, FileRole::GroundTruth);
+                                         : loadMotFile(seq.file, seq.range, FileRole::GroundTruth, set.convention);
 }
 
 SequenceBoxes loadResults(const GroundTruthSet& set, const GroundTruthSequence& seq, const std::string& file,
                           KittiClass cls) {
   return set.format == FileFormat::Kitti ? loadKittiFile(file, seq.range, cls, FileRole::Results)
-                                         : loadMotFile(file, seq.range, FileRole::Results);
+                                         : loadMotFile(file, seq.range, FileRole::Results, set.convention);
 }
 
 }  // namespace odamot::eval

@@ -6,8 +6,6 @@
 
 namespace odamot::eval {
 
-std::string conventionName(Convention c) { return c == Convention::Kitti ? "kitti" : "mot"; }
-
 SequenceScores evaluateSequence(const SequenceBoxes& gt, const SequenceBoxes& results,
                                 const EvaluationOptions& options) {
   if (gt.range.first_frame != results.range.first_frame || gt.range.end_frame != results.range.end_frame) {
@@ -21,7 +19,7 @@ SequenceScores evaluateSequence(const SequenceBoxes& gt, const SequenceBoxes& re
     s.clear = kittiClearMot(gt, results, options.kitti_class);
     matching = trackEvalKittiFrames(gt, results, options.kitti_class);
   } else {
-    matching = motChallengeFrames(gt, results);
+    matching = motChallengeFrames(gt, results, options.convention);
     s.clear = motChallengeClearMot(matching);
   }
   s.hota = hotaCounts(matching);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <stdexcept>
 
 #include "odamot/common/assignment.hpp"
 
@@ -87,16 +88,40 @@ std::vector<std::pair<int, int>> maxScoreMatches(const Eigen::MatrixXd& score, d
   return pairs;
 }
 
-MatchSequence motChallengeFrames(const SequenceBoxes& gt, const SequenceBoxes& results) {
+MatchSequence motChallengeFrames(const SequenceBoxes& gt, const SequenceBoxes& results, Convention convention) {
+  if (!isMotChallenge(convention)) {
+    throw std::invalid_argument("motChallengeFrames: " + conventionName(convention) +
+                                " is not a MOTChallenge convention");
+  }
+  const std::vector<int> distractors = motDistractorClasses(convention);
+  const bool classes = convention != Convention::Mot15;
   std::vector<RawFrame> raw(gt.frames.size());
   for (std::size_t t = 0; t < raw.size(); ++t) {
-    for (const TrackBox& b : gt.frames[t]) {
+    const std::vector<TrackBox>& g = gt.frames[t];
+    const std::vector<TrackBox>& r = results.frames[t];
+    std::vector<char> removed(r.size(), 0);
+    if (classes && !g.empty() && !r.empty()) {
+      Eigen::MatrixXd score(static_cast<Eigen::Index>(g.size()), static_cast<Eigen::Index>(r.size()));
+      for (std::size_t i = 0; i < g.size(); ++i) {
+        for (std::size_t j = 0; j < r.size(); ++j) {
+          const double s = iou(g[i].box, r[j].box);
+          score(i, j) = s < 0.5 - kEps ? 0.0 : s;
+        }
+      }
+      for (const auto& [i, j] : maxScoreMatches(score, kEps)) {
+        const int cls = g[i].mot_class;
+        if (std::find(distractors.begin(), distractors.end(), cls) != distractors.end()) removed[j] = 1;
+      }
+    }
+    for (const TrackBox& b : g) {
+      if (b.zero_marked || (classes && b.mot_class != mot_class::kPedestrian)) continue;
       raw[t].gt_ids.push_back(b.id);
       raw[t].gt_boxes.push_back(b.box);
     }
-    for (const TrackBox& b : results.frames[t]) {
-      raw[t].tracker_ids.push_back(b.id);
-      raw[t].tracker_boxes.push_back(b.box);
+    for (std::size_t j = 0; j < r.size(); ++j) {
+      if (removed[j]) continue;
+      raw[t].tracker_ids.push_back(r[j].id);
+      raw[t].tracker_boxes.push_back(r[j].box);
     }
   }
   return relabel(raw);

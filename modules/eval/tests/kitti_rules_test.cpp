@@ -137,7 +137,7 @@ TEST(MotChallengeRules, IdChangeAfterAGapIsASwitch) {
   const SequenceBoxes gt = oneCar(5);
   SequenceBoxes results = resultsWithIds({10, 10, -1, 11, 11});
   put(results, 2, 99, "car", 600, 0, 700, 100);  // a false positive elsewhere in the gap frame
-  const ClearMotCounts c = motChallengeClearMot(motChallengeFrames(gt, results));
+  const ClearMotCounts c = motChallengeClearMot(motChallengeFrames(gt, results, Convention::Mot15));
   EXPECT_EQ(c.id_switches, 1);
   EXPECT_EQ(c.fragmentations, 1);  // tracked from frame 0 and again from frame 3
   EXPECT_EQ(c.tp, 4);
@@ -148,7 +148,8 @@ TEST(MotChallengeRules, IdChangeAfterAGapIsASwitch) {
 TEST(MotChallengeRules, FrameWithoutTrackerBoxesDoesNotEndTheTrackedRun) {
   // TrackEval skips such a frame before it resets "tracked in the previous
   // frame", so the gap is neither a fragmentation nor a reason to prefer a new match.
-  const ClearMotCounts c = motChallengeClearMot(motChallengeFrames(oneCar(5), resultsWithIds({10, 10, -1, 11, 11})));
+  const ClearMotCounts c =
+      motChallengeClearMot(motChallengeFrames(oneCar(5), resultsWithIds({10, 10, -1, 11, 11}), Convention::Mot15));
   EXPECT_EQ(c.id_switches, 1);
   EXPECT_EQ(c.fragmentations, 0);
 }
@@ -159,7 +160,7 @@ TEST(MotChallengeRules, LastFramesMatchIsKeptWhileStillValid) {
   put(results, 0, 10, "car", 100, 100, 200, 200);
   put(results, 1, 10, "car", 100, 100, 200, 180);
   put(results, 1, 11, "car", 100, 100, 200, 200);
-  const ClearMotCounts mot = motChallengeClearMot(motChallengeFrames(gt, results));
+  const ClearMotCounts mot = motChallengeClearMot(motChallengeFrames(gt, results, Convention::Mot15));
   EXPECT_EQ(mot.id_switches, 0);
   EXPECT_DOUBLE_EQ(mot.iou_sum, 1.8);
   // The devkit matches afresh and takes the better box: a switch.

@@ -120,18 +120,25 @@ TEST(Seqmap, MalformedLinesAreErrors) {
 TEST(MotLoading, OneBasedFramesAndIgnoredGroundTruth) {
   const auto dir = freshDir();
   const auto gt_file = writeText(dir / "gt.txt", "1,1,10,10,20,40,1,-1,-1,-1\n2,1,10,10,20,40,0,-1,-1,-1\n");
-  const SequenceBoxes gt = loadMotFile(gt_file, {"s", 0, 2}, FileRole::GroundTruth);
-  EXPECT_EQ(gt.frames[0].size(), 1u);
-  EXPECT_TRUE(gt.frames[1].empty());  // conf 0: not evaluated
+  const SequenceBoxes gt = loadMotFile(gt_file, {"s", 0, 2}, FileRole::GroundTruth, Convention::Mot15);
+  ASSERT_EQ(gt.frames[0].size(), 1u);
+  ASSERT_EQ(gt.frames[1].size(), 1u);
+  EXPECT_FALSE(gt.frames[0][0].zero_marked);
+  EXPECT_TRUE(gt.frames[1][0].zero_marked);  // conf 0: kept for the matching, not evaluated
   EXPECT_EQ(gt.frames[0][0].box, (Box{10, 10, 20, 40}));
+  EXPECT_EQ(gt.frames[0][0].mot_class, -1);  // MOT15 has no classes
   const auto beyond = writeText(dir / "r.txt", "3,1,10,10,20,40,1,-1,-1,-1\n");
   expectError(
       [&] {
-        loadMotFile(beyond, {"s", 0, 2}, FileRole::Results);
+        loadMotFile(beyond, {"s", 0, 2}, FileRole::Results, Convention::Mot15);
       },
       beyond + ":1", "frame 2 is beyond the end of sequence s");
   const auto dup = writeText(dir / "d.txt", "1,1,10,10,20,40,1\n1,1,50,10,20,40,1\n");
-  expectError([&] { loadMotFile(dup, {"s", 0, 2}, FileRole::Results); }, dup + ":2", "id 1 appears twice");
+  expectError(
+      [&] {
+        loadMotFile(dup, {"s", 0, 2}, FileRole::Results, Convention::Mot15);
+      },
+      dup + ":2", "id 1 appears twice");
 }
 
 TEST(Dataset, FindsKittiFoldersAndResultFiles) {

@@ -17,7 +17,7 @@ using testing::sequence;
 
 Figures motFigures(const SequenceBoxes& gt, const SequenceBoxes& results) {
   EvaluationOptions options;
-  options.convention = Convention::MotChallenge;
+  options.convention = Convention::Mot15;
   return computeFigures(evaluateSequence(gt, results, options));
 }
 
@@ -80,7 +80,7 @@ TEST(Identity, GlobalAssignmentIsOneToOne) {
     put(gt, f, 2, "", 300, 0, 400, 100);
     put(results, f, 7, "", f < 3 ? 0 : 300, 0, f < 3 ? 100 : 400, 100);
   }
-  const IdentityCounts c = identityCounts(motChallengeFrames(gt, results));
+  const IdentityCounts c = identityCounts(motChallengeFrames(gt, results, Convention::Mot15));
   EXPECT_EQ(c.idtp, 3);
   EXPECT_EQ(c.idfn, 5);
   EXPECT_EQ(c.idfp, 1);
@@ -136,10 +136,10 @@ TEST(TudCampusReference, MotChallengeModeReproducesPyMotmetrics) {
   const auto dir = odamot::testing::sharedDir() / "reference" / "motmetrics_tud_campus";
   const std::string gt_file = (dir / "gt.txt").string();
   const SequenceRange range = motRange(gt_file, (dir / "seqinfo.ini").string(), "TUD-Campus");
-  const SequenceBoxes gt = loadMotFile(gt_file, range, FileRole::GroundTruth);
-  const SequenceBoxes results = loadMotFile((dir / "test.txt").string(), range, FileRole::Results);
+  const SequenceBoxes gt = loadMotFile(gt_file, range, FileRole::GroundTruth, Convention::Mot15);
+  const SequenceBoxes results = loadMotFile((dir / "test.txt").string(), range, FileRole::Results, Convention::Mot15);
   EvaluationOptions options;
-  options.convention = Convention::MotChallenge;
+  options.convention = Convention::Mot15;
   const SequenceScores s = evaluateSequence(gt, results, options);
   const Figures f = computeFigures(s);
   EXPECT_NEAR(f.identity.idf1, 0.557659, 1e-6);

@@ -1,7 +1,8 @@
 #pragma once
 
-// The evaluator: KITTI devkit CLEAR MOT, MOTChallenge CLEAR MOT, HOTA and IDF1.
+// The evaluator: KITTI devkit CLEAR MOT, MOTChallenge (MOT15, MOT16/17, MOT20) CLEAR MOT, HOTA and IDF1.
 #include "odamot/eval/clear_mot.hpp"
+#include "odamot/eval/convention.hpp"
 #include "odamot/eval/dataset.hpp"
 #include "odamot/eval/evaluation.hpp"
 #include "odamot/eval/hota.hpp"

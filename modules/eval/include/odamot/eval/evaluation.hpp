@@ -7,18 +7,12 @@
 #include <vector>
 
 #include "odamot/eval/clear_mot.hpp"
+#include "odamot/eval/convention.hpp"
 #include "odamot/eval/hota.hpp"
 #include "odamot/eval/kitti.hpp"
 #include "odamot/eval/sequence.hpp"
 
 namespace odamot::eval {
-
-enum class Convention {
-  Kitti,        // CLEAR MOT by the KITTI devkit; HOTA and IDF1 on TrackEval's Kitti2DBox preprocessing
-  MotChallenge  // everything as TrackEval's MOTChallenge (MOT15) mode
-};
-
-std::string conventionName(Convention c);  // "kitti" or "mot"
 
 struct EvaluationOptions {
   Convention convention = Convention::Kitti;

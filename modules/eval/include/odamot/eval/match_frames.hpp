@@ -1,13 +1,14 @@
 #pragma once
 
 // The per-frame data TrackEval's metrics (HOTA, Identity, CLEAR) take, and
-// the two ways this project builds it: TrackEval's Kitti2DBox preprocessing
-// and its MOT15 convention (no preprocessing).
+// the ways this project builds it: TrackEval's Kitti2DBox preprocessing and
+// its MotChallenge2DBox preprocessing of each MOTChallenge benchmark.
 
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "odamot/eval/convention.hpp"
 #include "odamot/eval/kitti.hpp"
 #include "odamot/eval/sequence.hpp"
 
@@ -31,8 +32,15 @@ struct MatchSequence {
   long numTrackerBoxes() const;
 };
 
-// Every box of both sides, as TrackEval's MOT15 mode evaluates them.
-MatchSequence motChallengeFrames(const SequenceBoxes& gt, const SequenceBoxes& results);
+// TrackEval's MotChallenge2DBox preprocessing for `convention`, per frame.
+// Mot15: every result box; the ground truth that is not zero-marked.
+// Mot16 / Mot20: result boxes matched (Hungarian on IoU >= 0.5, maximum total
+// IoU, against every ground truth box of any class and mark) to a ground truth
+// of a distractor class (motDistractorClasses) are removed; then only
+// pedestrians that are not zero-marked stay as ground truth. Result boxes
+// matched to other non-pedestrian classes, or to zero-marked pedestrians, stay
+// (and count as false positives), as in TrackEval.
+MatchSequence motChallengeFrames(const SequenceBoxes& gt, const SequenceBoxes& results, Convention convention);
 
 // TrackEval's Kitti2DBox preprocessing for `cls`, which the KITTI benchmark's
 // HOTA uses: tracker boxes of exactly that type; ground truth of that type and

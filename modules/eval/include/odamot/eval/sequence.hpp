@@ -14,10 +14,12 @@ namespace odamot::eval {
 struct TrackBox {
   int id = -1;
   Box box;
-  std::string type;    // lower-case KITTI type ("car", "van", "dontcare", ...); empty for formats without one
-  int truncation = 0;  // KITTI truncation level as the devkit reads it, int(float(x)); 0 elsewhere
-  int occlusion = 0;   // KITTI occlusion level; 0 elsewhere
-  int record = 0;      // 1-based line in `SequenceBoxes::source` (event number for an LCM log), for errors
+  std::string type;          // lower-case KITTI type ("car", "van", "dontcare", ...); empty for formats without one
+  int truncation = 0;        // KITTI truncation level as the devkit reads it, int(float(x)); 0 elsewhere
+  int occlusion = 0;         // KITTI occlusion level; 0 elsewhere
+  int mot_class = -1;        // MOTChallenge 16+ class (8th column, 1 = pedestrian); -1 when the file has none
+  bool zero_marked = false;  // MOTChallenge ground truth whose conf ("consider") column is 0: not evaluated
+  int record = 0;            // 1-based line in `SequenceBoxes::source` (event number for an LCM log), for errors
 };
 
 // The frames first_frame .. end_frame - 1 of a sequence, as a seqmap gives them.
