@@ -2,8 +2,8 @@
 // (pipeline::TrackerStage).
 //
 // MODELS(-1), the models of the first frame, are the generic detector's: the
-// tracker computes them from its profile exactly as the learner does
-// (pipeline::LearnerStage::initialModels), so nothing has to be sent before the
+// tracker computes them from its profile exactly as the learner starts
+// (pipeline::initialModels), so nothing has to be sent before the
 // first frame and a restarted learner cannot change them.
 //
 // In lockstep and windowed runs (inputs in_order) frame t waits for MODELS(t-1).
@@ -28,19 +28,16 @@ namespace channels = transport::channels;
 class TrackerNode {
  public:
   TrackerNode(transport::Node& node, const nodes::NodeSetup& setup)
-      : node_(node),
-        stage_(setup.pipeline),
-        extractor_(pipeline::createExtractor(setup.pipeline.features)),
-        initial_(pipeline::LearnerStage(setup.pipeline).initialModels("")) {}
+      : node_(node), stage_(setup.pipeline), initial_(pipeline::initialModels(setup.pipeline)) {}
 
   // FEATURES(t), FLOW(t) and the models of t-1 (null: the initial models).
   void process(const features_t& features, const flow_t& flow, const model_set_t* models) {
     const pipeline::FeatureFrame f = nodes::toFeatureFrame(features);
-    nodes::requireCompatible(f, *extractor_);
+    nodes::requireCompatible(f, stage_.extractor());
     std::optional<pipeline::ModelFrame> received;
     if (models != nullptr) {
       received = nodes::toModelFrame(*models);
-      nodes::requireCompatible(*received, *extractor_);
+      nodes::requireCompatible(*received, stage_.extractor());
     }
     const pipeline::TrackFrame out = stage_.process(f, nodes::toFlowFrame(flow), received ? *received : initial_);
     last_ = {nodes::toTrackList(out), nodes::toSampleSet(out)};
@@ -56,7 +53,6 @@ class TrackerNode {
  private:
   transport::Node& node_;
   pipeline::TrackerStage stage_;
-  std::unique_ptr<features::FeatureExtractor> extractor_;
   pipeline::ModelFrame initial_;
   std::optional<std::pair<track_list_t, sample_set_t>> last_;
 };

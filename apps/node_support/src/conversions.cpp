@@ -14,6 +14,11 @@ namespace {
 
 using transport::MessageError;
 
+// TRACKS carries tracking::TrackState as its integer value.
+static_assert(static_cast<int8_t>(tracking::TrackState::kTracked) == track_t::STATE_TRACKED);
+static_assert(static_cast<int8_t>(tracking::TrackState::kLost) == track_t::STATE_LOST);
+static_assert(static_cast<int8_t>(tracking::TrackState::kEnded) == track_t::STATE_ENDED);
+
 std::vector<float> toFloats(const Box& b) {
   return {static_cast<float>(b.x), static_cast<float>(b.y), static_cast<float>(b.w), static_cast<float>(b.h)};
 }

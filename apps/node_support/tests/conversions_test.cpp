@@ -165,8 +165,7 @@ TEST(Conversions, MismatchedTracksAndSamplesAreRefused) {
 
 TEST(Conversions, ModelFrameOfTheRealLearnerRoundTrips) {
   pipeline::PipelineParams params;  // the INRIA person model of opencv-doc
-  const pipeline::LearnerStage learner(params);
-  pipeline::ModelFrame frame = learner.initialModels("0042");
+  pipeline::ModelFrame frame = pipeline::initialModels(params, "0042");
   ASSERT_GE(frame.models.category.size(), 2u);
   // Two target models, as after a few frames, with weights no float could hold.
   for (int id : {4, 9}) {
@@ -200,11 +199,11 @@ TEST(Conversions, ModelFrameOfTheRealLearnerRoundTrips) {
 }
 
 TEST(Conversions, ModelsThatCannotTravelAreRefused) {
-  pipeline::ModelFrame frame = pipeline::LearnerStage(pipeline::PipelineParams{}).initialModels("0042");
+  pipeline::ModelFrame frame = pipeline::initialModels(pipeline::PipelineParams{}, "0042");
   frame.header = kHeader;
   frame.models.category[0].calibration = detector::Calibration{2, 1};
   EXPECT_THAT([&] { toMessage(frame); }, ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("calibration")));
-  model_set_t msg = toMessage(pipeline::LearnerStage(pipeline::PipelineParams{}).initialModels("0042"));
+  model_set_t msg = toMessage(pipeline::initialModels(pipeline::PipelineParams{}, "0042"));
   msg.category[0].id = 1;
   EXPECT_THAT([&] { toModelFrame(msg); },
               ::testing::ThrowsMessage<transport::MessageError>(HasSubstr("expected the component index 0")));

@@ -35,6 +35,22 @@ void checkDescriptors(const features::DescriptorMatrix& m, int dim, int target_i
 
 }  // namespace
 
+LinearModel updateCategoryMean(const LinearModel& previous, double previous_count,
+                               const std::vector<const LinearModel*>& targets) {
+  if (targets.empty()) return previous;
+  Eigen::VectorXd weight_sum = Eigen::VectorXd::Zero(previous.weights.size());
+  double bias_sum = 0;
+  for (const LinearModel* w : targets) {
+    weight_sum += w->weights;
+    bias_sum += w->bias;
+  }
+  const double total = previous_count + static_cast<double>(targets.size());
+  LinearModel mean = previous;
+  mean.weights = (previous_count * previous.weights + weight_sum) / total;
+  mean.bias = (previous_count * previous.bias + bias_sum) / total;
+  return mean;
+}
+
 LearnerParams LearnerParams::fromConfig(const ConfigSection& s) {
   LearnerParams p;
   s.read("warm_start", p.warm_start);
@@ -92,45 +108,56 @@ double MultiTaskLearner::targetObjective(const LinearModel& model, const TargetS
   return loss + 0.5 * regularisation() * (model.weights - anchor.weights).squaredNorm();
 }
 
+void MultiTaskLearner::sampleGradient(const LinearModel& model, const WeightedSample& sample, const LinearModel& anchor,
+                                      LinearModel& gradient) const {
+  const Eigen::Map<const Eigen::RowVectorXf> x(sample.x, model.weights.size());
+  const double dl = sample.weight * logisticLossDerivative(model.score(x), sample.label);
+  gradient.weights = dl * x.cast<double>().transpose() + regularisation() * (model.weights - anchor.weights);
+  gradient.bias = dl;
+}
+
 LinearModel MultiTaskLearner::targetGradient(const LinearModel& model, const TargetSamples& samples,
                                              const LinearModel& anchor) const {
   const auto data = weightedSamples(samples);
-  const int dim = static_cast<int>(model.weights.size());
-  LinearModel g;
-  g.weights = Eigen::VectorXd::Zero(dim);
+  LinearModel mean;
+  mean.weights = Eigen::VectorXd::Zero(model.weights.size());
+  LinearModel g = mean;
   for (const auto& d : data) {
-    const Eigen::Map<const Eigen::RowVectorXf> x(d.x, dim);
-    const double dl = d.weight * logisticLossDerivative(model.score(x), d.label);
-    g.weights += dl * x.cast<double>().transpose();
-    g.bias += dl;
+    sampleGradient(model, d, anchor, g);
+    mean.weights += g.weights;
+    mean.bias += g.bias;
   }
   if (!data.empty()) {
-    g.weights /= static_cast<double>(data.size());
-    g.bias /= static_cast<double>(data.size());
+    mean.weights /= static_cast<double>(data.size());
+    mean.bias /= static_cast<double>(data.size());
+  } else {
+    mean.weights = regularisation() * (model.weights - anchor.weights);
   }
-  g.weights += regularisation() * (model.weights - anchor.weights);
-  return g;
+  return mean;
 }
 
 void MultiTaskLearner::runSgd(LinearModel& model, const TargetSamples& samples, const LinearModel& anchor,
                               uint64_t stream) const {
   const auto data = weightedSamples(samples);
   if (data.empty()) return;
-  const int dim = static_cast<int>(model.weights.size());
-  const double eta = params_.learning_rate, lambda = regularisation();
+  const double eta = params_.learning_rate;
   Rng rng = Rng::forStream(params_.seed, static_cast<uint64_t>(samples.target_id), stream);
   std::vector<std::size_t> order(data.size());
+  LinearModel g;
+  g.weights = Eigen::VectorXd::Zero(model.weights.size());
   for (int epoch = 0; epoch < params_.epochs; ++epoch) {
     std::iota(order.begin(), order.end(), 0);
     for (std::size_t i = order.size(); i > 1; --i) std::swap(order[i - 1], order[rng.below(i)]);
     for (std::size_t k : order) {
-      const Eigen::Map<const Eigen::RowVectorXf> x(data[k].x, dim);
-      const double dl = data[k].weight * logisticLossDerivative(model.score(x), data[k].label);
-      // Gradient of w_k l_k + (lambda/2)||w - anchor||^2, whose mean over k is the target's term.
-      model.weights -= eta * (dl * x.cast<double>().transpose() + lambda * (model.weights - anchor.weights));
-      model.bias -= eta * dl;
+      sampleGradient(model, data[k], anchor, g);
+      model.weights -= eta * g.weights;
+      model.bias -= eta * g.bias;
     }
   }
+}
+
+LinearModel MultiTaskLearner::initialTargetModel(int component) const {
+  return params_.warm_start ? category_.at(component) : zero_models_.at(component);
 }
 
 void MultiTaskLearner::update(const std::vector<TargetSamples>& frame_samples) {
@@ -149,13 +176,7 @@ void MultiTaskLearner::update(const std::vector<TargetSamples>& frame_samples) {
         throw std::invalid_argument("MultiTaskLearner: target " + std::to_string(s.target_id) +
                                     " is announced as new but already exists");
       }
-      LinearModel init;
-      if (params_.warm_start) {
-        init = category_[s.component];
-      } else {
-        init = zero_models_[s.component];
-      }
-      targets_.emplace(s.target_id, std::move(init));
+      targets_.emplace(s.target_id, initialTargetModel(s.component));
       target_component_[s.target_id] = s.component;
     } else if (!targets_.count(s.target_id)) {
       throw std::invalid_argument("MultiTaskLearner: samples for target " + std::to_string(s.target_id) +
@@ -165,30 +186,20 @@ void MultiTaskLearner::update(const std::vector<TargetSamples>& frame_samples) {
     }
   }
 
-  // w_bar(t-1) stays fixed while the targets move (Eq. 2).
+  // w_bar(t-1) stays fixed while the targets move (Eq. (2)).
   const std::vector<LinearModel> previous_category = category_;
-  std::vector<Eigen::VectorXd> weight_sums;
-  for (const auto& c : category_) weight_sums.push_back(Eigen::VectorXd::Zero(c.weights.size()));
-  std::vector<double> bias_sums(components, 0.0);
-  std::vector<int> updated(components, 0);
+  std::vector<std::vector<const LinearModel*>> updated(components);
   for (const auto& s : frame_samples) {
     if (s.positives.rows() + s.negatives.rows() == 0) continue;
     LinearModel& model = targets_.at(s.target_id);
-    const LinearModel& anchor = previous_category[s.component];
-    runSgd(model, s, anchor, static_cast<uint64_t>(frames_));
-    weight_sums[s.component] += model.weights;
-    bias_sums[s.component] += model.bias;
-    ++updated[s.component];
+    runSgd(model, s, previous_category[s.component], static_cast<uint64_t>(frames_));
+    updated[s.component].push_back(&model);
   }
 
   if (params_.adapt_category) {
-    // Eq. 4: w_bar(t) = (N_bar(t-1) w_bar(t-1) + sum_i w_i(t)) / (N_bar(t-1) + N_t).
     for (int c = 0; c < components; ++c) {
-      if (updated[c] == 0) continue;
-      const double n_prev = category_count_[c], total = n_prev + updated[c];
-      category_[c].weights = (n_prev * previous_category[c].weights + weight_sums[c]) / total;
-      category_[c].bias = (n_prev * previous_category[c].bias + bias_sums[c]) / total;
-      category_count_[c] = total;
+      category_[c] = updateCategoryMean(previous_category[c], category_count_[c], updated[c]);
+      category_count_[c] += static_cast<double>(updated[c].size());
     }
   }
 

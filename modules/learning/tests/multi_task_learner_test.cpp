@@ -67,6 +67,42 @@ TEST(MultiTaskLearner, GradientMatchesFiniteDifferences) {
               1e-6);
 }
 
+TEST(MultiTaskLearner, OneSgdStepOnOneSampleFollowsTheBatchGradient) {
+  // One sample, one epoch: the SGD loop takes exactly one step along the
+  // sample gradient, which is then the batch gradient of the target's term.
+  Rng rng(12);
+  LearnerParams p = fastParams();
+  p.epochs = 1;
+  TargetSamples s;
+  s.target_id = 1;
+  s.is_new = true;
+  s.positives = randomRows(rng, 1, 1.0f);
+  s.negatives = features::DescriptorMatrix(0, kDim);
+  MultiTaskLearner learner(p, {categoryModel()});
+  const LinearModel g = learner.targetGradient(categoryModel(), s, categoryModel());
+  learner.update({s});
+  const LinearModel& stepped = learner.targetModels().at(1);
+  ASSERT_GT(g.weights.norm(), 1e-3);
+  EXPECT_LT((stepped.weights - (categoryModel().weights - p.learning_rate * g.weights)).norm(), 1e-15);
+  EXPECT_NEAR(stepped.bias, categoryModel().bias - p.learning_rate * g.bias, 1e-15);
+}
+
+TEST(MultiTaskLearner, SgdConvergesWhereTheBatchGradientVanishes) {
+  // SGD and targetGradient describe one objective: many small steps of the
+  // loop end near a stationary point of the batch gradient.
+  Rng rng(13);
+  LearnerParams p = fastParams();
+  p.learning_rate = 0.01;
+  p.epochs = 3000;
+  const TargetSamples s = samplesFor(1, rng, true);
+  MultiTaskLearner learner(p, {categoryModel()});
+  const double before = learner.targetGradient(categoryModel(), s, categoryModel()).weights.norm();
+  learner.update({s});
+  const double after = learner.targetGradient(learner.targetModels().at(1), s, categoryModel()).weights.norm();
+  EXPECT_GT(before, 0.1);
+  EXPECT_LT(after, 0.02 * before);
+}
+
 TEST(MultiTaskLearner, SgdLowersTheTargetObjective) {
   Rng rng(4);
   LearnerParams p = fastParams();
@@ -79,8 +115,26 @@ TEST(MultiTaskLearner, SgdLowersTheTargetObjective) {
   EXPECT_LT(after, before);
 }
 
+TEST(UpdateCategoryMean, IsEquation3) {
+  LinearModel previous;
+  previous.weights = Eigen::Vector2d(1, -2);
+  previous.bias = 0.5;
+  LinearModel a = previous, b = previous;
+  a.weights = Eigen::Vector2d(4, 0);
+  a.bias = 2;
+  b.weights = Eigen::Vector2d(-2, 6);
+  b.bias = -1;
+  // (N_bar(t-1) w_bar(t-1) + w_a + w_b) / (N_bar(t-1) + 2) with N_bar(t-1) = 2.
+  const LinearModel mean = updateCategoryMean(previous, 2, {&a, &b});
+  EXPECT_EQ(mean.weights, Eigen::Vector2d(1, 0.5));
+  EXPECT_EQ(mean.bias, 0.5);
+  // N_bar(t-1) = 0 (the paper's start): the mean of the instances alone.
+  EXPECT_EQ(updateCategoryMean(previous, 0, {&a, &b}).weights, Eigen::Vector2d(1, 3));
+  EXPECT_EQ(updateCategoryMean(previous, 0, {}).weights, previous.weights);
+}
+
 TEST(MultiTaskLearner, CategoryIsTheRunningMeanOfAllTargetModels) {
-  // Eq. 4 against a direct mean over the recorded history of every w_i(t).
+  // Eq. (3) against a direct mean over the recorded history of every w_i(t).
   Rng rng(5);
   MultiTaskLearner learner(fastParams(), {categoryModel()});
   Eigen::VectorXd history_sum = Eigen::VectorXd::Zero(kDim);
@@ -113,6 +167,20 @@ TEST(MultiTaskLearner, CategoryIsTheRunningMeanOfAllTargetModels) {
   // The ended target is gone, its contributions stay in the mean above.
   EXPECT_EQ(learner.targetModels().count(2), 0u);
   EXPECT_EQ(learner.targetModels().size(), 2u);
+}
+
+TEST(MultiTaskLearner, InitialTargetModelIsTheWarmStartOrZero) {
+  LinearModel other = categoryModel();
+  other.bias = 3;
+  const MultiTaskLearner warm(fastParams(), {categoryModel(), other});
+  EXPECT_EQ(warm.initialTargetModel(1).weights, other.weights);
+  EXPECT_EQ(warm.initialTargetModel(1).bias, 3);
+  LearnerParams cold = fastParams();
+  cold.warm_start = false;
+  const MultiTaskLearner cft(cold, {categoryModel(), other});
+  EXPECT_TRUE(cft.initialTargetModel(1).weights.isZero());
+  EXPECT_EQ(cft.initialTargetModel(1).weights.size(), kDim);
+  EXPECT_EQ(cft.initialTargetModel(1).bias, 0);
 }
 
 TEST(MultiTaskLearner, WarmStartCopiesTheComponentThatDetectedTheTarget) {

@@ -3,10 +3,14 @@
 namespace odamot::pipeline {
 
 SequentialPipeline::SequentialPipeline(const PipelineParams& params)
-    : features_(params.features, params.detector), flow_(params.flow), tracker_(params), learner_(params) {}
+    : params_(params),
+      features_(params.features, params.detector),
+      flow_(params.flow),
+      tracker_(params),
+      learner_(params) {}
 
 int SequentialPipeline::run(io::SequenceSource& source, const FrameCallback& on_frame) {
-  ModelFrame models = learner_.initialModels(source.name());
+  ModelFrame models = initialModels(params_, source.name());
   io::Frame frame;
   int count = 0;
   while (source.next(frame)) {

@@ -35,6 +35,18 @@ void roundToWirePrecision(TrackFrame& frame) {
   }
 }
 
+// MODELS as the learner holds them after `header`'s frame.
+ModelFrame modelFrameOf(const learning::MultiTaskLearner& learner, const FrameHeader& header) {
+  ModelFrame out;
+  out.header = header;
+  out.models.category = learner.categoryModels();
+  out.models.targets = learner.targetModels();
+  for (std::size_t c = 0; c < out.models.category.size(); ++c) {
+    out.category_counts.push_back(learner.categoryCount(static_cast<int>(c)));
+  }
+  return out;
+}
+
 }  // namespace
 
 detector::CategoryModel loadGenericDetector(const DetectorParams& params, const features::FeatureExtractor& extractor) {
@@ -139,18 +151,12 @@ LearnerStage::LearnerStage(const PipelineParams& params)
     : extractor_(createExtractor(params.features)),
       learner_(params.learner, loadGenericDetector(params.detector, *extractor_).components) {}
 
-ModelFrame LearnerStage::snapshot(const FrameHeader& header) const {
-  ModelFrame out;
-  out.header = header;
-  out.models.category = learner_.categoryModels();
-  out.models.targets = learner_.targetModels();
-  for (std::size_t c = 0; c < out.models.category.size(); ++c) {
-    out.category_counts.push_back(learner_.categoryCount(static_cast<int>(c)));
-  }
-  return out;
+ModelFrame initialModels(const PipelineParams& params, const std::string& sequence) {
+  const std::unique_ptr<features::FeatureExtractor> extractor = createExtractor(params.features);
+  // The learner's constructor is where an imported calibration is folded.
+  const learning::MultiTaskLearner learner(params.learner, loadGenericDetector(params.detector, *extractor).components);
+  return modelFrameOf(learner, {0, sequence, -1});
 }
-
-ModelFrame LearnerStage::initialModels(const std::string& sequence) const { return snapshot({0, sequence, -1}); }
 
 ModelFrame LearnerStage::process(const FeatureFrame& features, const TrackFrame& tracks) {
   std::vector<learning::TargetSamples> samples;
@@ -170,7 +176,7 @@ ModelFrame LearnerStage::process(const FeatureFrame& features, const TrackFrame&
     samples.push_back(std::move(t));
   }
   learner_.update(samples);
-  return snapshot(features.header);
+  return modelFrameOf(learner_, features.header);
 }
 
 }  // namespace odamot::pipeline

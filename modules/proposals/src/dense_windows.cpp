@@ -163,14 +163,9 @@ class BinnedSuppressor {
 }  // namespace
 
 DenseWindowProposals::DenseWindowProposals(const DenseWindowParams& params, std::vector<features::GridFilter> filters)
-    : params_(params) {
+    : params_(params), filters_(std::move(filters)) {
   params_.validate();
-  setFilters(std::move(filters));
-}
-
-void DenseWindowProposals::setFilters(std::vector<features::GridFilter> filters) {
-  validateFilters(filters);
-  filters_ = std::move(filters);
+  validateFilters(filters_);
 }
 
 std::vector<Proposal> DenseWindowProposals::propose(const ProposalInput& input) const {

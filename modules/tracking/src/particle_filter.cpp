@@ -6,16 +6,9 @@
 
 #include "odamot/common/random.hpp"
 #include "odamot/flow/median_flow.hpp"
+#include "random_streams.hpp"
 
 namespace odamot::tracking {
-namespace {
-
-// Stream purposes, so the draws of one frame never overlap.
-constexpr uint64_t kScatter = 0, kPredict = 1, kResample = 2;
-
-uint64_t streamOf(int frame, uint64_t purpose) { return static_cast<uint64_t>(frame) * 4 + purpose; }
-
-}  // namespace
 
 ParticleFilterParams ParticleFilterParams::fromConfig(const ConfigSection& s) {
   ParticleFilterParams p;
@@ -33,7 +26,7 @@ ParticleFilter::ParticleFilter(const ParticleFilterParams& params, const Box& in
     : params_(params), seed_(seed), target_id_(target_id) {
   if (!initial.isValid())
     throw std::invalid_argument("ParticleFilter: invalid initial box for target " + std::to_string(target_id));
-  scatter(initial, params_.initial_relative_sigma, streamOf(frame, kScatter));
+  scatter(initial, params_.initial_relative_sigma, streamOf(frame, RngStream::kScatter));
 }
 
 Box ParticleFilter::sanitised(const Box& b) const {
@@ -53,7 +46,7 @@ void ParticleFilter::scatter(const Box& c, double sigma, uint64_t stream) {
 }
 
 void ParticleFilter::reset(const Box& box, int frame) {
-  scatter(box, params_.initial_relative_sigma, streamOf(frame, kScatter));
+  scatter(box, params_.initial_relative_sigma, streamOf(frame, RngStream::kScatter));
 }
 
 double ParticleFilter::transitionRelativeSigma() const {
@@ -61,7 +54,7 @@ double ParticleFilter::transitionRelativeSigma() const {
 }
 
 void ParticleFilter::predict(const flow::FlowField& flow, int frame) {
-  Rng rng = Rng::forStream(seed_, static_cast<uint64_t>(target_id_), streamOf(frame, kPredict));
+  Rng rng = Rng::forStream(seed_, static_cast<uint64_t>(target_id_), streamOf(frame, RngStream::kPredict));
   const double sigma = transitionRelativeSigma();
   for (Box& p : particles_) {
     const auto v = flow::medianFlow(flow, p);
@@ -104,7 +97,7 @@ double ParticleFilter::effectiveSampleSize() const {
 bool ParticleFilter::resampleIfDegenerate(int frame) {
   const int n = static_cast<int>(particles_.size());
   if (effectiveSampleSize() >= params_.resample_ess_fraction * n) return false;
-  Rng rng = Rng::forStream(seed_, static_cast<uint64_t>(target_id_), streamOf(frame, kResample));
+  Rng rng = Rng::forStream(seed_, static_cast<uint64_t>(target_id_), streamOf(frame, RngStream::kResample));
   const double step = 1.0 / n;
   double u = rng.uniform() * step, cumulative = weights_[0];
   std::vector<Box> resampled(n);

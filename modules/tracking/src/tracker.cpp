@@ -5,12 +5,10 @@
 
 #include "odamot/common/random.hpp"
 #include "odamot/tracking/detections.hpp"
+#include "random_streams.hpp"
 
 namespace odamot::tracking {
 namespace {
-
-// Random-stream purposes of the tracker (the particle filter uses 0-2).
-constexpr uint64_t kNegatives = 3;
 
 double centreDistance(const Box& a, const Box& b) { return std::hypot(a.cx() - b.cx(), a.cy() - b.cy()); }
 
@@ -25,12 +23,19 @@ TrackerParams TrackerParams::fromConfig(const ConfigSection& s) {
   s.read("lost_threshold", p.lost_threshold, Range<double>{0.0, 1.0});
   s.read("reacquire_threshold", p.reacquire_threshold, Range<double>{0.0, 1.0});
   s.read("reacquire_radius", p.reacquire_radius, Range<double>{0.0, 100.0});
+  s.read("reacquire_min_scale", p.reacquire_min_scale, Range<double>{0.0, 1.0});
+  s.read("reacquire_max_scale", p.reacquire_max_scale, Range<double>{1.0, 100.0});
   s.read("max_lost_frames", p.max_lost_frames, Range<int>{0, 1000});
   s.read("merge_iou", p.merge_iou, Range<double>{0.0, 1.0});
   s.read("merge_frames", p.merge_frames, Range<int>{0, 1000});
   s.read("negatives_near", p.negatives_near, Range<int>{0, 10000});
   s.read("negatives_far", p.negatives_far, Range<int>{0, 10000});
   s.read("negative_max_iou", p.negative_max_iou, Range<double>{0.0, 1.0});
+  s.read("negative_min_inside", p.negative_min_inside, Range<double>{0.0, 1.0});
+  s.read("near_negative_log_scale_range", p.near_negative_log_scale_range, Range<double>{0.0, 10.0});
+  s.read("near_negative_max_dx", p.near_negative_max_dx, Range<double>{0.0, 100.0});
+  s.read("near_negative_max_dy", p.near_negative_max_dy, Range<double>{0.0, 100.0});
+  s.read("near_negative_attempts", p.near_negative_attempts, Range<int>{1, 1000});
   s.read("hard_negative_fraction", p.hard_negative_fraction, Range<double>{0.0, 1.0});
   s.read("seed", p.seed, Range<int>{0, 2147483647});
   s.finish();
@@ -53,11 +58,6 @@ Tracker::~Tracker() = default;
 Tracker::Tracker(Tracker&&) noexcept = default;
 Tracker& Tracker::operator=(Tracker&&) noexcept = default;
 
-int Tracker::liveTargets() const {
-  return static_cast<int>(
-      std::count_if(targets_.begin(), targets_.end(), [](const auto& t) { return t->state != TrackState::kEnded; }));
-}
-
 FrameOutput Tracker::update(const FrameInput& in, const AppearanceScorer& scorer) {
   targets_.erase(
       std::remove_if(targets_.begin(), targets_.end(), [](const auto& t) { return t->state == TrackState::kEnded; }),
@@ -65,12 +65,20 @@ FrameOutput Tracker::update(const FrameInput& in, const AppearanceScorer& scorer
   for (auto& t : targets_) t->is_new = false;
   moveTargets(in, scorer);
   reacquireLost(in, scorer);
-  detectNewTargets(in, scorer);
+  const std::vector<CategoryScore> proposal_scores = scorer.scoreCategory(in.proposals);
+  detectNewTargets(in, proposal_scores);
   mergeOverlapping();
   verifyWithOwnModels(scorer);
-  return collectOutput(in);
+  FrameOutput out;
+  out.tracks = currentTracks();
+  out.samples = mineSamples(in, proposal_scores);
+  return out;
 }
 
+// One Sequential Importance Sampling step per tracked target (paper §4.2):
+// predict with the flow, weigh by the observation likelihood, estimate, and
+// resample when degenerate. The step is split into these calls so that the
+// particles of every target are scored in one batch between predict and weigh.
 void Tracker::moveTargets(const FrameInput& in, const AppearanceScorer& scorer) {
   std::vector<Target*> moving;
   std::vector<ScoringRequest> requests;
@@ -81,12 +89,14 @@ void Tracker::moveTargets(const FrameInput& in, const AppearanceScorer& scorer) 
     requests.push_back({t->id, t->component, t->filter.particles()});
   }
   if (requests.empty()) return;
-  // All particles of all targets in one batch (paper §4.1 likelihood).
+  // All particles of all targets in one batch.
   const std::vector<TargetScores> scores = scorer.scoreTargets(requests);
   for (std::size_t k = 0; k < moving.size(); ++k) {
     Target& t = *moving[k];
     std::vector<double> likelihood(scores[k].target.size());
-    for (std::size_t p = 0; p < likelihood.size(); ++p) likelihood[p] = scores[k].target[p] * scores[k].category[p];
+    for (std::size_t p = 0; p < likelihood.size(); ++p) {
+      likelihood[p] = observationLikelihood(scores[k].target[p], scores[k].category[p]);
+    }
     t.filter.weigh(likelihood);
     t.box = t.filter.estimate();
     t.filter.resampleIfDegenerate(in.frame);
@@ -102,7 +112,10 @@ void Tracker::reacquireLost(const FrameInput& in, const AppearanceScorer& scorer
     const double radius = params_.reacquire_radius * std::max(t->box.w, t->box.h);
     for (const Box& p : in.proposals) {
       const double scale = p.h / t->box.h;
-      if (centreDistance(p, t->box) <= radius && scale > 0.5 && scale < 2.0) r.boxes.push_back(p);
+      if (centreDistance(p, t->box) <= radius && scale > params_.reacquire_min_scale &&
+          scale < params_.reacquire_max_scale) {
+        r.boxes.push_back(p);
+      }
     }
     lost.push_back(t.get());
     requests.push_back(std::move(r));
@@ -122,7 +135,7 @@ void Tracker::reacquireLost(const FrameInput& in, const AppearanceScorer& scorer
       t.box = requests[k].boxes[best];
       t.filter.reset(t.box, in.frame);
       t.state = TrackState::kTracked;
-      t.score = scores[k].target[best] * scores[k].category[best];
+      t.score = observationLikelihood(scores[k].target[best], scores[k].category[best]);
       t.lost_frames = 0;
     } else if (++t.lost_frames > params_.max_lost_frames) {
       t.state = TrackState::kEnded;
@@ -130,12 +143,9 @@ void Tracker::reacquireLost(const FrameInput& in, const AppearanceScorer& scorer
   }
 }
 
-void Tracker::detectNewTargets(const FrameInput& in, const AppearanceScorer& scorer) {
-  const std::vector<CategoryScore> scores = scorer.scoreCategory(in.proposals);
-  proposal_scores_.clear();
-  for (const auto& c : scores) proposal_scores_.push_back(c.probability);
+void Tracker::detectNewTargets(const FrameInput& in, const std::vector<CategoryScore>& proposal_scores) {
   for (const Detection& d :
-       detectionsAbove(in.proposals, scores, params_.detection_threshold, params_.detection_nms_iou)) {
+       detectionsAbove(in.proposals, proposal_scores, params_.detection_threshold, params_.detection_nms_iou)) {
     const Box& box = d.box;
     const bool overlaps = std::any_of(targets_.begin(), targets_.end(), [&](const auto& t) {
       return t->state != TrackState::kEnded && iou(t->box, box) > params_.new_target_max_iou;
@@ -184,7 +194,7 @@ void Tracker::verifyWithOwnModels(const AppearanceScorer& scorer) {
   for (std::size_t k = 0; k < checked.size(); ++k) {
     Target& t = *checked[k];
     const double own = scores[k].target[0];
-    t.score = own * scores[k].category[0];
+    t.score = observationLikelihood(own, scores[k].category[0]);
     if (own < params_.lost_threshold) {
       t.state = TrackState::kLost;
       t.lost_frames = 0;
@@ -194,14 +204,23 @@ void Tracker::verifyWithOwnModels(const AppearanceScorer& scorer) {
   }
 }
 
-FrameOutput Tracker::collectOutput(const FrameInput& in) {
-  FrameOutput out;
+std::vector<TrackedObject> Tracker::currentTracks() const {
+  std::vector<TrackedObject> tracks;
+  for (const auto& t : targets_) tracks.push_back({t->id, t->box, t->score, t->state});
+  return tracks;
+}
+
+// Training windows of every target that is not lost (paper §3.2): its
+// estimate is the positive of a tracked target; an ended one only tells the
+// learner to drop its model.
+std::vector<SampleBoxes> Tracker::mineSamples(const FrameInput& in,
+                                              const std::vector<CategoryScore>& proposal_scores) const {
   std::vector<Box> positives;
   for (const auto& t : targets_) {
     if (t->state == TrackState::kTracked) positives.push_back(t->box);
   }
+  std::vector<SampleBoxes> samples;
   for (const auto& t : targets_) {
-    out.tracks.push_back({t->id, t->box, t->score, t->state});
     if (t->state == TrackState::kLost) continue;
     SampleBoxes s;
     s.target_id = t->id;
@@ -210,50 +229,64 @@ FrameOutput Tracker::collectOutput(const FrameInput& in) {
     s.component = t->component;
     if (t->state == TrackState::kTracked) {
       s.positives.push_back(t->box);
-      Rng rng = Rng::forStream(static_cast<uint64_t>(params_.seed), static_cast<uint64_t>(t->id),
-                               static_cast<uint64_t>(in.frame) * 4 + kNegatives);
-      const Box frame_box{0, 0, static_cast<double>(in.image_width), static_cast<double>(in.image_height)};
-      auto acceptable = [&](const Box& b) {
-        return b.isValid() && intersectionOverOwnArea(b, frame_box) > 0.5 && iou(b, t->box) < params_.negative_max_iou;
-      };
-      // No teleportation: windows around the target that do not cover it.
-      for (int attempt = 0;
-           attempt < 10 * params_.negatives_near && static_cast<int>(s.negatives.size()) < params_.negatives_near;
-           ++attempt) {
-        const double scale = std::exp((rng.uniform() - 0.5) * 0.8);
-        const double w = t->box.w * scale, h = t->box.h * scale;
-        const Box b{t->box.cx() + (rng.uniform() * 3 - 1.5) * t->box.w - w / 2,
-                    t->box.cy() + (rng.uniform() * 2 - 1.0) * t->box.h - h / 2, w, h};
-        if (acceptable(b)) s.negatives.push_back(b);
-      }
-      // Windows elsewhere in the frame, from the proposals: first the ones
-      // the category model likes most away from every target, then random ones.
-      std::vector<int> far;
-      for (std::size_t i = 0; i < in.proposals.size(); ++i) {
-        const Box& p = in.proposals[i];
-        const bool on_target = std::any_of(positives.begin(), positives.end(),
-                                           [&](const Box& b) { return iou(p, b) >= params_.negative_max_iou; });
-        if (acceptable(p) && !on_target) far.push_back(static_cast<int>(i));
-      }
-      std::stable_sort(far.begin(), far.end(), [&](int a, int b) { return proposal_scores_[a] > proposal_scores_[b]; });
-      const int hard = static_cast<int>(std::lround(params_.hard_negative_fraction * params_.negatives_far));
-      for (int k = 0; k < hard && !far.empty(); ++k) {
-        s.negatives.push_back(in.proposals[far.front()]);
-        far.erase(far.begin());
-      }
-      for (int k = hard; k < params_.negatives_far && !far.empty(); ++k) {
-        const std::size_t pick = rng.below(far.size());
-        s.negatives.push_back(in.proposals[far[pick]]);
-        far.erase(far.begin() + static_cast<std::ptrdiff_t>(pick));
-      }
-      // No cloning: the other targets' positives.
-      for (const Box& other : positives) {
-        if (other != t->box && iou(other, t->box) < params_.negative_max_iou) s.negatives.push_back(other);
-      }
+      s.negatives = mineNegatives(*t, in, positives, proposal_scores);
     }
-    out.samples.push_back(std::move(s));
+    samples.push_back(std::move(s));
   }
-  return out;
+  return samples;
+}
+
+// "No teleportation, no cloning" (paper §3.2, after P-N learning): windows
+// around the target, windows elsewhere among the proposals (the category
+// model's best first, then random ones), and the other targets' positives.
+std::vector<Box> Tracker::mineNegatives(const Target& target, const FrameInput& in, const std::vector<Box>& positives,
+                                        const std::vector<CategoryScore>& proposal_scores) const {
+  std::vector<Box> negatives;
+  const Box& box = target.box;
+  Rng rng = Rng::forStream(static_cast<uint64_t>(params_.seed), static_cast<uint64_t>(target.id),
+                           streamOf(in.frame, RngStream::kNegatives));
+  const Box frame_box{0, 0, static_cast<double>(in.image_width), static_cast<double>(in.image_height)};
+  auto acceptable = [&](const Box& b) {
+    return b.isValid() && intersectionOverOwnArea(b, frame_box) > params_.negative_min_inside &&
+           iou(b, box) < params_.negative_max_iou;
+  };
+  // No teleportation: windows around the target that do not cover it.
+  const double dx = params_.near_negative_max_dx, dy = params_.near_negative_max_dy;
+  for (int attempt = 0; attempt < params_.near_negative_attempts * params_.negatives_near &&
+                        static_cast<int>(negatives.size()) < params_.negatives_near;
+       ++attempt) {
+    const double scale = std::exp((rng.uniform() - 0.5) * params_.near_negative_log_scale_range);
+    const double w = box.w * scale, h = box.h * scale;
+    const Box b{box.cx() + (rng.uniform() * 2 * dx - dx) * box.w - w / 2,
+                box.cy() + (rng.uniform() * 2 * dy - dy) * box.h - h / 2, w, h};
+    if (acceptable(b)) negatives.push_back(b);
+  }
+  // Windows elsewhere in the frame, from the proposals: first the ones the
+  // category model likes most away from every target, then random ones.
+  std::vector<int> far;
+  for (std::size_t i = 0; i < in.proposals.size(); ++i) {
+    const Box& p = in.proposals[i];
+    const bool on_target = std::any_of(positives.begin(), positives.end(),
+                                       [&](const Box& b) { return iou(p, b) >= params_.negative_max_iou; });
+    if (acceptable(p) && !on_target) far.push_back(static_cast<int>(i));
+  }
+  std::stable_sort(far.begin(), far.end(),
+                   [&](int a, int b) { return proposal_scores[a].probability > proposal_scores[b].probability; });
+  const int hard = static_cast<int>(std::lround(params_.hard_negative_fraction * params_.negatives_far));
+  for (int k = 0; k < hard && !far.empty(); ++k) {
+    negatives.push_back(in.proposals[far.front()]);
+    far.erase(far.begin());
+  }
+  for (int k = hard; k < params_.negatives_far && !far.empty(); ++k) {
+    const std::size_t pick = rng.below(far.size());
+    negatives.push_back(in.proposals[far[pick]]);
+    far.erase(far.begin() + static_cast<std::ptrdiff_t>(pick));
+  }
+  // No cloning: the other targets' positives.
+  for (const Box& other : positives) {
+    if (other != box && iou(other, box) < params_.negative_max_iou) negatives.push_back(other);
+  }
+  return negatives;
 }
 
 }  // namespace odamot::tracking

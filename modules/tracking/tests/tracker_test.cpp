@@ -174,6 +174,92 @@ TEST(Tracker, MinesPositivesAndNegativesForTrackedTargets) {
   EXPECT_FALSE(run.frames[1].samples[0].is_new);
 }
 
+// The samples of target 1 in frame 2 of a one-object script.
+SampleBoxes samplesOfTheFirstTarget(const TrackerParams& params) {
+  const ScriptRun run = runScript(params, {{200, 60, 40, 80}}, 3, [](int, int) { return false; });
+  for (const SampleBoxes& s : run.frames[2].samples) {
+    if (s.target_id == 1) return s;
+  }
+  ADD_FAILURE() << "target 1 has no samples";
+  return {};
+}
+
+TEST(Tracker, NearNegativesStayInTheirWindow) {
+  TrackerParams params;
+  params.negatives_far = 0;
+  params.near_negative_log_scale_range = 0;  // the target's size
+  params.near_negative_max_dx = 1.0;
+  params.near_negative_max_dy = 0;  // beside it, never above or below
+  const SampleBoxes s = samplesOfTheFirstTarget(params);
+  ASSERT_EQ(s.positives.size(), 1u);
+  const Box& target = s.positives[0];
+  ASSERT_EQ(s.negatives.size(), 8u);
+  for (const Box& n : s.negatives) {
+    EXPECT_NEAR(n.w, target.w, 1e-9);
+    EXPECT_NEAR(n.h, target.h, 1e-9);
+    EXPECT_NEAR(n.cy(), target.cy(), 1e-9);
+    EXPECT_LE(std::abs(n.cx() - target.cx()), target.w);
+    EXPECT_LT(iou(n, target), params.negative_max_iou);
+  }
+  params.near_negative_attempts = 1;
+  params.near_negative_max_dx = 0;  // every draw is the target itself, and rejected
+  EXPECT_TRUE(samplesOfTheFirstTarget(params).negatives.empty());
+}
+
+// Category probabilities that grow from left to right away from the visible
+// objects: the tracker's hard negatives are then the rightmost clutter.
+class RightwardScorer : public OverlapScorer {
+ public:
+  std::vector<CategoryScore> scoreCategory(const std::vector<Box>& boxes) const override {
+    std::vector<CategoryScore> out = OverlapScorer::scoreCategory(boxes);
+    for (std::size_t i = 0; i < boxes.size(); ++i) {
+      if (out[i].probability < 0.01) out[i].probability = boxes[i].cx() / 10000;
+    }
+    return out;
+  }
+};
+
+TEST(Tracker, HardNegativesAreTheCategoryModelsBestWindowsAwayFromTargets) {
+  TrackerParams params;
+  params.negatives_near = 0;
+  params.negatives_far = 3;
+  params.hard_negative_fraction = 1.0;
+  Tracker tracker(params);
+  RightwardScorer scorer;
+  scorer.visible = {{100, 60, 40, 80}};
+  std::vector<Box> proposals = scorer.visible;
+  for (int k = 0; k < 10; ++k) proposals.push_back({200.0 + 30 * k, 100, 30, 60});
+  const FrameOutput out = tracker.update({0, 640, 240, proposals, nullptr}, scorer);
+  ASSERT_EQ(out.samples.size(), 1u);
+  EXPECT_EQ(out.samples[0].negatives, (std::vector<Box>{proposals[10], proposals[9], proposals[8]}));
+}
+
+TEST(TrackerParams, ReadsEveryKeyOfItsSection) {
+  const auto p = TrackerParams::fromConfig(ConfigSection::loadString(R"(odamot:
+  reacquire_min_scale: 0.25
+  reacquire_max_scale: 4
+  negative_min_inside: 0.75
+  near_negative_log_scale_range: 0.5
+  near_negative_max_dx: 2
+  near_negative_max_dy: 0.5
+  near_negative_attempts: 20
+  particle_filter:
+    num_particles: 50
+)")
+                                               .section("odamot"));
+  EXPECT_EQ(p.reacquire_min_scale, 0.25);
+  EXPECT_EQ(p.reacquire_max_scale, 4);
+  EXPECT_EQ(p.negative_min_inside, 0.75);
+  EXPECT_EQ(p.near_negative_log_scale_range, 0.5);
+  EXPECT_EQ(p.near_negative_max_dx, 2);
+  EXPECT_EQ(p.near_negative_max_dy, 0.5);
+  EXPECT_EQ(p.near_negative_attempts, 20);
+  EXPECT_EQ(p.particle_filter.num_particles, 50);
+  EXPECT_THROW(
+      TrackerParams::fromConfig(ConfigSection::loadString("odamot:\n  reacquire_max_scale: 0.5\n").section("odamot")),
+      ConfigError);
+}
+
 TEST(Tracker, SameInputSameOutput) {
   auto once = [] {
     return runScript(TrackerParams{}, {{20, 40, 40, 80}, {300, 60, 50, 100}}, 10,

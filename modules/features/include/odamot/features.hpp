@@ -6,4 +6,6 @@
 #include "odamot/features/feature_map.hpp"
 #include "odamot/features/fhog.hpp"
 #include "odamot/features/minifv.hpp"
+#include "odamot/features/minifv_descriptors.hpp"
+#include "odamot/features/minifv_model.hpp"
 #include "odamot/features/quantization.hpp"

@@ -15,8 +15,8 @@
 namespace odamot::detector {
 
 // Platt scaling: probability = sigmoid(a * score + b). DPM scores are SVM
-// margins; this maps them to the probabilities the tracker multiplies
-// (paper Eq. 1 uses sigma(w . phi)).
+// margins; this maps them to the probabilities the tracker multiplies (the
+// paper's detector, §3.1, is P(x | z; w) = sigma(w . phi(x)), unnumbered).
 struct Calibration {
   double a = 1;
   double b = 0;

@@ -18,15 +18,15 @@ struct LearnerParams {
   // Paper §3.2: a new target starts from the category model (CIT, ODAMOT) or
   // from zero (CFT).
   bool warm_start = true;
-  // Paper Eq. 2: the term lambda * Omega_t that pulls each target towards
-  // w_bar(t-1) (ODAMOT). Off: Eq. 1 without it, L_t alone, so each target
+  // Paper Eq. (2): the term lambda * Omega_t that pulls each target towards
+  // w_bar(t-1) (ODAMOT). Off: Eq. (1) without it, L_t alone, so each target
   // is an independent logistic regression (CIT, CFT) whose only
   // regularisation is the few SGD steps per frame.
   bool multi_task = true;
-  // Paper Eq. 4: w_bar(t) becomes the running mean of the target models
+  // Paper Eq. (3): w_bar(t) becomes the running mean of the target models
   // (ODAMOT). Off: the category model stays the pre-trained one.
   bool adapt_category = true;
-  // lambda of Eq. 1 (unused without the multi-task term).
+  // lambda of Eq. (1) (unused without the multi-task term).
   double lambda = 1.0;
   // Constant SGD step. The paper's 1e-5 suits its L2-normalised Fisher
   // vectors and many steps; fhog descriptors with 5 epochs per frame need
@@ -37,7 +37,7 @@ struct LearnerParams {
   // Weight the positive and negative samples of each target so both classes
   // contribute equally to its loss (one positive meets many negatives).
   bool balance_classes = true;
-  // Count given to the pre-trained category model in Eq. 4 (N_bar(t0)); 0
+  // Count given to the pre-trained category model in Eq. (3) (N_bar(t0)); 0
   // is the paper's choice: w_bar(t) is the mean of the instance models only.
   double category_prior_count = 0;
   // Seed of the SGD sample order.
@@ -61,15 +61,23 @@ struct TargetSamples {
   features::DescriptorMatrix negatives;
 };
 
+// Paper Eq. (3), the category adapter: the running mean of all instance models,
+//   w_bar(t) = (N_bar(t-1) w_bar(t-1) + sum_i w_i(t)) / (N_bar(t-1) + N_t),
+// with `targets` the N_t models updated in frame t (weights and bias alike).
+// Returns `previous` when there are none.
+LinearModel updateCategoryMean(const LinearModel& previous, double previous_count,
+                               const std::vector<const LinearModel*>& targets);
+
 // Joint on-line learning of all target models with mean regularisation, and
 // the category adapter (paper §3.2-3.3).
 //
-// Per frame t, with w_bar(t-1) fixed, the objective of Eq. 1-2 separates into
+// Per frame t, with w_bar(t-1) fixed, the objective of Eq. (1)-(2) separates into
 // one term per target i:
 //   (1/N_t) [ (1/n_i) sum_k l(x_ik, y_ik, w_i) + (lambda/2) ||w_i - w_bar_c(t-1)||^2 ]
 // so plain SGD on each target's term, in a seeded sample order, minimises the
 // joint objective (the constant 1/N_t is folded into the step). The coupling
-// between targets is w_bar, recomputed after the update by Eq. 4.
+// between targets is w_bar, recomputed after the update by Eq. (3)
+// (updateCategoryMean).
 //
 // Biases: each target's bias is learned by SGD on the loss only and is not
 // pulled towards the category bias (a target's operating point is its own);
@@ -86,9 +94,14 @@ class MultiTaskLearner {
  public:
   MultiTaskLearner(LearnerParams params, std::vector<LinearModel> category_components);
 
-  // One frame's update: initialise new targets, run SGD on all targets with
-  // samples, update the category model (Eq. 4), drop ended targets.
+  // One frame's update: initialise new targets (initialTargetModel), run SGD
+  // on all targets with samples, update the category model (Eq. (3),
+  // updateCategoryMean), drop ended targets.
   void update(const std::vector<TargetSamples>& frame_samples);
+
+  // The warm start (paper §3.2): a new target's model w_i(t0) is the current
+  // category model of its component (CIT, ODAMOT), or zero (CFT).
+  LinearModel initialTargetModel(int component) const;
 
   const std::vector<LinearModel>& categoryModels() const { return category_; }
   // N_bar(t) of component c: instance models averaged into w_bar so far.
@@ -96,10 +109,10 @@ class MultiTaskLearner {
   const std::map<int, LinearModel>& targetModels() const { return targets_; }
   int targetComponent(int target_id) const { return target_component_.at(target_id); }
   const LearnerParams& params() const { return params_; }
-  int framesUpdated() const { return frames_; }
 
-  // The frame objective of one target (Eq. 1-2 without the 1/N_t factor),
-  // and its gradient w.r.t. (weights, bias); exposed for tests.
+  // The frame objective of one target (Eq. (1)-(2) without the 1/N_t factor),
+  // and its gradient w.r.t. (weights, bias), the mean of the sample gradients
+  // that SGD steps along; exposed for tests.
   double targetObjective(const LinearModel& model, const TargetSamples& samples, const LinearModel& anchor) const;
   LinearModel targetGradient(const LinearModel& model, const TargetSamples& samples, const LinearModel& anchor) const;
 
@@ -110,6 +123,11 @@ class MultiTaskLearner {
     double weight;
   };
   std::vector<WeightedSample> weightedSamples(const TargetSamples& samples) const;
+  // The gradient of sample k's term c_k l(w . x_k + b, y_k) + (lambda/2)
+  // ||w - anchor||^2, whose mean over k is the target's objective, into
+  // `gradient` (sized like `model`).
+  void sampleGradient(const LinearModel& model, const WeightedSample& sample, const LinearModel& anchor,
+                      LinearModel& gradient) const;
   void runSgd(LinearModel& model, const TargetSamples& samples, const LinearModel& anchor, uint64_t stream) const;
 
   LearnerParams params_;
@@ -120,7 +138,7 @@ class MultiTaskLearner {
   double regularisation() const { return params_.multi_task ? params_.lambda : 0.0; }
 
   std::vector<LinearModel> zero_models_;  // per component: CFT's initial models
-  int frames_ = 0;
+  int frames_ = 0;                        // frames updated so far: the SGD order's stream
 };
 
 }  // namespace odamot::learning

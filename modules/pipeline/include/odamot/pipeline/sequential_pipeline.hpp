@@ -21,6 +21,7 @@ class SequentialPipeline {
   int run(io::SequenceSource& source, const FrameCallback& on_frame);
 
  private:
+  PipelineParams params_;
   FeatureStage features_;
   FlowStage flow_;
   TrackerStage tracker_;

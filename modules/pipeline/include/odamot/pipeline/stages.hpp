@@ -22,6 +22,13 @@ namespace odamot::pipeline {
 detector::CategoryModel loadGenericDetector(const DetectorParams& params, const features::FeatureExtractor& extractor);
 std::unique_ptr<features::FeatureExtractor> createExtractor(const FeatureStageParams& params);
 
+// MODELS(-1): the generic detector's models before any frame (header frame
+// -1), exactly as the learner starts from them (a DPM calibration folded into
+// the weights, counts N_bar(t0) = learner.category_prior_count), so the
+// tracker can compute them from its profile instead of waiting for a message.
+// Loads the detector and checks it against the profile's extractor.
+ModelFrame initialModels(const PipelineParams& params, const std::string& sequence = "");
+
 // Proposals and the dense feature map of a frame (process `features`).
 class FeatureStage {
  public:
@@ -50,8 +57,10 @@ class FlowStage {
 // The tracker (process `tracker`): FEATURES(t), FLOW(t), MODELS(t-1) -> TRACKS(t), SAMPLES(t).
 class TrackerStage {
  public:
-  TrackerStage(const PipelineParams& params);
+  explicit TrackerStage(const PipelineParams& params);
   TrackFrame process(const FeatureFrame& features, const FlowFrame& flow, const ModelFrame& models);
+  // The extractor the tracker pools windows with.
+  const features::FeatureExtractor& extractor() const { return *extractor_; }
 
  private:
   Mode mode_;
@@ -64,14 +73,11 @@ class TrackerStage {
 // The learner and category adapter (process `learner`): FEATURES(t), SAMPLES(t) -> MODELS(t).
 class LearnerStage {
  public:
-  LearnerStage(const PipelineParams& params);
-  // MODELS(-1): the generic detector, before any frame.
-  ModelFrame initialModels(const std::string& sequence) const;
+  explicit LearnerStage(const PipelineParams& params);
   ModelFrame process(const FeatureFrame& features, const TrackFrame& tracks);
+  const features::FeatureExtractor& extractor() const { return *extractor_; }
 
  private:
-  ModelFrame snapshot(const FrameHeader& header) const;
-
   std::unique_ptr<features::FeatureExtractor> extractor_;
   learning::MultiTaskLearner learner_;
 };

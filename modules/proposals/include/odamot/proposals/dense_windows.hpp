@@ -15,6 +15,13 @@ namespace odamot::proposals {
 // NMS, and sample_ratio * top_k further windows are drawn uniformly over
 // levels, filters and positions so that the learner also sees low-scoring
 // negatives.
+//
+// The filters are the generic pre-trained detector's, fixed for the whole
+// run: proposals do not follow the adapted category model w_bar(t). In the
+// paper proposals are category-agnostic (Edge Boxes) and w_bar(t-1) scores
+// every proposal in the tracker, which is how the adapted detector finds new
+// targets; and the features process must not wait for the learner's MODELS
+// (docs/architecture.md, "Proposals stay generic").
 struct DenseWindowParams {
   // Number of best-scoring windows kept after NMS.
   int top_k = 1000;
@@ -43,8 +50,6 @@ class DenseWindowProposals : public ProposalGenerator {
   // the image is not read. Proposal::component is the filter index.
   std::vector<Proposal> propose(const ProposalInput& input) const override;
 
-  // The category model changes online (paper §3.3); its new filters replace the old.
-  void setFilters(std::vector<features::GridFilter> filters);
   const std::vector<features::GridFilter>& filters() const { return filters_; }
   const DenseWindowParams& params() const { return params_; }
 

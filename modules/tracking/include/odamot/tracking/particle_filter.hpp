@@ -52,7 +52,6 @@ class ParticleFilter {
   // Re-centres the particles on `box` (re-initialisation of a lost target).
   void reset(const Box& box, int frame);
   void markSuccessfulUpdate() { ++successful_updates_; }
-  int successfulUpdates() const { return successful_updates_; }
   double transitionRelativeSigma() const;
 
   const std::vector<Box>& particles() const { return particles_; }

@@ -4,7 +4,7 @@
 
 namespace odamot::tracking {
 
-// Mirrors odamot::track_t's states.
+// Mirrors odamot::track_t's STATE_* values (static_asserts in apps/node_support/src/conversions.cpp).
 enum class TrackState { kTracked = 0, kLost = 1, kEnded = 2 };
 
 // One target in one frame, the output of every tracker of this module.

@@ -25,9 +25,13 @@ struct TrackerParams {
   // is lost (paper §4.3): 0.5 is where its logistic model rejects the window.
   double lost_threshold = 0.5;
   // A lost target is re-found by the best proposal within this distance of
-  // its last box (in box sizes) whose own probability exceeds the threshold.
+  // its last box (in box sizes), of a height between reacquire_min_scale and
+  // reacquire_max_scale times its last height (exclusive), whose own
+  // probability exceeds the threshold.
   double reacquire_threshold = 0.5;
   double reacquire_radius = 1.0;
+  double reacquire_min_scale = 0.5;
+  double reacquire_max_scale = 2.0;
   // T (paper §4.3): a lost target ends after more than T failed frames; two
   // tracks overlapping by more than `merge_iou` for more than T frames merge.
   int max_lost_frames = 3;
@@ -35,10 +39,21 @@ struct TrackerParams {
   int merge_frames = 3;
   // Negatives per target and frame (paper §3.2, "no teleportation, no
   // cloning"): windows around the target, windows elsewhere, and the other
-  // targets' positives. Negative windows overlap the target by < negative_max_iou.
+  // targets' positives. Negative windows overlap the target by < negative_max_iou
+  // and lie inside the image by more than negative_min_inside of their area.
   int negatives_near = 8;
   int negatives_far = 8;
   double negative_max_iou = 0.3;
+  double negative_min_inside = 0.5;
+  // A near negative is the target's box scaled by exp(U(-s/2, s/2)) with s =
+  // near_negative_log_scale_range, its centre moved by U(-dx, dx) box widths
+  // and U(-dy, dy) box heights (dx = near_negative_max_dx, dy = near_negative_max_dy).
+  // A window that overlaps the target too much is drawn again, up to
+  // near_negative_attempts times negatives_near draws in all.
+  double near_negative_log_scale_range = 0.8;
+  double near_negative_max_dx = 1.5;
+  double near_negative_max_dy = 1.0;
+  int near_negative_attempts = 10;
   // Share of the far negatives that are the proposals the category model
   // scores highest away from every tracked target (its would-be false
   // alarms, as in P-N learning); the rest are drawn at random.
@@ -68,6 +83,13 @@ struct FrameInput {
   const flow::FlowField* flow = nullptr;  // flow from frame - 1; null on the first frame
 };
 
+// The particle likelihood of paper §4.1: P(z_t | x_t) is proportional to
+// P(x_t | z_t; w_i(t-1)) * P(x_t | z_t; w_bar(t-1)), a window that looks both
+// like target i and like the category. It is also a track's output score.
+inline double observationLikelihood(double target_probability, double category_probability) {
+  return target_probability * category_probability;
+}
+
 struct FrameOutput {
   std::vector<TrackedObject> tracks;  // tracked, lost and (in their last frame) ended targets, by id
   std::vector<SampleBoxes> samples;   // by id
@@ -85,22 +107,23 @@ class Tracker {
 
   FrameOutput update(const FrameInput& input, const AppearanceScorer& scorer);
 
-  int liveTargets() const;
   const TrackerParams& params() const { return params_; }
 
  private:
   struct Target;
   void moveTargets(const FrameInput& in, const AppearanceScorer& scorer);
   void reacquireLost(const FrameInput& in, const AppearanceScorer& scorer);
-  void detectNewTargets(const FrameInput& in, const AppearanceScorer& scorer);
+  void detectNewTargets(const FrameInput& in, const std::vector<CategoryScore>& proposal_scores);
   void mergeOverlapping();
   void verifyWithOwnModels(const AppearanceScorer& scorer);
-  FrameOutput collectOutput(const FrameInput& in);
+  std::vector<TrackedObject> currentTracks() const;
+  std::vector<SampleBoxes> mineSamples(const FrameInput& in, const std::vector<CategoryScore>& proposal_scores) const;
+  std::vector<Box> mineNegatives(const Target& target, const FrameInput& in, const std::vector<Box>& positives,
+                                 const std::vector<CategoryScore>& proposal_scores) const;
 
   TrackerParams params_;
   std::vector<std::unique_ptr<Target>> targets_;  // by id
   std::map<std::pair<int, int>, int> overlap_frames_;
-  std::vector<double> proposal_scores_;  // this frame's category probabilities, by proposal
   int next_id_ = 1;
 };
 
