@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
+#include "logged_boxes.hpp"
 #include "odamot/common/error.hpp"
 #include "odamot/eval.hpp"
-#include "track_log.hpp"
 
 namespace {
 
@@ -141,12 +141,12 @@ MethodScores evaluate(const Options& o) {
   scores.options.kitti_class = kittiClassFromName(o.cls);
   const KittiClass cls = scores.options.kitti_class;
 
-  odamot::eval_app::TrackLog log;
+  odamot::eval_app::LoggedBoxes log;
   if (!o.log.empty()) {
     std::vector<SequenceRange> ranges;
     for (const auto& s : set.sequences) ranges.push_back(s.range);
-    log = odamot::eval_app::readTrackLog(o.log, o.channel, ranges,
-                                         format == FileFormat::Kitti ? kittiClassName(cls) : "");
+    log = odamot::eval_app::readLoggedBoxes(o.log, o.channel, ranges,
+                                            format == FileFormat::Kitti ? kittiClassName(cls) : "");
     for (const auto& other : log.other_sequences) {
       std::cerr << "odamot-eval: " << o.log << ": sequence " << other << " has no ground truth; not scored\n";
     }

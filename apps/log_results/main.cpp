@@ -40,7 +40,7 @@ int main(int argc, char** argv) {
     }
     log = cl.required("log");
     out = cl.get("out");
-    channel = cl.get("channel", "TRACKS");
+    channel = cl.get("channel", std::string(odamot::transport::channels::kTracks));
     prefix = cl.get("prefix");
     cls = cl.get("class", "pedestrian");
     timing = cl.flag("timing");
@@ -55,7 +55,7 @@ int main(int argc, char** argv) {
       std::cout << odamot::nodes::formatRunTiming(odamot::nodes::measureRunTiming(log, prefix));
       return 0;
     }
-    const auto recorded = odamot::nodes::readTrackLog(log, odamot::transport::prefixedChannel(prefix, channel));
+    const auto recorded = odamot::nodes::readRecordedTracks(log, odamot::transport::prefixedChannel(prefix, channel));
     if (out.empty()) out = std::filesystem::path(log).parent_path().string();
     if (out.empty()) out = ".";
     std::filesystem::create_directories(out);

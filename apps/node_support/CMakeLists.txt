@@ -7,4 +7,4 @@ target_include_directories(odamot_node_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR
 target_link_libraries(odamot_node_support PUBLIC odamot::pipeline odamot::transport odamot::io opencv_imgcodecs)
 odamot_target_defaults(odamot_node_support)
 
-odamot_add_tests(node_support SOURCES tests/conversions_test.cpp LIBS odamot::node_support)
+odamot_add_tests(node_support SOURCES tests/conversions_test.cpp tests/track_log_test.cpp LIBS odamot::node_support)

@@ -54,7 +54,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    const nodes::RecordedTracks recorded = nodes::readTrackLog(log, transport::prefixedChannel(prefix, "TRACKS"));
+    const nodes::RecordedTracks recorded = nodes::readRecordedTracks(log, transport::prefixedChannel(prefix, transport::channels::kTracks));
     std::map<int, const pipeline::TrackFrame*> by_frame;
     for (const auto& f : recorded.frames) by_frame[f.header.frame] = &f;
     auto seq = io::openSequence(source);

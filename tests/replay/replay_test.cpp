@@ -56,7 +56,7 @@ std::string multiProcessResults(const LaunchRun& run, const std::string& categor
   ChildProcess tool({binPath("odamot-log-results"), "--log", run.log(), "--prefix", run.prefix, "--out", out.string(),
                      "--class", category});
   EXPECT_EQ(tool.waitExit(seconds(30)), 0);
-  const auto recorded = nodes::readTrackLog(run.log(), run.prefix + "TRACKS");
+  const auto recorded = nodes::readRecordedTracks(run.log(), run.prefix + "TRACKS");
   return readFile(out / (recorded.sequence + ".txt"));
 }
 
@@ -76,7 +76,7 @@ TEST(Replay, SyntheticLockstepAndWindowedRunsGiveIdenticalTracksAndModels) {
   const LaunchRun b = lockstep("det_b", in.profile, in.sequence_dir, 10, {}, "window=3");
   expectDeterministic(a, b, 10);
   // The run really tracked: the detector fired and the models moved.
-  const auto recorded = nodes::readTrackLog(a.log(), a.prefix + "TRACKS");
+  const auto recorded = nodes::readRecordedTracks(a.log(), a.prefix + "TRACKS");
   EXPECT_FALSE(nodes::kittiResultRows(recorded.frames, "Car").empty());
   const auto models = modelDigests(a);
   EXPECT_NE(models.begin()->second, models.rbegin()->second);

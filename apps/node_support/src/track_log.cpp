@@ -1,56 +1,121 @@
 #include "odamot/nodes/track_log.hpp"
 
-#include "odamot/pipeline/results.hpp"
-
+#include <cstdio>
 #include <filesystem>
-#include <map>
+#include <set>
+#include <utility>
 
 #include <lcm/lcm-cpp.hpp>
 
 #include "odamot/common/error.hpp"
 #include "odamot/nodes/conversions.hpp"
+#include "odamot/pipeline/results.hpp"
 #include "odamot/transport/message_codec.hpp"
 #include "odamot/transport/validate.hpp"
 
 namespace odamot::nodes {
+namespace {
 
-RecordedTracks readTrackLog(const std::string& path, const std::string& channel) {
-  if (!std::filesystem::is_regular_file(path)) throw InputError(path, 0, "no such LCM log file");
+// Bytes of an event in lcm-logger's format: sync word, event number,
+// timestamp, channel length, data length, channel, data.
+int64_t eventBytes(const lcm::LogEvent& event) {
+  return 4 + 8 + 8 + 4 + 4 + static_cast<int64_t>(event.channel.size()) + event.datalen;
+}
+
+std::string joined(const std::set<std::string>& names) {
+  std::string out;
+  for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
+track_list_t decodeTrackList(const lcm::LogEvent& event) {
+  track_list_t msg = transport::decodeMessage<track_list_t>(event.data, static_cast<std::size_t>(event.datalen));
+  transport::validate(msg);
+  return msg;
+}
+
+std::vector<uint8_t> payload(const lcm::LogEvent& event) {
+  const auto* bytes = static_cast<const uint8_t*>(event.data);
+  return std::vector<uint8_t>(bytes, bytes + event.datalen);
+}
+
+}  // namespace
+
+TrackLog readTrackLog(const std::string& path, const std::string& channel) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path, 0, "no such LCM log file");
+  const auto file_bytes = static_cast<int64_t>(std::filesystem::file_size(path, ec));
   lcm::LogFile log(path, "r");
   if (!log.good()) throw InputError(path, 0, "cannot open as an LCM log");
-  std::map<int, std::pair<std::vector<uint8_t>, pipeline::TrackFrame>> frames;
-  RecordedTracks out;
+
+  TrackLog out;
+  std::set<std::string> channels;
+  // The bytes of each (sequence, frame)'s first list, to tell re-sends from conflicts.
+  std::map<std::pair<std::string, int>, std::vector<uint8_t>> first_payloads;
+  // Where the last complete event ended. LCM's reader stops silently at a
+  // truncated event (and, before LCM 1.4, skips bytes that are not an event),
+  // so both are checked here.
+  int64_t end_of_events = 0;
+  std::string last_event = "the start of the log";
   while (const lcm::LogEvent* event = log.readNextEvent()) {
+    const int64_t end = ftello(log.getFilePtr());
+    const std::string where = "event " + std::to_string(event->eventnum) + " on " + event->channel;
+    if (end - eventBytes(*event) != end_of_events) {
+      throw InputError(path, 0,
+                       std::to_string(end - eventBytes(*event) - end_of_events) + " bytes after " + last_event +
+                           " are not an LCM event (a corrupt log)");
+    }
+    end_of_events = end;
+    last_event = where;
+    channels.insert(event->channel);
     if (event->channel != channel) continue;
-    const std::string where = "event " + std::to_string(event->eventnum) + " on " + channel;
     track_list_t msg;
     try {
-      msg = transport::decodeMessage<track_list_t>(event->data, static_cast<std::size_t>(event->datalen));
-      transport::validate(msg);
+      msg = decodeTrackList(*event);
     } catch (const std::exception& e) {
       throw InputError(path, 0, where + ": " + e.what());
     }
-    if (out.sequence.empty()) out.sequence = msg.header.sequence;
-    if (msg.header.sequence != out.sequence) {
-      throw InputError(
-          path, 0,
-          where + ": sequence '" + msg.header.sequence + "' after '" + out.sequence + "' (one log, one sequence)");
-    }
-    const auto* bytes = static_cast<const uint8_t*>(event->data);
-    std::vector<uint8_t> payload(bytes, bytes + event->datalen);
-    const auto it = frames.find(msg.header.frame);
-    if (it != frames.end()) {
-      if (it->second.first != payload) {
-        throw InputError(path, 0,
-                         where + ": a second, different track list for frame " + std::to_string(msg.header.frame));
-      }
-      ++out.repeats;
+    std::map<int, LoggedTrackList>& frames = out.sequences[msg.header.sequence];
+    const auto [it, first] = frames.emplace(msg.header.frame, LoggedTrackList{event->eventnum, msg});
+    if (first) {
+      first_payloads.emplace(std::make_pair(msg.header.sequence, msg.header.frame), payload(*event));
       continue;
     }
-    frames.emplace(msg.header.frame, std::make_pair(std::move(payload), toTrackFrame(msg)));
+    if (first_payloads.at({msg.header.sequence, msg.header.frame}) != payload(*event)) {
+      throw InputError(path, 0,
+                       where + ": a second, different track list for sequence " + msg.header.sequence + " frame " +
+                           std::to_string(msg.header.frame) + " (the first is event " +
+                           std::to_string(it->second.event) + ")");
+    }
+    ++out.repeats;
   }
-  if (frames.empty()) throw InputError(path, 0, "no track_list_t message on channel '" + channel + "'");
-  for (auto& [frame, entry] : frames) out.frames.push_back(std::move(entry.second));
+  if (channels.empty()) {
+    throw InputError(path, 0, "no event in the log (empty, not an lcm-logger log, or corrupt from its start)");
+  }
+  if (end_of_events != file_bytes) {
+    throw InputError(path, 0,
+                     "the " + std::to_string(file_bytes - end_of_events) + " bytes after " + last_event +
+                         " are not a complete LCM event (a truncated or corrupt log)");
+  }
+  if (out.sequences.empty()) {
+    throw InputError(path, 0, "no event on channel '" + channel + "'; channels in the log: " + joined(channels));
+  }
+  return out;
+}
+
+RecordedTracks readRecordedTracks(const std::string& path, const std::string& channel) {
+  TrackLog log = readTrackLog(path, channel);
+  if (log.sequences.size() > 1) {
+    std::set<std::string> names;
+    for (const auto& [name, frames] : log.sequences) names.insert(name);
+    throw InputError(path, 0,
+                     "track lists of " + std::to_string(names.size()) + " sequences on " + channel + " (" +
+                         joined(names) + "); one log, one sequence");
+  }
+  RecordedTracks out;
+  out.sequence = log.sequences.begin()->first;
+  out.repeats = log.repeats;
+  for (const auto& [frame, list] : log.sequences.begin()->second) out.frames.push_back(toTrackFrame(list.message));
   return out;
 }
 
