@@ -42,6 +42,8 @@ computes them. Combined figures come from counts summed over the sequences.
                    their frame counts (default: every label file, counted to its last
                    labelled frame)
   --sequences L    comma-separated sequences to score (default: all)
+  --max-frames N   score only the first N frames of each sequence (a run stopped
+                   early, as odamot-run --max-frames N scores itself)
   --name NAME      the method's row label (default: the results folder or log name)
   --json FILE      write every count and figure, per sequence and combined
   --markdown       print the table as Markdown
@@ -53,6 +55,7 @@ struct Options {
   std::string gt, results, log, channel = "TRACKS", format = "auto", convention = "auto", cls = "car", seqmap, name,
                                 json;
   std::vector<std::string> sequences, compare;
+  int max_frames = -1;
   bool markdown = false, per_sequence = false;
 };
 
@@ -94,6 +97,17 @@ Options parseArgs(int argc, char** argv) {
       o.seqmap = value(i);
     } else if (a == "--sequences") {
       o.sequences = splitCommas(value(i));
+    } else if (a == "--max-frames") {
+      const std::string v = value(i);
+      std::size_t used = 0;
+      try {
+        o.max_frames = std::stoi(v, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used != v.size() || v.empty() || o.max_frames < 1) {
+        throw std::invalid_argument("--max-frames needs a positive integer, got '" + v + "'");
+      }
     } else if (a == "--name") {
       o.name = value(i);
     } else if (a == "--json") {
@@ -163,20 +177,22 @@ MethodScores evaluate(const Options& o) {
             << (format == FileFormat::Kitti
                     ? "KITTI devkit rules, class " + kittiClassName(cls)
                     : "MOTChallenge " + conventionName(set.convention) + " rules (from " + set.convention_from + ")")
-            << ", " << set.sequences.size() << " sequence(s), frame counts from " << set.frame_counts_from << "\n";
+            << ", " << set.sequences.size() << " sequence(s), frame counts from " << set.frame_counts_from
+            << (o.max_frames > 0 ? ", at most " + std::to_string(o.max_frames) + " frames each" : std::string())
+            << "\n";
 
+  if (o.log.empty()) {
+    std::vector<std::string> warnings;
+    scores = scoreResultFiles(set, o.results, {scores.method, cls, o.max_frames}, warnings);
+    for (const auto& w : warnings) std::cerr << "odamot-eval: warning: " << w << "\n";
+    return scores;
+  }
   for (const auto& seq : set.sequences) {
-    const SequenceBoxes gt = loadGroundTruth(set, seq, cls);
-    if (o.log.empty()) {
-      const std::string file = resultFileFor(o.results, seq.range.name, set.sequences.size());
-      const SequenceBoxes results = loadResults(set, seq, file, cls);
-      for (const auto& w : results.warnings) std::cerr << "odamot-eval: warning: " << w << "\n";
-      scores.sequences.push_back(evaluateSequence(gt, results, scores.options));
-    } else {
-      const auto it = log.sequences.find(seq.range.name);
-      const SequenceBoxes empty(seq.range, o.log);
-      scores.sequences.push_back(evaluateSequence(gt, it == log.sequences.end() ? empty : it->second, scores.options));
-    }
+    const SequenceBoxes gt = firstFrames(loadGroundTruth(set, seq, cls), o.max_frames);
+    const auto it = log.sequences.find(seq.range.name);
+    const SequenceBoxes empty(seq.range, o.log);
+    scores.sequences.push_back(evaluateSequence(
+        gt, firstFrames(it == log.sequences.end() ? empty : it->second, o.max_frames), scores.options));
   }
   scores.combined = combineScores(scores.sequences, "combined");
   return scores;

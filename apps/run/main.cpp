@@ -39,7 +39,8 @@ void usage(std::ostream& os) {
         "                  [--mode odamot|cit|cft|sort] [--out DIR] [--max-frames N] [--set key=value]...\n"
         "Runs features, flow, tracker and learner in memory; writes <out>/<sequence>.txt (KITTI result\n"
         "format, or MOTChallenge format for MOT sources) and, when ground truth is found next to the\n"
-        "source, <out>/<sequence>.json with the evaluation, printed as a table.\n"
+        "source, <out>/<sequence>.json with the evaluation (the same as odamot-eval's on these files,\n"
+        "with its --max-frames when given here), printed as a table.\n"
         "--set overrides one config key, e.g. --set detector.model=car.yaml --set tracker.odamot.seed=2.\n";
 }
 
@@ -126,7 +127,7 @@ int main(int argc, char** argv) {
     }
     std::cout << "odamot-run: " << pipeline::modeName(params.mode) << " on " << source->name() << ", " << done
               << " frames at " << progress.fps(done) << " frames/s; results in " << result_file << "\n";
-    return tools::evaluateRun(opt.source, kind, result_file, source->name(), params, done, opt.out);
+    return tools::evaluateRun(opt.source, kind, result_file, source->name(), params, opt.max_frames, opt.out);
   } catch (const std::exception& e) {
     std::cerr << "odamot-run: " << e.what() << "\n";
     return 1;

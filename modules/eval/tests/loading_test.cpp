@@ -7,6 +7,7 @@
 
 #include "builders.hpp"
 #include "odamot/common/error.hpp"
+#include "odamot/eval/result_files.hpp"
 
 namespace odamot::eval {
 namespace {
@@ -156,6 +157,30 @@ TEST(Dataset, FindsKittiFoldersAndResultFiles) {
               "no result file for sequence 0001");
   expectError([&] { findGroundTruth((dir / "gt").string(), FileFormat::Kitti, "", {"0009"}); }, "gt",
               "sequence 0009 is not in the ground truth");
+}
+
+TEST(Dataset, MaxFramesScoresTheFirstFramesOfGroundTruthAndResultsAlike) {
+  // Ground truth in frames 0, 1 and 4; a result file of a run stopped after 2 frames.
+  const auto dir = freshDir();
+  const auto gt =
+      writeText(dir / "gt" / "0000.txt", row(0, 1, "Car", "0 0 50 50", false) + row(1, 1, "Car", "0 0 50 50", false) +
+                                             row(4, 1, "Car", "0 0 50 50", false));
+  const auto res = writeText(dir / "res" / "0000.txt", row(0, 7, "Car", "0 0 50 50") + row(1, 7, "Car", "0 0 50 50"));
+  const GroundTruthSet set = findGroundTruth(gt, FileFormat::Kitti, "", {});
+  std::vector<std::string> warnings;
+  const MethodScores all = scoreResultFiles(set, res, {"m", KittiClass::Car, -1}, warnings);
+  EXPECT_EQ(all.combined.clear.frames, 5);
+  EXPECT_EQ(all.combined.clear.tp, 2);
+  EXPECT_EQ(all.combined.clear.fn, 1);
+  const MethodScores first = scoreResultFiles(set, res, {"m", KittiClass::Car, 2}, warnings);
+  EXPECT_EQ(first.combined.clear.frames, 2);
+  EXPECT_EQ(first.combined.clear.tp, 2);
+  EXPECT_EQ(first.combined.clear.fn, 0);
+  EXPECT_EQ(first.method, "m");
+  EXPECT_EQ(scoreResultFiles(set, res, {"m", KittiClass::Car, 9}, warnings).combined.clear.frames, 5);
+  const SequenceBoxes cut = firstFrames(loadGroundTruth(set, set.sequences[0], KittiClass::Car), 2);
+  EXPECT_EQ(cut.range.end_frame, 2);
+  EXPECT_EQ(cut.frames.size(), 2u);
 }
 
 }  // namespace

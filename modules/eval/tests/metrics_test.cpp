@@ -105,16 +105,27 @@ TEST(Report, JsonIsDeterministicAndReadsBack) {
   put(gt, 0, 1, "car", 0, 0, 100, 100);
   put(gt, 1, 1, "car", 0, 0, 100, 100);
   put(results, 0, 5, "car", 0, 0, 100, 90);
-  MethodScores m;
-  m.method = "toy";
-  m.sequences = {evaluateSequence(gt, results, m.options)};
-  m.combined = combineScores(m.sequences, "combined");
-  EXPECT_EQ(toJson(m), toJson(m));
+  auto scored = [&] {
+    MethodScores m;
+    m.method = "toy";
+    m.sequences = {evaluateSequence(gt, results, m.options)};
+    m.combined = combineScores(m.sequences, "combined");
+    return m;
+  };
+  const MethodScores m = scored();
+  // Two evaluations of the same boxes give the same bytes.
+  EXPECT_EQ(toJson(m), toJson(scored()));
   const auto file = (testing::freshDir() / "toy.json").string();
   writeJson(file, m);
   const SummaryRow read = readSummaryRow(file), direct = summaryRow("toy", m.combined);
   EXPECT_EQ(read.label, "toy");
   for (const auto& key : tableColumnKeys()) EXPECT_DOUBLE_EQ(read.values.at(key), direct.values.at(key)) << key;
+  // One match at IoU 0.9 in frame 0, a miss in frame 1, no false positive.
+  EXPECT_DOUBLE_EQ(read.values.at("mota"), 0.5);
+  EXPECT_NEAR(read.values.at("motp"), 0.9, 1e-12);
+  EXPECT_DOUBLE_EQ(read.values.at("recall"), 0.5);
+  EXPECT_DOUBLE_EQ(read.values.at("precision"), 1.0);
+  EXPECT_DOUBLE_EQ(read.values.at("ids"), 0);
   const std::string table = formatTable({read}, TableStyle::Markdown);
   EXPECT_NE(table.find("| Method | MOTA %"), std::string::npos) << table;
   EXPECT_NE(table.find("| toy    |"), std::string::npos) << table;

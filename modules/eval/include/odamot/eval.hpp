@@ -10,4 +10,5 @@
 #include "odamot/eval/match_frames.hpp"
 #include "odamot/eval/mot.hpp"
 #include "odamot/eval/report.hpp"
+#include "odamot/eval/result_files.hpp"
 #include "odamot/eval/sequence.hpp"
