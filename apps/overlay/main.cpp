@@ -19,6 +19,8 @@
 
 namespace {
 
+using namespace odamot;
+
 const char* const kUsage =
     "usage: odamot-overlay --log FILE --source VIDEO|SEQUENCE --out FILE.avi [--prefix P] [--summary FILE]\n"
     "Draws the TRACKED boxes of the log's TRACKS (id above each box, one colour per id) on the\n"
@@ -33,13 +35,97 @@ cv::Scalar trackColour(int id) {
   return cv::Scalar(c[0], c[1], c[2]);
 }
 
+// What the overlay drew: per track its first and last frame and frame count,
+// and per run the frames, those without TRACKS, and the boxes.
+struct OverlayStats {
+  struct Track {
+    int first = -1, last = -1, frames = 0;
+  };
+  std::map<int, Track> tracks;
+  int frames = 0, without = 0, boxes = 0;
+};
+
+// Draws the tracked boxes of `tracks` (null: the frame has no TRACKS) and the
+// frame index on `image`, counting them in `stats`.
+void drawFrame(cv::Mat& image, int index, const pipeline::TrackFrame* tracks, OverlayStats& stats) {
+  ++stats.frames;
+  if (tracks == nullptr) {
+    ++stats.without;
+    cv::putText(image, "no TRACKS (dropped)", {8, 24}, cv::FONT_HERSHEY_SIMPLEX, 0.6, {0, 0, 255}, 2);
+  } else {
+    for (const tracking::TrackedObject& t : tracks->tracks) {
+      if (t.state != tracking::TrackState::kTracked) continue;
+      ++stats.boxes;
+      OverlayStats::Track& s = stats.tracks[t.id];
+      if (s.first < 0) s.first = index;
+      s.last = index;
+      ++s.frames;
+      const cv::Rect r(cvRound(t.box.x), cvRound(t.box.y), cvRound(t.box.w), cvRound(t.box.h));
+      const cv::Scalar colour = trackColour(t.id);
+      cv::rectangle(image, r, colour, 2);
+      char label[48];
+      std::snprintf(label, sizeof label, "%d %.2f", t.id, t.score);
+      cv::putText(image, label, {r.x, std::max(12, r.y - 4)}, cv::FONT_HERSHEY_SIMPLEX, 0.5, colour, 2);
+    }
+  }
+  char text[64];
+  std::snprintf(text, sizeof text, "frame %d", index);
+  cv::putText(image, text, {8, image.rows - 10}, cv::FONT_HERSHEY_SIMPLEX, 0.5, {255, 255, 255}, 1);
+}
+
+// The two summary lines (printed and written).
+std::string summaryHead(const nodes::RecordedTracks& recorded, const OverlayStats& stats) {
+  int longest = 0;
+  for (const auto& [id, s] : stats.tracks) longest = std::max(longest, s.frames);
+  char text[512];
+  std::snprintf(text, sizeof text,
+                "sequence %s: %d frames, %zu with TRACKS, %d without (dropped at real rate)\n"
+                "%d output boxes, %zu tracks, %.2f boxes per frame, longest track %d frames\n",
+                recorded.sequence.c_str(), stats.frames, recorded.frames.size(), stats.without, stats.boxes,
+                stats.tracks.size(), stats.frames > 0 ? static_cast<double>(stats.boxes) / stats.frames : 0.0, longest);
+  return text;
+}
+
+// The summary file: the head, then one line per track.
+std::string summaryReport(const std::string& head, const OverlayStats& stats) {
+  std::string report = head;
+  report += "track first_frame last_frame frames\n";
+  for (const auto& [id, s] : stats.tracks) {
+    report += std::to_string(id) + ' ' + std::to_string(s.first) + ' ' + std::to_string(s.last) + ' ' +
+              std::to_string(s.frames) + '\n';
+  }
+  return report;
+}
+
+int drawOverlay(const std::string& log, const std::string& source, const std::string& out, const std::string& prefix,
+                const std::string& summary) {
+  const nodes::RecordedTracks recorded =
+      nodes::readRecordedTracks(log, transport::prefixedChannel(prefix, transport::channels::kTracks));
+  std::map<int, const pipeline::TrackFrame*> by_frame;
+  for (const auto& f : recorded.frames) by_frame[f.header.frame] = &f;
+  auto seq = io::openSequence(source);
+  cv::VideoWriter writer(out, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), seq->fps(), seq->size());
+  if (!writer.isOpened()) throw std::runtime_error("cannot write video " + out);
+  OverlayStats stats;
+  io::Frame frame;
+  while (seq->next(frame)) {
+    cv::Mat image = frame.image.clone();
+    const auto it = by_frame.find(frame.index);
+    drawFrame(image, frame.index, it == by_frame.end() ? nullptr : it->second, stats);
+    writer.write(image);
+  }
+  const std::string head = summaryHead(recorded, stats);
+  if (!summary.empty()) std::ofstream(summary) << summaryReport(head, stats);
+  std::cout << "odamot-overlay: " << out << "\n" << head;
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  using namespace odamot;
   std::string log, source, out, prefix, summary;
   try {
-    const CommandLine cl(argc, argv, 1, {"log", "source", "out", "prefix", "summary"}, {"help"});
+    const odamot::CommandLine cl(argc, argv, 1, {"log", "source", "out", "prefix", "summary"}, {"help"});
     if (cl.flag("help")) {
       std::cout << kUsage;
       return 0;
@@ -54,63 +140,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    const nodes::RecordedTracks recorded = nodes::readRecordedTracks(log, transport::prefixedChannel(prefix, transport::channels::kTracks));
-    std::map<int, const pipeline::TrackFrame*> by_frame;
-    for (const auto& f : recorded.frames) by_frame[f.header.frame] = &f;
-    auto seq = io::openSequence(source);
-    cv::VideoWriter writer(out, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), seq->fps(), seq->size());
-    if (!writer.isOpened()) throw std::runtime_error("cannot write video " + out);
-    struct TrackStats {
-      int first = -1, last = -1, frames = 0;
-    };
-    std::map<int, TrackStats> tracks;
-    int frames = 0, without = 0, boxes = 0;
-    io::Frame frame;
-    while (seq->next(frame)) {
-      ++frames;
-      cv::Mat image = frame.image.clone();
-      const auto it = by_frame.find(frame.index);
-      if (it == by_frame.end()) {
-        ++without;
-        cv::putText(image, "no TRACKS (dropped)", {8, 24}, cv::FONT_HERSHEY_SIMPLEX, 0.6, {0, 0, 255}, 2);
-      } else {
-        for (const tracking::TrackedObject& t : it->second->tracks) {
-          if (t.state != tracking::TrackState::kTracked) continue;
-          ++boxes;
-          TrackStats& s = tracks[t.id];
-          if (s.first < 0) s.first = frame.index;
-          s.last = frame.index;
-          ++s.frames;
-          const cv::Rect r(cvRound(t.box.x), cvRound(t.box.y), cvRound(t.box.w), cvRound(t.box.h));
-          const cv::Scalar colour = trackColour(t.id);
-          cv::rectangle(image, r, colour, 2);
-          char label[48];
-          std::snprintf(label, sizeof label, "%d %.2f", t.id, t.score);
-          cv::putText(image, label, {r.x, std::max(12, r.y - 4)}, cv::FONT_HERSHEY_SIMPLEX, 0.5, colour, 2);
-        }
-      }
-      char text[64];
-      std::snprintf(text, sizeof text, "frame %d", frame.index);
-      cv::putText(image, text, {8, image.rows - 10}, cv::FONT_HERSHEY_SIMPLEX, 0.5, {255, 255, 255}, 1);
-      writer.write(image);
-    }
-    int longest = 0;
-    for (const auto& [id, s] : tracks) longest = std::max(longest, s.frames);
-    char text[512];
-    std::snprintf(text, sizeof text,
-                  "sequence %s: %d frames, %zu with TRACKS, %d without (dropped at real rate)\n"
-                  "%d output boxes, %zu tracks, %.2f boxes per frame, longest track %d frames\n",
-                  recorded.sequence.c_str(), frames, recorded.frames.size(), without, boxes, tracks.size(),
-                  frames > 0 ? static_cast<double>(boxes) / frames : 0.0, longest);
-    std::string report = text;
-    report += "track first_frame last_frame frames\n";
-    for (const auto& [id, s] : tracks) {
-      report += std::to_string(id) + ' ' + std::to_string(s.first) + ' ' + std::to_string(s.last) + ' ' +
-                std::to_string(s.frames) + '\n';
-    }
-    if (!summary.empty()) std::ofstream(summary) << report;
-    std::cout << "odamot-overlay: " << out << "\n" << text;
-    return 0;
+    return drawOverlay(log, source, out, prefix, summary);
   } catch (const std::exception& e) {
     std::cerr << "odamot-overlay: " << e.what() << "\n";
     return 1;

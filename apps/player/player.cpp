@@ -118,71 +118,53 @@ void Player::printProgress(bool force) {
                seconds > 0 ? summary_.published / seconds : 0.0, summary_.resends, in_flight_.size());
 }
 
-int Player::run() {
-  if (!waitForModules(module_status_t::STATE_RUNNING, "heartbeat", nullptr)) {
-    return 1;
+Player::Step Player::realtimeStep(int64_t& wait_us) {
+  // When the next frame is due: the source's clock, scaled.
+  auto due = [&] { return start_us_ + static_cast<int64_t>((next_.header.utime - first_utime_) / params_.speed); };
+  while (have_next_ && monotonicMicros() >= due()) {
+    publishFrame(next_);
+    have_next_ = feed_.next(next_);
   }
-  const bool realtime = params_.mode == "realtime";
+  if (!have_next_) return Step::kEnd;
+  wait_us = due() - monotonicMicros();
+  return Step::kWait;
+}
+
+Player::Step Player::windowStep(int64_t& wait_us) {
+  while (have_next_ && static_cast<int>(in_flight_.size()) < params_.window) {
+    publishFrame(next_);
+    const int frame = next_.header.frame;
+    in_flight_[frame] = InFlight{std::move(next_), monotonicMicros(), 0};
+    have_next_ = feed_.next(next_);
+  }
+  if (!have_next_ && in_flight_.empty()) return Step::kEnd;
+  return resendLateFrames(wait_us) ? Step::kWait : Step::kFailed;
+}
+
+bool Player::resendLateFrames(int64_t& wait_us) {
   const int64_t timeout_us = int64_t{params_.ack_timeout_ms} * 1000;
-  start_us_ = monotonicMicros();
-  image_t next;
-  bool have_next = feed_.next(next);
-  const int64_t first_utime = have_next ? next.header.utime : 0;
-  // When `next` is due in real-time mode: the source's clock, scaled.
-  auto due = [&] { return start_us_ + static_cast<int64_t>((next.header.utime - first_utime) / params_.speed); };
-  while (!node_.stopping()) {
-    int64_t wait_us = 100000;
-    if (realtime) {
-      while (have_next && monotonicMicros() >= due()) {
-        publishFrame(next);
-        have_next = feed_.next(next);
+  const int64_t now = monotonicMicros();
+  for (auto& [frame, f] : in_flight_) {
+    if (now - f.sent_us >= timeout_us) {
+      if (f.resends >= params_.max_resends) {
+        node_.fail("player: frame " + std::to_string(frame) + " not acknowledged after " + std::to_string(f.resends) +
+                   " re-sends (" + std::to_string(params_.ack_timeout_ms) + " ms each); is '" + params_.ack_from +
+                   "' (or the learner) running on " + node_.url() + "?");
+        return false;
       }
-      if (!have_next) {
-        break;
-      }
-      wait_us = due() - monotonicMicros();
-    } else {
-      while (have_next && static_cast<int>(in_flight_.size()) < params_.window) {
-        publishFrame(next);
-        const int frame = next.header.frame;
-        in_flight_[frame] = InFlight{std::move(next), monotonicMicros(), 0};
-        have_next = feed_.next(next);
-      }
-      if (!have_next && in_flight_.empty()) {
-        break;
-      }
-      const int64_t now = monotonicMicros();
-      for (auto& [frame, f] : in_flight_) {
-        if (now - f.sent_us >= timeout_us) {
-          if (f.resends >= params_.max_resends) {
-            node_.fail("player: frame " + std::to_string(frame) + " not acknowledged after " +
-                       std::to_string(f.resends) + " re-sends (" + std::to_string(params_.ack_timeout_ms) +
-                       " ms each); is '" + params_.ack_from + "' (or the learner) running on " + node_.url() + "?");
-            return 1;
-          }
-          ++f.resends;
-          ++summary_.resends;
-          std::fprintf(stderr, "player: no acknowledgement of frame %d after %d ms, re-sending (%d of %d)\n", frame,
-                       params_.ack_timeout_ms, f.resends, params_.max_resends);
-          node_.publish(channels::kImage, f.msg);
-          f.sent_us = now;
-        }
-        wait_us = std::min(wait_us, f.sent_us + timeout_us - now);
-      }
+      ++f.resends;
+      ++summary_.resends;
+      std::fprintf(stderr, "player: no acknowledgement of frame %d after %d ms, re-sending (%d of %d)\n", frame,
+                   params_.ack_timeout_ms, f.resends, params_.max_resends);
+      node_.publish(channels::kImage, f.msg);
+      f.sent_us = now;
     }
-    node_.spinOnce(static_cast<int>(std::max<int64_t>(0, wait_us) / 1000));
-    printProgress(false);
+    wait_us = std::min(wait_us, f.sent_us + timeout_us - now);
   }
-  summary_.seconds = (monotonicMicros() - start_us_) / 1e6;
-  printProgress(true);
-  if (node_.stopping()) {
-    std::fprintf(stderr, "player: stopped at frame %d\n", last_header_.frame);
-    return node_.state() == module_status_t::STATE_FAILED ? 1 : 0;
-  }
-  if (summary_.published == 0) {
-    node_.fail("player: the source '" + feed_.sequence() + "' has no frames");
-    return 1;
-  }
+  return true;
+}
+
+int Player::endSequence() {
   node_.sendEndOfSequence(last_header_);
   // The marker can be lost like any message: repeat it each second until the
   // awaited modules report FINISHED.
@@ -202,6 +184,35 @@ int Player::run() {
   }
   node_.finish();
   return 0;
+}
+
+int Player::run() {
+  if (!waitForModules(module_status_t::STATE_RUNNING, "heartbeat", nullptr)) {
+    return 1;
+  }
+  const bool realtime = params_.mode == "realtime";
+  start_us_ = monotonicMicros();
+  have_next_ = feed_.next(next_);
+  first_utime_ = have_next_ ? next_.header.utime : 0;
+  while (!node_.stopping()) {
+    int64_t wait_us = 100000;
+    const Step step = realtime ? realtimeStep(wait_us) : windowStep(wait_us);
+    if (step == Step::kFailed) return 1;
+    if (step == Step::kEnd) break;
+    node_.spinOnce(static_cast<int>(std::max<int64_t>(0, wait_us) / 1000));
+    printProgress(false);
+  }
+  summary_.seconds = (monotonicMicros() - start_us_) / 1e6;
+  printProgress(true);
+  if (node_.stopping()) {
+    std::fprintf(stderr, "player: stopped at frame %d\n", last_header_.frame);
+    return node_.state() == module_status_t::STATE_FAILED ? 1 : 0;
+  }
+  if (summary_.published == 0) {
+    node_.fail("player: the source '" + feed_.sequence() + "' has no frames");
+    return 1;
+  }
+  return endSequence();
 }
 
 }  // namespace odamot::player

@@ -75,6 +75,20 @@ class Player {
   void publishFrame(const image_t& msg);
   void printProgress(bool force);
 
+  // One turn of the play loop: publish what is due and say how long to wait
+  // (wait_us), or that the feed is done, or that the run failed.
+  enum class Step { kWait, kEnd, kFailed };
+  // Real time: every frame whose source time has come.
+  Step realtimeStep(int64_t& wait_us);
+  // Lockstep and window: frames while the window has room, then re-sends.
+  Step windowStep(int64_t& wait_us);
+  // Re-sends every frame unacknowledged for ack_timeout_ms; false (the node
+  // failed) once one has used up max_resends.
+  bool resendLateFrames(int64_t& wait_us);
+  // The end-of-sequence marker, repeated until the awaited modules report
+  // FINISHED; the exit code.
+  int endSequence();
+
   transport::Node& node_;
   ImageFeed& feed_;
   PlayerParams params_;
@@ -84,6 +98,11 @@ class Player {
   int64_t start_us_ = 0;
   int64_t last_progress_us_ = 0;
   header_t last_header_;
+  // The feed's next image, not published yet (have_next_), and the source
+  // time of the first, which real-time pacing counts from.
+  image_t next_;
+  bool have_next_ = false;
+  int64_t first_utime_ = 0;
 };
 
 }  // namespace odamot::player

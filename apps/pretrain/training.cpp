@@ -79,18 +79,26 @@ cv::Mat readImage(const std::string& path) {
   return image;
 }
 
-detector::LinearModel trainLinearModel(const features::FeatureExtractor& extractor,
-                                       const std::vector<TrainingImage>& images, const TrainingParams& params) {
-  const int dim = extractor.dimension(params.geometry);
+namespace {
 
-  // Maps and candidate negative windows of every image, computed once.
+// The images' feature maps and the candidate negative windows of each,
+// computed once for every round.
+struct TrainingSet {
   std::vector<FeatureMap> maps;
   std::vector<std::vector<Box>> candidates;
   int positives = 0;
+};
+
+// A negative sample: (image, candidate window) indices.
+using NegativeSample = std::pair<int, int>;
+
+TrainingSet prepareImages(const features::FeatureExtractor& extractor, const std::vector<TrainingImage>& images,
+                          const TrainingParams& params) {
+  TrainingSet set;
   for (const TrainingImage& t : images) {
     cv::Mat image = readImage(t.path);
     if (t.flip) cv::flip(image, image, 1);
-    maps.push_back(extractor.computeMap(image));
+    set.maps.push_back(extractor.computeMap(image));
     // Negatives come from every window away from labelled objects; a UIUC
     // positive crop (positives but nothing to avoid) gives none.
     std::vector<Box> grid;
@@ -101,82 +109,119 @@ detector::LinearModel trainLinearModel(const features::FeatureExtractor& extract
         if (clear) grid.push_back(b);
       }
     }
-    candidates.push_back(std::move(grid));
-    positives += static_cast<int>(t.positives.size());
+    set.candidates.push_back(std::move(grid));
+    set.positives += static_cast<int>(t.positives.size());
   }
-  if (positives == 0) throw std::invalid_argument("training: no positive boxes");
+  return set;
+}
 
-  // Samples: positives, then random negatives, then mined ones.
-  std::vector<std::pair<int, int>> negatives;  // (image, candidate)
-  std::set<std::pair<int, int>> taken;
-  for (size_t i = 0; i < images.size(); ++i) {
+// Up to random_negatives_per_image distinct candidates of every image, from
+// one seeded stream per image.
+std::vector<NegativeSample> randomNegatives(const TrainingSet& set, const TrainingParams& params,
+                                            std::set<NegativeSample>& taken) {
+  std::vector<NegativeSample> negatives;
+  for (size_t i = 0; i < set.candidates.size(); ++i) {
     Rng rng = Rng::forStream(params.seed, i, 0);
-    for (int k = 0; k < params.random_negatives_per_image && !candidates[i].empty(); ++k) {
-      const std::pair<int, int> pick{static_cast<int>(i), static_cast<int>(rng.below(candidates[i].size()))};
+    for (int k = 0; k < params.random_negatives_per_image && !set.candidates[i].empty(); ++k) {
+      const NegativeSample pick{static_cast<int>(i), static_cast<int>(rng.below(set.candidates[i].size()))};
       if (taken.insert(pick).second) negatives.push_back(pick);
     }
   }
-  DescriptorMatrix positive_descriptors(positives, dim);
-  {
-    int row = 0;
-    for (size_t i = 0; i < images.size(); ++i) {
-      if (images[i].positives.empty()) continue;
-      const DescriptorMatrix d = extractor.pool(maps[i], images[i].positives, params.geometry);
-      positive_descriptors.middleRows(row, d.rows()) = d;
-      row += static_cast<int>(d.rows());
+  return negatives;
+}
+
+DescriptorMatrix poolPositives(const features::FeatureExtractor& extractor, const std::vector<TrainingImage>& images,
+                               const TrainingSet& set, const TrainingParams& params) {
+  DescriptorMatrix descriptors(set.positives, extractor.dimension(params.geometry));
+  int row = 0;
+  for (size_t i = 0; i < images.size(); ++i) {
+    if (images[i].positives.empty()) continue;
+    const DescriptorMatrix d = extractor.pool(set.maps[i], images[i].positives, params.geometry);
+    descriptors.middleRows(row, d.rows()) = d;
+    row += static_cast<int>(d.rows());
+  }
+  return descriptors;
+}
+
+// Hard-negative mining: adds the highest-scoring windows of every image that
+// `model` gets wrong by more than the margin, and not taken yet. Returns how
+// many it added.
+size_t mineHardNegatives(const features::FeatureExtractor& extractor, const TrainingSet& set,
+                         const detector::LinearModel& model, const TrainingParams& params,
+                         std::set<NegativeSample>& taken, std::vector<NegativeSample>& negatives) {
+  size_t added = 0;
+  for (size_t i = 0; i < set.candidates.size(); ++i) {
+    if (set.candidates[i].empty()) continue;
+    const detector::ScoreMatrix s = scoreInBatches(extractor, set.maps[i], set.candidates[i], {&model});
+    std::vector<std::pair<float, int>> hard;
+    for (Eigen::Index k = 0; k < s.rows(); ++k) {
+      if (s(k, 0) > params.hard_margin && !taken.count({static_cast<int>(i), static_cast<int>(k)})) {
+        hard.emplace_back(-s(k, 0), static_cast<int>(k));
+      }
+    }
+    std::sort(hard.begin(), hard.end());
+    for (size_t h = 0; h < hard.size() && h < static_cast<size_t>(params.hard_negatives_per_image); ++h) {
+      taken.insert({static_cast<int>(i), hard[h].second});
+      negatives.emplace_back(static_cast<int>(i), hard[h].second);
+      ++added;
     }
   }
+  return added;
+}
+
+// The design matrix of one round: the positives' rows, then the negatives',
+// pooled image by image.
+DescriptorMatrix sampleMatrix(const features::FeatureExtractor& extractor, const TrainingSet& set,
+                              const DescriptorMatrix& positives, const std::vector<NegativeSample>& negatives,
+                              const TrainingParams& params) {
+  const int first_negative = static_cast<int>(positives.rows());
+  DescriptorMatrix x(first_negative + static_cast<int>(negatives.size()), positives.cols());
+  x.topRows(first_negative) = positives;
+  std::map<int, std::vector<std::pair<int, int>>> by_image;  // image -> (candidate, row)
+  for (size_t n = 0; n < negatives.size(); ++n) {
+    by_image[negatives[n].first].emplace_back(negatives[n].second, first_negative + static_cast<int>(n));
+  }
+  for (const auto& [image, list] : by_image) {
+    std::vector<Box> boxes;
+    for (const auto& [candidate, row] : list) {
+      boxes.push_back(set.candidates[static_cast<size_t>(image)][static_cast<size_t>(candidate)]);
+    }
+    const DescriptorMatrix d = extractor.pool(set.maps[static_cast<size_t>(image)], boxes, params.geometry);
+    for (size_t k = 0; k < list.size(); ++k) x.row(list[k].second) = d.row(static_cast<Eigen::Index>(k));
+  }
+  return x;
+}
+
+}  // namespace
+
+detector::LinearModel trainLinearModel(const features::FeatureExtractor& extractor,
+                                       const std::vector<TrainingImage>& images, const TrainingParams& params) {
+  const TrainingSet set = prepareImages(extractor, images, params);
+  if (set.positives == 0) throw std::invalid_argument("training: no positive boxes");
+
+  // Samples: positives, then random negatives, then mined ones.
+  std::set<NegativeSample> taken;
+  std::vector<NegativeSample> negatives = randomNegatives(set, params, taken);
+  const DescriptorMatrix positive_descriptors = poolPositives(extractor, images, set, params);
   detector::LinearModel model;
   model.feature_kind = extractor.kind();
   model.geometry = params.geometry;
   for (int round = 0; round <= params.rounds; ++round) {
     if (round > 0) {
-      // Hard-negative mining: the highest-scoring windows of every image
-      // that the current model gets wrong by more than the margin.
-      size_t added = 0;
-      for (size_t i = 0; i < images.size(); ++i) {
-        if (candidates[i].empty()) continue;
-        const detector::ScoreMatrix s = scoreInBatches(extractor, maps[i], candidates[i], {&model});
-        std::vector<std::pair<float, int>> hard;
-        for (Eigen::Index k = 0; k < s.rows(); ++k) {
-          if (s(k, 0) > params.hard_margin && !taken.count({static_cast<int>(i), static_cast<int>(k)})) {
-            hard.emplace_back(-s(k, 0), static_cast<int>(k));
-          }
-        }
-        std::sort(hard.begin(), hard.end());
-        for (size_t h = 0; h < hard.size() && h < static_cast<size_t>(params.hard_negatives_per_image); ++h) {
-          taken.insert({static_cast<int>(i), hard[h].second});
-          negatives.emplace_back(static_cast<int>(i), hard[h].second);
-          ++added;
-        }
-      }
+      const size_t added = mineHardNegatives(extractor, set, model, params, taken, negatives);
       std::printf("round %d: %zu hard negatives added\n", round, added);
       if (added == 0) break;
     }
-    DescriptorMatrix x(positives + static_cast<int>(negatives.size()), dim);
-    x.topRows(positives) = positive_descriptors;
+    const DescriptorMatrix x = sampleMatrix(extractor, set, positive_descriptors, negatives, params);
     std::vector<bool> labels(static_cast<size_t>(x.rows()), false);
-    std::fill(labels.begin(), labels.begin() + positives, true);
-    // Pool negatives image by image.
-    std::map<int, std::vector<std::pair<int, int>>> by_image;  // image -> (candidate, row)
-    for (size_t n = 0; n < negatives.size(); ++n) {
-      by_image[negatives[n].first].emplace_back(negatives[n].second, positives + static_cast<int>(n));
-    }
-    for (const auto& [image, list] : by_image) {
-      std::vector<Box> boxes;
-      for (const auto& [candidate, row] : list) {
-        boxes.push_back(candidates[static_cast<size_t>(image)][static_cast<size_t>(candidate)]);
-      }
-      const DescriptorMatrix d = extractor.pool(maps[static_cast<size_t>(image)], boxes, params.geometry);
-      for (size_t k = 0; k < list.size(); ++k) x.row(list[k].second) = d.row(static_cast<Eigen::Index>(k));
-    }
+    std::fill(labels.begin(), labels.begin() + set.positives, true);
     const auto start = std::chrono::steady_clock::now();
     const detector::LogisticRegressionResult r = detector::trainLogisticRegression(
         x, labels, params.regression, round > 0 ? &model.weights : nullptr, round > 0 ? model.bias : 0.0);
     model.weights = r.weights;
     model.bias = r.bias;
     std::printf("round %d: %d positives, %zu negatives, %d L-BFGS iterations, objective %.3f, %.1f s\n", round,
-                positives, negatives.size(), r.iterations, r.objective,
+                set.positives, negatives.size(), r.iterations, r.objective,
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   }
   return model;

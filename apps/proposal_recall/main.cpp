@@ -16,6 +16,8 @@
 #include <iostream>
 #include <limits>
 #include <map>
+#include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -141,9 +143,7 @@ size_t firstHit(const Box& truth, const std::vector<Proposal>& proposals, double
   return kNoHit;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+struct RecallOptions {
   fs::path shared = fs::path(ODAMOT_PROPOSALS_DEFAULT_SHARED);
   std::string config_path;
   std::vector<std::string> methods{"edge_boxes", "bing"};
@@ -151,120 +151,168 @@ int main(int argc, char** argv) {
   std::vector<std::string> only;
   int step = 1;
   bool dense_upsampled = true;
-  try {
-    for (int i = 1; i < argc; ++i) {
-      const std::string arg = argv[i];
-      auto value = [&]() -> std::string {
-        if (i + 1 >= argc) throw std::invalid_argument(arg + " needs a value");
-        return argv[++i];
-      };
-      if (arg == "--shared")
-        shared = value();
-      else if (arg == "--config")
-        config_path = value();
-      else if (arg == "--methods")
-        methods = splitList(value());
-      else if (arg == "--datasets")
-        only = splitList(value());
-      else if (arg == "--counts") {
-        counts.clear();
-        for (const auto& c : splitList(value())) counts.push_back(std::stoi(c));
-      } else if (arg == "--frame-step")
-        step = std::stoi(value());
-      else if (arg == "--dense-upsampled")
-        dense_upsampled = std::stoi(value()) != 0;
-      else {
-        std::cerr
-            << "usage: odamot-proposal-recall [--shared DIR] [--config FILE] [--methods edge_boxes,bing,dense_windows] "
-               "[--datasets kitti17,tud,cars] [--counts 100,500,...] [--frame-step N] [--dense-upsampled 0|1]\n";
-        return 2;
-      }
+};
+
+const char* const kUsage =
+    "usage: odamot-proposal-recall [--shared DIR] [--config FILE] [--methods edge_boxes,bing,dense_windows] "
+    "[--datasets kitti17,tud,cars] [--counts 100,500,...] [--frame-step N] [--dense-upsampled 0|1]\n";
+
+// The options, or nothing for an unknown argument. Throws
+// std::invalid_argument for an option without its value.
+std::optional<RecallOptions> parseOptions(int argc, char** argv) {
+  RecallOptions o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) throw std::invalid_argument(arg + " needs a value");
+      return argv[++i];
+    };
+    if (arg == "--shared")
+      o.shared = value();
+    else if (arg == "--config")
+      o.config_path = value();
+    else if (arg == "--methods")
+      o.methods = splitList(value());
+    else if (arg == "--datasets")
+      o.only = splitList(value());
+    else if (arg == "--counts") {
+      o.counts.clear();
+      for (const auto& c : splitList(value())) o.counts.push_back(std::stoi(c));
+    } else if (arg == "--frame-step")
+      o.step = std::stoi(value());
+    else if (arg == "--dense-upsampled")
+      o.dense_upsampled = std::stoi(value()) != 0;
+    else
+      return std::nullopt;
+  }
+  return o;
+}
+
+// The proposals of one method on one dataset.
+struct MethodRun {
+  std::map<double, std::vector<size_t>> hits{{0.5, {}}, {0.7, {}}};  // IoU -> first hit per truth box
+  double seconds = 0;                                                // proposal CPU time, all frames
+  double map_seconds = 0;                                            // fhog map CPU time (dense windows), all frames
+  size_t boxes = 0;                                                  // proposals, all frames
+  bool timed_map = false;
+};
+
+MethodRun runMethod(const ProposalParams& params, const std::string& method, const Dataset& d, const RecallOptions& o) {
+  ProposalParams p = params;
+  p.method = method;
+  // Dense windows score the category's DPM root filters on an fhog
+  // pyramid with the model's interval; the map is timed separately.
+  std::unique_ptr<ProposalGenerator> generator;
+  std::unique_ptr<odamot::features::FhogExtractor> fhog;
+  if (method == "dense_windows") {
+    const DenseModel model = loadDenseModel(d.dpm_model, d.objects);
+    odamot::features::FhogParams fp;
+    fp.levels_per_octave = model.interval;
+    fp.upsampled_octave = o.dense_upsampled;
+    fhog = std::make_unique<odamot::features::FhogExtractor>(fp);
+    p.dense_windows.top_k = *std::max_element(o.counts.begin(), o.counts.end());
+    generator = createProposalGenerator(p, model.filters);
+  } else {
+    generator = createProposalGenerator(p);
+  }
+  MethodRun run;
+  run.timed_map = fhog != nullptr;
+  for (const auto& f : d.frames) {
+    const cv::Mat image = cv::imread(f.image_path, cv::IMREAD_COLOR);
+    if (image.empty()) throw odamot::InputError(f.image_path, 0, "cannot read image");
+    odamot::features::FeatureMap map;
+    if (fhog) {
+      const std::clock_t m0 = std::clock();
+      map = fhog->computeMap(image);
+      run.map_seconds += static_cast<double>(std::clock() - m0) / CLOCKS_PER_SEC;
     }
-    cv::setNumThreads(1);
-    ProposalParams params;
-    if (!config_path.empty()) {
-      params = ProposalParams::fromConfig(odamot::ConfigSection::loadFile(config_path).section("proposals"));
+    // Process CPU time: one OpenCV thread, so it is the single-core cost
+    // whatever else the machine runs.
+    const std::clock_t t0 = std::clock();
+    const auto proposals = generator->propose({image, fhog ? &map : nullptr, 0});
+    run.seconds += static_cast<double>(std::clock() - t0) / CLOCKS_PER_SEC;
+    run.boxes += proposals.size();
+    for (double t : {0.5, 0.7}) {
+      for (const Box& b : f.truth) run.hits[t].push_back(firstHit(b, proposals, t));
     }
-    auto datasets = loadDatasets(shared, std::max(1, step));
-    if (!only.empty()) {
-      datasets.erase(
-          std::remove_if(datasets.begin(), datasets.end(),
-                         [&](const Dataset& d) { return std::find(only.begin(), only.end(), d.key) == only.end(); }),
-          datasets.end());
+  }
+  return run;
+}
+
+std::string tableHeader(const std::vector<int>& counts) {
+  std::ostringstream table;
+  table << "| data | objects | frames | boxes | method | CPU/frame | IoU |";
+  for (int c : counts) table << " @" << c << " |";
+  table << "\n|---|---|---|---|---|---|---|";
+  for (size_t i = 0; i < counts.size(); ++i) table << "---|";
+  table << "\n";
+  return table.str();
+}
+
+// One row per IoU threshold: the share of truth boxes hit within the first N proposals.
+std::string tableRows(const Dataset& d, const std::string& method, const MethodRun& run,
+                      const std::vector<int>& counts) {
+  std::ostringstream table;
+  for (double t : {0.5, 0.7}) {
+    const auto& h = run.hits.at(t);
+    char head[256];
+    std::snprintf(head, sizeof head, "| %s | %s | %zu | %zu | %s | %.2f s | %.1f |", d.name.c_str(), d.objects.c_str(),
+                  d.frames.size(), h.size(), method.c_str(), run.seconds / d.frames.size(), t);
+    table << head;
+    for (int c : counts) {
+      const auto n = std::count_if(h.begin(), h.end(), [&](size_t k) { return k < static_cast<size_t>(c); });
+      char cell[32];
+      std::snprintf(cell, sizeof cell, " %.3f |", static_cast<double>(n) / h.size());
+      table << cell;
     }
-    // The table is printed at the end: ObjectnessBING prints its own timing
-    // lines on stdout while it runs.
-    std::ostringstream table;
-    table << "| data | objects | frames | boxes | method | CPU/frame | IoU |";
-    for (int c : counts) table << " @" << c << " |";
-    table << "\n|---|---|---|---|---|---|---|";
-    for (size_t i = 0; i < counts.size(); ++i) table << "---|";
     table << "\n";
-    for (const auto& method : methods) {
-      ProposalParams p = params;
-      p.method = method;
-      for (const auto& d : datasets) {
-        // Dense windows score the category's DPM root filters on an fhog
-        // pyramid with the model's interval; the map is timed separately.
-        std::unique_ptr<ProposalGenerator> generator;
-        std::unique_ptr<odamot::features::FhogExtractor> fhog;
-        if (method == "dense_windows") {
-          const DenseModel model = loadDenseModel(d.dpm_model, d.objects);
-          odamot::features::FhogParams fp;
-          fp.levels_per_octave = model.interval;
-          fp.upsampled_octave = dense_upsampled;
-          fhog = std::make_unique<odamot::features::FhogExtractor>(fp);
-          p.dense_windows.top_k = *std::max_element(counts.begin(), counts.end());
-          generator = createProposalGenerator(p, model.filters);
-        } else {
-          generator = createProposalGenerator(p);
-        }
-        std::map<double, std::vector<size_t>> hits;  // IoU -> first hit per truth box
-        double seconds = 0, map_seconds = 0;
-        size_t boxes = 0;
-        for (const auto& f : d.frames) {
-          const cv::Mat image = cv::imread(f.image_path, cv::IMREAD_COLOR);
-          if (image.empty()) throw odamot::InputError(f.image_path, 0, "cannot read image");
-          odamot::features::FeatureMap map;
-          if (fhog) {
-            const std::clock_t m0 = std::clock();
-            map = fhog->computeMap(image);
-            map_seconds += static_cast<double>(std::clock() - m0) / CLOCKS_PER_SEC;
-          }
-          // Process CPU time: one OpenCV thread, so it is the single-core cost
-          // whatever else the machine runs.
-          const std::clock_t t0 = std::clock();
-          const auto proposals = generator->propose({image, fhog ? &map : nullptr, 0});
-          seconds += static_cast<double>(std::clock() - t0) / CLOCKS_PER_SEC;
-          boxes += proposals.size();
-          for (double t : {0.5, 0.7}) {
-            for (const Box& b : f.truth) hits[t].push_back(firstHit(b, proposals, t));
-          }
-        }
-        for (double t : {0.5, 0.7}) {
-          const auto& h = hits[t];
-          char head[256];
-          std::snprintf(head, sizeof head, "| %s | %s | %zu | %zu | %s | %.2f s | %.1f |", d.name.c_str(),
-                        d.objects.c_str(), d.frames.size(), h.size(), method.c_str(), seconds / d.frames.size(), t);
-          table << head;
-          for (int c : counts) {
-            const auto n = std::count_if(h.begin(), h.end(), [&](size_t k) { return k < static_cast<size_t>(c); });
-            char cell[32];
-            std::snprintf(cell, sizeof cell, " %.3f |", static_cast<double>(n) / h.size());
-            table << cell;
-          }
-          table << "\n";
-        }
-        std::cerr << d.name << " " << method << ": " << boxes / std::max<size_t>(1, d.frames.size())
-                  << " proposals/frame";
-        if (fhog) std::cerr << ", fhog map " << map_seconds / d.frames.size() << " s CPU/frame";
-        std::cerr << "\n";
-      }
+  }
+  return table.str();
+}
+
+int run(const RecallOptions& o) {
+  cv::setNumThreads(1);
+  ProposalParams params;
+  if (!o.config_path.empty()) {
+    params = ProposalParams::fromConfig(odamot::ConfigSection::loadFile(o.config_path).section("proposals"));
+  }
+  auto datasets = loadDatasets(o.shared, std::max(1, o.step));
+  if (!o.only.empty()) {
+    datasets.erase(std::remove_if(datasets.begin(), datasets.end(),
+                                  [&](const Dataset& d) {
+                                    return std::find(o.only.begin(), o.only.end(), d.key) == o.only.end();
+                                  }),
+                   datasets.end());
+  }
+  // The table is printed at the end: ObjectnessBING prints its own timing
+  // lines on stdout while it runs.
+  std::string table = tableHeader(o.counts);
+  for (const auto& method : o.methods) {
+    for (const auto& d : datasets) {
+      const MethodRun r = runMethod(params, method, d, o);
+      table += tableRows(d, method, r, o.counts);
+      std::cerr << d.name << " " << method << ": " << r.boxes / std::max<size_t>(1, d.frames.size())
+                << " proposals/frame";
+      if (r.timed_map) std::cerr << ", fhog map " << r.map_seconds / d.frames.size() << " s CPU/frame";
+      std::cerr << "\n";
     }
-    std::cout << table.str();
+  }
+  std::cout << table;
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    const std::optional<RecallOptions> options = parseOptions(argc, argv);
+    if (!options) {
+      std::cerr << kUsage;
+      return 2;
+    }
+    return run(*options);
   } catch (const std::exception& e) {
     std::cerr << "odamot-proposal-recall: " << e.what() << "\n";
     return 1;
   }
-  return 0;
 }

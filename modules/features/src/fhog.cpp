@@ -162,23 +162,11 @@ FhogParams FhogParams::fromConfig(const ConfigSection& section) {
 
 namespace {
 
-// The cells of computeFhogLevel from the image's gradients.
-FeatureLevel fhogCells(const OrientedGradients& gradients, int cell_pixels) {
-  FeatureLevel level;
-  level.scale = 1;
-  level.cell_size = static_cast<float>(cell_pixels);
-  level.channels = kFhogChannels;
-  level.cols = static_cast<int>(std::lround(static_cast<double>(gradients.width) / cell_pixels));
-  level.rows = static_cast<int>(std::lround(static_cast<double>(gradients.height) / cell_pixels));
-  if (level.rows <= 0 || level.cols <= 0) {
-    level.rows = level.cols = 0;
-    return level;
-  }
-
-  // Histograms of a grid with one extra ring of cells, so that every output
-  // cell has the 3x3 neighbourhood its four block normalisations need.
-  const int hist_cols = level.cols + 2;
-  const int hist_rows = level.rows + 2;
+// Orientation histograms of a grid of hist_rows x hist_cols cells, with
+// kOrientations bins each: every interior pixel votes its gradient magnitude
+// into its bin of the four nearest cells (bilinear in space).
+std::vector<float> orientationHistograms(const OrientedGradients& gradients, int cell_pixels, int hist_rows,
+                                         int hist_cols) {
   std::vector<float> hist(static_cast<size_t>(hist_rows) * hist_cols * kOrientations, 0.0f);
   const int width = gradients.width;
   const std::vector<Vote> xvotes = votesAlong(width, cell_pixels);
@@ -204,8 +192,12 @@ FeatureLevel fhogCells(const OrientedGradients& gradients, int cell_pixels) {
       bottom[right] += m_bottom * vx.upper;
     }
   }
+  return hist;
+}
 
-  // Energy of each cell (contrast-insensitive), then 1 / norm of each 2x2 block.
+// 1 / norm of every 2x2 block of cells ((hist_rows - 1) x (hist_cols - 1)),
+// from the cells' contrast-insensitive energy.
+std::vector<float> inverseBlockNorms(const std::vector<float>& hist, int hist_rows, int hist_cols) {
   std::vector<float> energy(static_cast<size_t>(hist_rows) * hist_cols);
   for (size_t cell = 0; cell < energy.size(); ++cell) {
     const float* h = &hist[cell * kOrientations];
@@ -225,7 +217,54 @@ FeatureLevel fhogCells(const OrientedGradients& gradients, int cell_pixels) {
           1.0f / std::sqrt(e[0] + e[1] + e[hist_cols] + e[hist_cols + 1] + kNormEpsilon);
     }
   }
+  return inv_norm;
+}
 
+// The kFhogChannels features of one cell from its histogram `h` and the
+// inverse norms `n` of its four blocks: clipped contrast-sensitive and
+// -insensitive orientations summed over the blocks, and four texture
+// (gradient energy) features.
+void fhogCellFeatures(const float* h, const float n[4], float* out) {
+  float texture[4] = {0, 0, 0, 0};
+  for (int o = 0; o < kOrientations; ++o) {
+    float sum = 0;
+    for (int k = 0; k < 4; ++k) {
+      const float v = std::min(h[o] * n[k], kClip);
+      sum += v;
+      texture[k] += v;
+    }
+    out[o] = 0.5f * sum;
+  }
+  for (int o = 0; o < kHalfOrientations; ++o) {
+    const float merged = h[o] + h[o + kHalfOrientations];
+    float sum = 0;
+    for (int k = 0; k < 4; ++k) sum += std::min(merged * n[k], kClip);
+    out[kOrientations + o] = 0.5f * sum;
+  }
+  for (int k = 0; k < 4; ++k) out[kOrientations + kHalfOrientations + k] = kTextureWeight * texture[k];
+  out[kFhogTruncationChannel] = 0;
+}
+
+// The cells of computeFhogLevel from the image's gradients.
+FeatureLevel fhogCells(const OrientedGradients& gradients, int cell_pixels) {
+  FeatureLevel level;
+  level.scale = 1;
+  level.cell_size = static_cast<float>(cell_pixels);
+  level.channels = kFhogChannels;
+  level.cols = static_cast<int>(std::lround(static_cast<double>(gradients.width) / cell_pixels));
+  level.rows = static_cast<int>(std::lround(static_cast<double>(gradients.height) / cell_pixels));
+  if (level.rows <= 0 || level.cols <= 0) {
+    level.rows = level.cols = 0;
+    return level;
+  }
+
+  // Histograms of a grid with one extra ring of cells, so that every output
+  // cell has the 3x3 neighbourhood its four block normalisations need.
+  const int hist_cols = level.cols + 2;
+  const int hist_rows = level.rows + 2;
+  const std::vector<float> hist = orientationHistograms(gradients, cell_pixels, hist_rows, hist_cols);
+  const std::vector<float> inv_norm = inverseBlockNorms(hist, hist_rows, hist_cols);
+  const int block_cols = hist_cols - 1;
   level.data.assign(static_cast<size_t>(level.rows) * level.cols * kFhogChannels, 0.0f);
   for (int r = 0; r < level.rows; ++r) {
     for (int c = 0; c < level.cols; ++c) {
@@ -233,26 +272,8 @@ FeatureLevel fhogCells(const OrientedGradients& gradients, int cell_pixels) {
       // in voc-release's order: below-right, above-right, below-left, above-left.
       const float* b = &inv_norm[static_cast<size_t>(r) * block_cols + c];
       const float n[4] = {b[block_cols + 1], b[1], b[block_cols], b[0]};
-      const float* h = &hist[(static_cast<size_t>(r + 1) * hist_cols + (c + 1)) * kOrientations];
-      float* out = &level.data[(static_cast<size_t>(r) * level.cols + c) * kFhogChannels];
-      float texture[4] = {0, 0, 0, 0};
-      for (int o = 0; o < kOrientations; ++o) {
-        float sum = 0;
-        for (int k = 0; k < 4; ++k) {
-          const float v = std::min(h[o] * n[k], kClip);
-          sum += v;
-          texture[k] += v;
-        }
-        out[o] = 0.5f * sum;
-      }
-      for (int o = 0; o < kHalfOrientations; ++o) {
-        const float merged = h[o] + h[o + kHalfOrientations];
-        float sum = 0;
-        for (int k = 0; k < 4; ++k) sum += std::min(merged * n[k], kClip);
-        out[kOrientations + o] = 0.5f * sum;
-      }
-      for (int k = 0; k < 4; ++k) out[kOrientations + kHalfOrientations + k] = kTextureWeight * texture[k];
-      out[kFhogTruncationChannel] = 0;
+      fhogCellFeatures(&hist[(static_cast<size_t>(r + 1) * hist_cols + (c + 1)) * kOrientations], n,
+                       &level.data[(static_cast<size_t>(r) * level.cols + c) * kFhogChannels]);
     }
   }
   return level;
