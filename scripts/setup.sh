@@ -50,7 +50,8 @@ configure_and_build() {
     say "configuring $build"
     cmake -S "$root" -B "$build" -G Ninja "$@" >/dev/null
   fi
-  cmake --build "$build" -- -j"${ODAMOT_JOBS:-$(nproc)}"
+  # Build output goes to stderr: stdout belongs to the command ./odamot runs after the setup.
+  cmake --build "$build" -- -j"${ODAMOT_JOBS:-$(nproc)}" >&2
   # Make the generated Python message types importable from the venv.
   local site
   site="$("$root/.venv/bin/python" -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')"
@@ -59,6 +60,12 @@ configure_and_build() {
   [ -f "$pth" ] && [ "$(cat "$pth")" = "$want" ] || echo "$want" > "$pth"
 }
 
+# ./odamot skips the setup while no file of the checkout is newer than this
+# stamp; it takes the time the setup started, so a file edited during the
+# build still counts as changed.
+mkdir -p "$build"
+touch "$build/.odamot-up-to-date.new"
 install_apt
 install_venv
 configure_and_build "$@"
+mv "$build/.odamot-up-to-date.new" "$build/.odamot-up-to-date"
