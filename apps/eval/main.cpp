@@ -2,6 +2,7 @@
 // with the KITTI devkit's CLEAR MOT or the MOTChallenge convention, plus HOTA
 // and IDF1, and prints the paper-style table. See --help.
 
+#include <cctype>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -13,6 +14,7 @@
 #include "logged_boxes.hpp"
 #include "odamot/common/error.hpp"
 #include "odamot/eval.hpp"
+#include "odamot/plot/plot_script.hpp"
 
 namespace {
 
@@ -49,11 +51,15 @@ computes them. Combined figures come from counts summed over the sequences.
   --markdown       print the table as Markdown
   --per-sequence   add a row per sequence
   --compare F...   print the combined rows of JSON files side by side
+  --plot DIR       also draw the figures (scripts/plot_results.py, matplotlib): MOTA, HOTA
+                   and IDF1 per sequence, HOTA against alpha, TP/FP/FN/IDS per frame; of
+                   the --compare files, or of this run (its JSON written to --json, else
+                   to DIR/<name>.json)
 )";
 
 struct Options {
   std::string gt, results, log, channel = "TRACKS", format = "auto", convention = "auto", cls = "car", seqmap, name,
-                                json;
+                                json, plot;
   std::vector<std::string> sequences, compare;
   int max_frames = -1;
   bool markdown = false, per_sequence = false;
@@ -112,6 +118,8 @@ Options parseArgs(int argc, char** argv) {
       o.name = value(i);
     } else if (a == "--json") {
       o.json = value(i);
+    } else if (a == "--plot") {
+      o.plot = value(i);
     } else if (a == "--markdown") {
       o.markdown = true;
     } else if (a == "--per-sequence") {
@@ -198,12 +206,26 @@ MethodScores evaluate(const Options& o) {
   return scores;
 }
 
+// A file name for a method's label: letters, digits, '.', '_' and '-' kept.
+std::string fileName(const std::string& label) {
+  std::string out;
+  for (char c : label) out += std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' ? c : '_';
+  return out.empty() ? "run" : out;
+}
+
+void drawFigures(const std::string& dir, const std::vector<std::string>& json_files) {
+  std::vector<std::string> args = {"eval", "--out", dir};
+  args.insert(args.end(), json_files.begin(), json_files.end());
+  odamot::plot::runPlotScript(args);
+}
+
 int run(const Options& o) {
   const TableStyle style = o.markdown ? TableStyle::Markdown : TableStyle::Terminal;
   std::vector<SummaryRow> rows;
   if (!o.compare.empty()) {
     for (const auto& file : o.compare) rows.push_back(readSummaryRow(file));
     std::cout << formatTable(rows, style);
+    if (!o.plot.empty()) drawFigures(o.plot, o.compare);
     return 0;
   }
   const MethodScores scores = evaluate(o);
@@ -212,7 +234,13 @@ int run(const Options& o) {
   }
   rows.push_back(summaryRow(scores.method, scores.combined));
   std::cout << formatTable(rows, style);
-  if (!o.json.empty()) writeJson(o.json, scores);
+  std::string json = o.json;
+  if (json.empty() && !o.plot.empty()) {
+    fs::create_directories(o.plot);
+    json = (fs::path(o.plot) / (fileName(scores.method) + ".json")).string();
+  }
+  if (!json.empty()) writeJson(json, scores);
+  if (!o.plot.empty()) drawFigures(o.plot, {json});
   return 0;
 }
 

@@ -5,8 +5,10 @@
 //
 //   odamot-log-results --log FILE [--out DIR] [--channel TRACKS] [--prefix P]
 //                      [--class pedestrian|car]
-//   odamot-log-results --log FILE --timing [--prefix P]   (per-stage latency and drops)
+//   odamot-log-results --log FILE --timing [--prefix P] [--plot DIR]   (per-stage latency and drops)
+#include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <string>
 
@@ -15,6 +17,7 @@
 #include "odamot/nodes/stage_timing.hpp"
 #include "odamot/nodes/track_log.hpp"
 #include "odamot/pipeline/results.hpp"
+#include "odamot/plot/plot_script.hpp"
 #include "odamot/transport/channels.hpp"
 
 namespace {
@@ -25,15 +28,37 @@ const char* const kUsage =
     "track_list_t messages of an LCM log. DIR defaults to the log's folder; --class sets the type\n"
     "column (default pedestrian), as the profile's detector.category does for odamot-run.\n"
     "With --timing, prints the per-stage latency and each module's last status (drops, errors)\n"
-    "instead; the log must hold every channel (IMAGE, FEATURES, FLOW, TRACKS, SAMPLES, MODELS, STATUS).\n";
+    "instead; the log must hold every channel (IMAGE, FEATURES, FLOW, TRACKS, SAMPLES, MODELS, STATUS).\n"
+    "With --timing --plot DIR, also writes DIR/latency.json (every frame's latency per stage) and\n"
+    "DIR/latency.png (a histogram per stage, scripts/plot_results.py).\n";
+
+// {"stages": {"features": [ms, ...], ...}}: what scripts/plot_results.py latency reads.
+void writeLatencyJson(const std::string& path, const odamot::nodes::RunTiming& run) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out << "{\n  \"stages\": {";
+  for (std::size_t i = 0; i < run.stages.size(); ++i) {
+    const auto& stage = run.stages[i];
+    out << (i ? ",\n" : "\n") << "    \"" << stage.stage << "\": [";
+    for (std::size_t k = 0; k < stage.samples_ms.size(); ++k) {
+      char value[32];
+      std::snprintf(value, sizeof value, "%.3f", stage.samples_ms[k]);
+      out << (k ? ", " : "") << value;
+    }
+    out << "]";
+  }
+  out << "\n  }\n}\n";
+  out.close();
+  if (!out) throw std::runtime_error("cannot write " + path);
+}
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string log, out, channel, prefix, cls;
+  std::string log, out, channel, prefix, cls, plot;
   bool timing = false;
   try {
-    const odamot::CommandLine cl(argc, argv, 1, {"log", "out", "channel", "prefix", "class"}, {"timing", "help"});
+    const odamot::CommandLine cl(argc, argv, 1, {"log", "out", "channel", "prefix", "class", "plot"},
+                                 {"timing", "help"});
     if (cl.flag("help")) {
       std::cout << kUsage;
       return 0;
@@ -44,6 +69,8 @@ int main(int argc, char** argv) {
     prefix = cl.get("prefix");
     cls = cl.get("class", "pedestrian");
     timing = cl.flag("timing");
+    plot = cl.get("plot");
+    if (!plot.empty() && !timing) throw std::invalid_argument("--plot needs --timing");
     if (cls != "pedestrian" && cls != "car")
       throw std::invalid_argument("--class: expected pedestrian or car, got " + cls);
   } catch (const std::exception& e) {
@@ -52,7 +79,15 @@ int main(int argc, char** argv) {
   }
   try {
     if (timing) {
-      std::cout << odamot::nodes::formatRunTiming(odamot::nodes::measureRunTiming(log, prefix));
+      const odamot::nodes::RunTiming run = odamot::nodes::measureRunTiming(log, prefix);
+      std::cout << odamot::nodes::formatRunTiming(run);
+      if (!plot.empty()) {
+        std::filesystem::create_directories(plot);
+        const std::string json = (std::filesystem::path(plot) / "latency.json").string();
+        writeLatencyJson(json, run);
+        odamot::plot::runPlotScript({"latency", "--out", plot, "--title",
+                                     "per-stage latency, " + std::filesystem::path(log).filename().string(), json});
+      }
       return 0;
     }
     const auto recorded = odamot::nodes::readRecordedTracks(log, odamot::transport::prefixedChannel(prefix, channel));

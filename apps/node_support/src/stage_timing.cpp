@@ -36,7 +36,7 @@ std::optional<int> frameOf(const lcm::LogEvent& e) {
 
 StageLatency latency(const std::string& stage, const Arrivals& a, std::string_view output,
                      const std::vector<std::pair<std::string_view, int>>& inputs) {
-  StageLatency s{stage, 0, 0, 0};
+  StageLatency s{stage, 0, 0, 0, {}};
   const auto out = a.find(std::string(output));
   if (out == a.end()) return s;
   for (const auto& [frame, t_out] : out->second) {
@@ -56,6 +56,7 @@ StageLatency latency(const std::string& stage, const Arrivals& a, std::string_vi
     if (!all || !ready) continue;
     const double ms = (t_out - *ready) / 1e3;
     ++s.frames;
+    s.samples_ms.push_back(ms);
     s.mean_ms += ms;
     s.max_ms = std::max(s.max_ms, ms);
   }

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <utility>
 
 #include "odamot/common/assignment.hpp"
 
@@ -15,14 +16,15 @@ constexpr double kEps = std::numeric_limits<double>::epsilon();
 double ratio(double num, double den) { return den != 0 ? num / den : kNaN; }
 
 // One ground truth id over the frames it appears in: the matched result id
-// (-1 when unmatched) and whether it is ignored there.
+// (-1 when unmatched), whether it is ignored there, and the frame's index.
 struct Trajectory {
   std::vector<int> matched;
   std::vector<char> ignored;
+  std::vector<std::size_t> frame;
 };
 
 // KITTI_EVAL.md "Per ground-truth trajectory", literally as the devkit walks it.
-void walkTrajectory(const Trajectory& tr, ClearMotCounts& c) {
+void walkTrajectory(const Trajectory& tr, ClearMotCounts& c, std::vector<FrameCounts>* per_frame) {
   const std::vector<int>& g = tr.matched;
   const std::vector<char>& ign = tr.ignored;
   const int n = static_cast<int>(g.size());
@@ -43,7 +45,10 @@ void walkTrajectory(const Trajectory& tr, ClearMotCounts& c) {
       last_id = -1;
       continue;
     }
-    if (last_id != g[f] && last_id != -1 && g[f] != -1 && g[f - 1] != -1) ++c.id_switches;
+    if (last_id != g[f] && last_id != -1 && g[f] != -1 && g[f - 1] != -1) {
+      ++c.id_switches;
+      if (per_frame) ++(*per_frame)[tr.frame[f]].id_switches;
+    }
     if (f < n - 1 && g[f - 1] != g[f] && last_id != -1 && g[f] != -1 && g[f + 1] != -1) ++c.fragmentations;
     if (g[f] != -1) {
       ++tracked;
@@ -101,10 +106,12 @@ ClearMotFigures clearMotFigures(const ClearMotCounts& c) {
   return f;
 }
 
-ClearMotCounts kittiClearMot(const SequenceBoxes& gt, const SequenceBoxes& results, KittiClass cls) {
+ClearMotCounts kittiClearMot(const SequenceBoxes& gt, const SequenceBoxes& results, KittiClass cls,
+                             std::vector<FrameCounts>* per_frame) {
   const std::string neighbour = kittiNeighbourType(cls);
   ClearMotCounts c;
   c.frames = static_cast<long>(gt.frames.size());
+  if (per_frame) per_frame->assign(gt.frames.size(), {});
   std::map<int, Trajectory> trajectories;
   for (std::size_t t = 0; t < gt.frames.size(); ++t) {
     std::vector<const TrackBox*> g;
@@ -158,39 +165,51 @@ ClearMotCounts kittiClearMot(const SequenceBoxes& gt, const SequenceBoxes& resul
       Trajectory& tr = trajectories[g[i]->id];
       tr.matched.push_back(matched ? r[static_cast<std::size_t>(gt_match[i])].id : -1);
       tr.ignored.push_back(ignored ? 1 : 0);
+      tr.frame.push_back(t);
     }
 
     // 5. Frame totals.
     const long matched = static_cast<long>(std::count(result_matched.begin(), result_matched.end(), 1));
     const long frame_tp = matched - ignored_tp;
-    c.fp += static_cast<long>(r.size()) - frame_tp - ignored_results - ignored_tp;
+    const long frame_fp = static_cast<long>(r.size()) - frame_tp - ignored_results - ignored_tp;
+    c.fp += frame_fp;
     c.fn += fn;
+    if (per_frame) {
+      (*per_frame)[t].tp = frame_tp;
+      (*per_frame)[t].fp = frame_fp;
+      (*per_frame)[t].fn = fn;
+    }
     c.gt += static_cast<long>(g.size()) - ignored_fn - ignored_tp;
     c.ignored_tp += ignored_tp;
     c.ignored_fn += ignored_fn;
     c.ignored_results += ignored_results;
   }
-  for (const auto& [id, tr] : trajectories) walkTrajectory(tr, c);
+  for (const auto& [id, tr] : trajectories) walkTrajectory(tr, c, per_frame);
   return c;
 }
 
-ClearMotCounts motChallengeClearMot(const MatchSequence& seq) {
+ClearMotCounts motChallengeClearMot(const MatchSequence& seq, std::vector<FrameCounts>* per_frame) {
   ClearMotCounts c;
   c.frames = static_cast<long>(seq.frames.size());
+  std::vector<FrameCounts> counts(seq.frames.size());
   const auto n = static_cast<std::size_t>(seq.num_gt_ids);
   std::vector<long> gt_count(n, 0), matched_count(n, 0), tracked_starts(n, 0);
   std::vector<int> last_match(n, -1);      // for ID switches: the last match, however long ago
   std::vector<int> previous_frame(n, -1);  // for matching: the match in the previous frame
-  for (const MatchFrame& frame : seq.frames) {
+  for (std::size_t t = 0; t < seq.frames.size(); ++t) {
+    const MatchFrame& frame = seq.frames[t];
     const auto& gt_ids = frame.gt_ids;
     const auto& tr_ids = frame.tracker_ids;
+    FrameCounts& here = counts[t];
     if (gt_ids.empty()) {
-      c.fp += static_cast<long>(tr_ids.size());
+      here.fp = static_cast<long>(tr_ids.size());
+      c.fp += here.fp;
       continue;
     }
     if (tr_ids.empty()) {
       // TrackEval keeps previous_frame across such a frame.
-      c.fn += static_cast<long>(gt_ids.size());
+      here.fn = static_cast<long>(gt_ids.size());
+      c.fn += here.fn;
       for (int g : gt_ids) ++gt_count[g];
       continue;
     }
@@ -209,17 +228,20 @@ ClearMotCounts motChallengeClearMot(const MatchSequence& seq) {
     std::fill(previous_frame.begin(), previous_frame.end(), -1);
     for (const auto& [i, j] : matches) {
       const int g = gt_ids[i], tr = tr_ids[j];
-      if (last_match[g] != -1 && last_match[g] != tr) ++c.id_switches;
+      if (last_match[g] != -1 && last_match[g] != tr) ++here.id_switches;
       last_match[g] = tr;
       previous_frame[g] = tr;
       ++matched_count[g];
       if (!was_tracked[g]) ++tracked_starts[g];
       c.iou_sum += sim(i, j);
     }
-    const long m = static_cast<long>(matches.size());
-    c.tp += m;
-    c.fn += static_cast<long>(gt_ids.size()) - m;
-    c.fp += static_cast<long>(tr_ids.size()) - m;
+    here.tp = static_cast<long>(matches.size());
+    here.fn = static_cast<long>(gt_ids.size()) - here.tp;
+    here.fp = static_cast<long>(tr_ids.size()) - here.tp;
+    c.tp += here.tp;
+    c.fn += here.fn;
+    c.fp += here.fp;
+    c.id_switches += here.id_switches;
   }
   for (std::size_t k = 0; k < n; ++k) {
     if (tracked_starts[k] > 0) c.fragmentations += tracked_starts[k] - 1;
@@ -237,6 +259,7 @@ ClearMotCounts motChallengeClearMot(const MatchSequence& seq) {
     }
   }
   c.gt = c.tp + c.fn;
+  if (per_frame) *per_frame = std::move(counts);
   return c;
 }
 

@@ -14,13 +14,14 @@ SequenceScores evaluateSequence(const SequenceBoxes& gt, const SequenceBoxes& re
   }
   SequenceScores s;
   s.name = gt.range.name;
+  s.first_frame = gt.range.first_frame;
   MatchSequence matching;
   if (options.convention == Convention::Kitti) {
-    s.clear = kittiClearMot(gt, results, options.kitti_class);
+    s.clear = kittiClearMot(gt, results, options.kitti_class, &s.per_frame);
     matching = trackEvalKittiFrames(gt, results, options.kitti_class);
   } else {
     matching = motChallengeFrames(gt, results, options.convention);
-    s.clear = motChallengeClearMot(matching);
+    s.clear = motChallengeClearMot(matching, &s.per_frame);
   }
   s.hota = hotaCounts(matching);
   s.identity = identityCounts(matching);

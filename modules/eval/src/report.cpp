@@ -141,7 +141,26 @@ std::string sequenceJson(const SequenceScores& s, const std::string& indent) {
     out += (i ? ",\n" : "\n") + in + "  " + jsonString(per_alpha[i].first) + ": " +
            jsonArray(per_alpha[i].second ? *per_alpha[i].second : alphas);
   }
-  return out + "\n" + in + "}\n" + indent + "}";
+  out += "\n" + in + "}";
+  if (!s.per_frame.empty()) {
+    const std::vector<std::pair<std::string, long FrameCounts::*>> fields = {{"tp", &FrameCounts::tp},
+                                                                             {"fp", &FrameCounts::fp},
+                                                                             {"fn", &FrameCounts::fn},
+                                                                             {"ids", &FrameCounts::id_switches}};
+    out += ",\n" + in + "\"per_frame\": {\n" + in + "  \"frame\": [";
+    for (std::size_t t = 0; t < s.per_frame.size(); ++t) {
+      out += (t ? ", " : "") + std::to_string(s.first_frame + static_cast<int>(t));
+    }
+    out += "]";
+    for (const auto& [key, member] : fields) {
+      out += ",\n" + in + "  " + jsonString(key) + ": [";
+      for (std::size_t t = 0; t < s.per_frame.size(); ++t)
+        out += (t ? ", " : "") + std::to_string(s.per_frame[t].*member);
+      out += "]";
+    }
+    out += "\n" + in + "}";
+  }
+  return out + "\n" + indent + "}";
 }
 
 std::string formatValue(double v, Kind kind) {

@@ -172,3 +172,39 @@ TEST(TudCampusReference, MotChallengeModeReproducesPyMotmetrics) {
 
 }  // namespace
 }  // namespace odamot::eval
+
+namespace odamot::eval {
+namespace {
+
+// One car tracked by id 7, then by id 8 from frame 2; a false positive in frame 3.
+void idChangeCase(SequenceBoxes& gt, SequenceBoxes& results) {
+  for (int f = 0; f < 4; ++f) {
+    testing::put(gt, f, 1, "car", 0, 0, 100, 100);
+    testing::put(results, f, f < 2 ? 7 : 8, "car", 2, 0, 100, 100);
+  }
+  testing::put(results, 3, 9, "car", 300, 0, 400, 100);
+}
+
+TEST(PerFrame, CountsPlaceTheSwitchInItsFrameInBothConventions) {
+  for (const Convention c : {Convention::Kitti, Convention::Mot15}) {
+    auto gt = testing::sequence(4), results = testing::sequence(4);
+    idChangeCase(gt, results);
+    EvaluationOptions options;
+    options.convention = c;
+    const SequenceScores s = evaluateSequence(gt, results, options);
+    ASSERT_EQ(s.per_frame.size(), 4u) << conventionName(c);
+    for (int f = 0; f < 4; ++f) {
+      EXPECT_EQ(s.per_frame[f].tp, 1) << conventionName(c) << " frame " << f;
+      EXPECT_EQ(s.per_frame[f].fn, 0);
+      EXPECT_EQ(s.per_frame[f].fp, f == 3 ? 1 : 0);
+      EXPECT_EQ(s.per_frame[f].id_switches, f == 2 ? 1 : 0);
+    }
+    EXPECT_EQ(s.clear.id_switches, 1);
+    const std::string json = toJson({"m", options, {s}, combineScores({s}, "combined")});
+    EXPECT_NE(json.find("\"per_frame\": {\n"), std::string::npos) << json;
+    EXPECT_NE(json.find("\"ids\": [0, 0, 1, 0]"), std::string::npos) << json;
+  }
+}
+
+}  // namespace
+}  // namespace odamot::eval

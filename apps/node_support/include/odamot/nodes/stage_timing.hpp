@@ -17,6 +17,7 @@ struct StageLatency {
   int frames = 0;     // frames with the output and all inputs in the log
   double mean_ms = 0;
   double max_ms = 0;
+  std::vector<double> samples_ms;  // every frame's latency, in frame order (for histograms)
 };
 
 struct ModuleCounts {

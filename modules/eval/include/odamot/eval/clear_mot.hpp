@@ -3,6 +3,8 @@
 // CLEAR MOT (Bernardin & Stiefelhagen 2008) in two conventions: the KITTI
 // devkit's (../shared/design/KITTI_EVAL.md) and TrackEval's MOTChallenge one.
 
+#include <vector>
+
 #include "odamot/eval/kitti.hpp"
 #include "odamot/eval/match_frames.hpp"
 #include "odamot/eval/sequence.hpp"
@@ -30,6 +32,16 @@ struct ClearMotCounts {
   ClearMotCounts& operator+=(const ClearMotCounts& o);
 };
 
+// The counts of one frame, for per-frame plots. KITTI's tp leaves out the
+// ignored true positives (unlike ClearMotCounts::tp), so that tp + fn is the
+// frame's ground truth that counts; an ID switch belongs to the frame it happens in.
+struct FrameCounts {
+  long tp = 0;
+  long fp = 0;
+  long fn = 0;
+  long id_switches = 0;
+};
+
 // Figures as fractions (FAR per frame); NaN where a denominator is zero.
 struct ClearMotFigures {
   double mota = 0, motp = 0, moda = 0, motal = 0;
@@ -45,12 +57,15 @@ ClearMotFigures clearMotFigures(const ClearMotCounts& c);
 // The KITTI devkit's CLEAR MOT for `cls` on one sequence: fresh gated
 // Hungarian matching on 1 - IoU every frame, the ignore rules for neighbour
 // classes, small and DontCare results and occluded or truncated ground truth,
-// and the per-trajectory ID switch / fragmentation walk.
-ClearMotCounts kittiClearMot(const SequenceBoxes& gt, const SequenceBoxes& results, KittiClass cls);
+// and the per-trajectory ID switch / fragmentation walk. `per_frame`, when
+// given, receives the counts of every frame.
+ClearMotCounts kittiClearMot(const SequenceBoxes& gt, const SequenceBoxes& results, KittiClass cls,
+                             std::vector<FrameCounts>* per_frame = nullptr);
 
 // TrackEval's CLEAR (py-motmetrics' convention): IoU >= 0.5, last frame's
 // matches preferred while still valid, an ID switch whenever a ground truth's
-// match differs from its previous match, even after a gap.
-ClearMotCounts motChallengeClearMot(const MatchSequence& seq);
+// match differs from its previous match, even after a gap. `per_frame`, when
+// given, receives the counts of every frame.
+ClearMotCounts motChallengeClearMot(const MatchSequence& seq, std::vector<FrameCounts>* per_frame = nullptr);
 
 }  // namespace odamot::eval

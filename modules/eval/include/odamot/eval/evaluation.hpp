@@ -22,6 +22,8 @@ struct EvaluationOptions {
 // The counts of one sequence, or summed over several.
 struct SequenceScores {
   std::string name;
+  int first_frame = 0;                 // the evaluator's number of per_frame[0]
+  std::vector<FrameCounts> per_frame;  // one sequence's frames; empty when combined
   ClearMotCounts clear;
   HotaCounts hota;
   IdentityCounts identity;

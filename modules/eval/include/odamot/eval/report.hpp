@@ -37,7 +37,10 @@ enum class TableStyle { Terminal, Markdown };
 // counts as integers, undefined values as "n/a".
 std::string formatTable(const std::vector<SummaryRow>& rows, TableStyle style);
 
-// Everything, deterministic: the same scores give the same bytes.
+// Everything, deterministic: the same scores give the same bytes. Each
+// sequence also carries "per_frame": {"frame": [...], "tp", "fp", "fn", "ids"}
+// (FrameCounts of every frame, numbered as the evaluator numbers them: KITTI's
+// own frames, MOTChallenge's minus 1), which scripts/plot_results.py plots.
 std::string toJson(const MethodScores& scores);
 // Writes toJson(scores); InputError when the file cannot be written.
 void writeJson(const std::string& path, const MethodScores& scores);
