@@ -3,6 +3,7 @@
 // Umbrella header of odamot::common.
 #include "odamot/common/assignment.hpp"
 #include "odamot/common/box.hpp"
+#include "odamot/common/checkpoint.hpp"
 #include "odamot/common/command_line.hpp"
 #include "odamot/common/config.hpp"
 #include "odamot/common/error.hpp"
