@@ -15,6 +15,7 @@ endif()
 option(ODAMOT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(ODAMOT_BUILD_TESTS "Build the unit and integration tests" ON)
 option(ODAMOT_BUILD_BENCHMARKS "Build the benchmarks" ON)
+option(ODAMOT_FUZZ "Build the libFuzzer targets (clang; its own build tree: ./odamot fuzz)" OFF)
 set(ODAMOT_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH
     "Read-only shared data (paper, KITTI, models); tests skip when it is absent")
 
@@ -26,6 +27,7 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio video
              ximgproc optflow saliency dpm dnn)
 find_package(yaml-cpp REQUIRED)
 find_package(Threads REQUIRED)
+find_package(ZLIB REQUIRED)
 find_package(LCM REQUIRED)
 find_package(Java 11 REQUIRED COMPONENTS Development)
 
@@ -55,6 +57,7 @@ endif()
 add_subdirectory(lcmtypes)
 add_subdirectory(modules)
 add_subdirectory(apps)
+add_subdirectory(fuzz)
 if(ODAMOT_BUILD_TESTS)
   add_subdirectory(tests)
 endif()

@@ -13,6 +13,14 @@ function(odamot_target_defaults target)
                                              -fno-sanitize-recover=undefined)
     target_link_options(${target} PRIVATE -fsanitize=address,undefined)
   endif()
+  if(ODAMOT_FUZZ)
+    # Coverage for libFuzzer in every library, ASan and UBSan to turn memory
+    # errors and undefined behaviour into findings (the fuzz targets add
+    # -fsanitize=fuzzer at link time).
+    target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize=vptr
+                                             -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+    target_link_options(${target} PRIVATE -fsanitize=address,undefined)
+  endif()
 endfunction()
 
 # odamot_add_module(<name> [SOURCES ...] [PUBLIC_DEPS ...] [PRIVATE_DEPS ...])
@@ -42,13 +50,14 @@ function(odamot_add_module name)
   endif()
 endfunction()
 
-# odamot_add_tests(<name> SOURCES ... [LIBS ...] [TIMEOUT s])
-# One gtest binary per module; every TEST is a ctest test.
+# odamot_add_tests(<name> SOURCES ... [LIBS ...] [TIMEOUT s] [LABELS label...])
+# One gtest binary per module; every TEST is a ctest test, with the given
+# ctest labels (ctest -L resume runs the tests labelled resume).
 function(odamot_add_tests name)
   if(NOT ODAMOT_BUILD_TESTS)
     return()
   endif()
-  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 300)
   endif()
@@ -57,9 +66,15 @@ function(odamot_add_tests name)
   target_link_libraries(${target} PRIVATE ${ARG_LIBS} odamot::test_support GTest::gtest GTest::gmock
                                           odamot_test_main)
   odamot_target_defaults(${target})
+  set(label_properties)
+  if(ARG_LABELS)
+    # gtest_discover_tests writes each property as one value: the list goes joined.
+    string(REPLACE ";" "\\;" labels "${ARG_LABELS}")
+    set(label_properties LABELS "${labels}")
+  endif()
   gtest_discover_tests(${target}
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
-    PROPERTIES TIMEOUT ${ARG_TIMEOUT}
+    PROPERTIES TIMEOUT ${ARG_TIMEOUT} ${label_properties}
     DISCOVERY_TIMEOUT 60)
 endfunction()
 

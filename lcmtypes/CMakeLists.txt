@@ -13,5 +13,7 @@ add_library(odamot::lcmtypes ALIAS odamot_lcmtypes)
 odamot_add_tests(lcmtypes
   SOURCES tests/roundtrip_test.cpp
   LIBS odamot::lcmtypes)
-target_compile_definitions(test_lcmtypes PRIVATE
-  ODAMOT_FINGERPRINTS_FILE="${CMAKE_CURRENT_SOURCE_DIR}/fingerprints.txt")
+if(TARGET test_lcmtypes)
+  target_compile_definitions(test_lcmtypes PRIVATE
+    ODAMOT_FINGERPRINTS_FILE="${CMAKE_CURRENT_SOURCE_DIR}/fingerprints.txt")
+endif()

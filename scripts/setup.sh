@@ -3,8 +3,14 @@
 # then configures and builds with CMake and Ninja. Idempotent: with nothing
 # changed it installs nothing and rebuilds nothing.
 #   scripts/setup.sh [build-dir] [extra cmake args...]
+#   scripts/setup.sh --deps-only        (install, do not build)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+deps_only=false
+if [ "${1:-}" = "--deps-only" ]; then
+  deps_only=true
+  shift
+fi
 build="${1:-$root/build}"
 shift || true
 
@@ -60,6 +66,11 @@ configure_and_build() {
   [ -f "$pth" ] && [ "$(cat "$pth")" = "$want" ] || echo "$want" > "$pth"
 }
 
+if $deps_only; then
+  install_apt
+  install_venv
+  exit 0
+fi
 # ./odamot skips the setup while no file of the checkout is newer than this
 # stamp; it takes the time the setup started, so a file edited during the
 # build still counts as changed.

@@ -1,6 +1,7 @@
 #include "odamot/detector/dpm_import.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 
 #include <opencv2/core.hpp>
@@ -10,6 +11,10 @@
 
 namespace odamot::detector {
 namespace {
+
+// More values than any root filter has (INRIA's are 15 x 5 x 32); a file
+// announcing more is refused before anything is allocated for it.
+constexpr int64_t kMaxFilterValues = 1 << 20;
 
 class DpmReader {
  public:
@@ -58,9 +63,27 @@ class DpmReader {
 
   cv::Mat matrix(const std::string& sequence, size_t index) const {
     const std::string name = sequence + "[" + std::to_string(index) + "]";
+    const cv::FileNode n = node(sequence)[static_cast<int>(index)];
+    // Checked before OpenCV reads it: cv::FileStorage allocates rows x cols x
+    // channels as the file says, whatever the data holds.
+    if (!n.isMap() || !n["rows"].isInt() || !n["cols"].isInt() || !n["dt"].isString() || !n["data"].isSeq()) {
+      throw error(name, "expected an opencv-matrix (rows, cols, dt, data)");
+    }
+    const int64_t rows = static_cast<int>(n["rows"]), cols = static_cast<int>(n["cols"]);
+    const std::string type = static_cast<std::string>(n["dt"]);
+    if (type != "d" && type != "f")
+      throw error(name, "element type '" + type + "', expected d or f (one real channel)");
+    if (rows <= 0 || cols <= 0 || rows * cols > kMaxFilterValues) {
+      throw error(name, std::to_string(rows) + " x " + std::to_string(cols) + " values, expected 1 to " +
+                            std::to_string(kMaxFilterValues));
+    }
+    if (static_cast<int64_t>(n["data"].size()) != rows * cols) {
+      throw error(name,
+                  std::to_string(n["data"].size()) + " values in data, rows x cols is " + std::to_string(rows * cols));
+    }
     cv::Mat m;
     try {
-      node(sequence)[static_cast<int>(index)] >> m;
+      n >> m;
     } catch (const cv::Exception& e) {
       throw error(name, "not an opencv-matrix: " + e.msg);
     }
@@ -129,7 +152,11 @@ DpmImport importDpmModel(const std::string& path, const std::string& category) {
     out.model.components.push_back(std::move(model));
   }
   if (!reader.node("NumParts").empty()) {
-    for (const double parts : reader.reals("NumParts")) out.parts_ignored.push_back(static_cast<int>(parts));
+    for (const double parts : reader.reals("NumParts")) {
+      if (!(parts >= 0 && parts <= 1e6))
+        throw reader.error("NumParts", "expected part counts, got " + std::to_string(parts));
+      out.parts_ignored.push_back(static_cast<int>(parts));
+    }
   }
   return out;
 }

@@ -1,0 +1,134 @@
+// odamot-fuzz-seeds OUT PROFILE VIDEO: writes seed inputs made from real data
+// for the fuzz targets whose inputs are not plain files: the messages of two
+// real frames (VIDEO's first frames, scaled down) through the real stages of
+// PROFILE, their PNG and JPEG images, the INRIA model of PROFILE in our model
+// file format, and a checkpoint. scripts/fuzz.sh adds the plain files
+// (profiles, labels, MOT files, DPM models) itself.
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "odamot/common/checkpoint.hpp"
+#include "odamot/control_t.hpp"
+#include "odamot/module_status_t.hpp"
+#include "odamot/detector/dpm_import.hpp"
+#include "odamot/detector/model_file.hpp"
+#include "odamot/nodes/conversions.hpp"
+#include "odamot/pipeline/params.hpp"
+#include "odamot/pipeline/stages.hpp"
+#include "odamot/transport/message_codec.hpp"
+
+namespace fs = std::filesystem;
+using namespace odamot;
+
+namespace {
+
+void write(const fs::path& file, const std::vector<uint8_t>& bytes) {
+  fs::create_directories(file.parent_path());
+  std::ofstream(file, std::ios::binary)
+      .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+}
+
+// A message seed of lcm_messages_fuzzer: the type's selector byte, then the payload.
+template <class Msg>
+void message(const fs::path& dir, const std::string& name, uint8_t selector, const Msg& msg) {
+  std::vector<uint8_t> bytes{selector};
+  const std::vector<uint8_t> payload = transport::encodeMessage(msg);
+  bytes.insert(bytes.end(), payload.begin(), payload.end());
+  write(dir / "lcm_messages" / name, bytes);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 4) {
+    std::fprintf(stderr, "usage: odamot-fuzz-seeds OUT PROFILE VIDEO\n");
+    return 2;
+  }
+  try {
+    const fs::path out = argv[1];
+    const pipeline::PipelineParams params = pipeline::PipelineParams::load(argv[2]);
+    cv::VideoCapture video(argv[3]);
+    std::vector<cv::Mat> frames(2);
+    for (cv::Mat& f : frames) {
+      cv::Mat full;
+      if (!video.read(full)) throw std::runtime_error(std::string("cannot read two frames of ") + argv[3]);
+      cv::resize(full, f, cv::Size(160, 120), 0, 0, cv::INTER_AREA);
+    }
+
+    pipeline::FeatureStage features(params.features, params.detector);
+    pipeline::FlowStage flow(params.flow);
+    pipeline::TrackerStage tracker(params);
+    pipeline::LearnerStage learner(params);
+    pipeline::ModelFrame models = learner.initialModels("vtest");
+    for (int t = 0; t < 2; ++t) {
+      const FrameHeader header{t * 100000, "vtest", t};
+      image_t image;
+      image.header = nodes::toMessage(header);
+      image.width = frames[t].cols;
+      image.height = frames[t].rows;
+      for (const auto& [ext, encoding] : {std::pair{".png", image_t::ENCODING_PNG}, {".jpg", image_t::ENCODING_JPEG}}) {
+        std::vector<uint8_t> bytes;
+        cv::imencode(ext, frames[t], bytes);
+        write(out / "image_payload" / ("frame" + std::to_string(t) + ext), bytes);
+        image.encoding = encoding;
+        image.data = bytes;
+        image.size = static_cast<int32_t>(bytes.size());
+        message(out, "image" + std::to_string(t) + ext, 0, image);
+      }
+      const pipeline::FeatureFrame f = features.process(header, frames[t]);
+      const pipeline::FlowFrame fl = flow.process(header, frames[t]);
+      const pipeline::TrackFrame tracks = tracker.process(f, fl, models);
+      models = learner.process(f, tracks);
+      const std::string n = std::to_string(t);
+      message(out, "features" + n, 1, nodes::toMessage(f));
+      message(out, "flow" + n, 2, nodes::toMessage(fl, frames[t].size()));
+      message(out, "tracks" + n, 3, nodes::toTrackList(tracks));
+      message(out, "samples" + n, 4, nodes::toSampleSet(tracks));
+      message(out, "models" + n, 5, nodes::toMessage(models));
+    }
+    module_status_t status;
+    status.header = nodes::toMessage(FrameHeader{100000, "vtest", 1});
+    status.module = "tracker";
+    status.state = module_status_t::STATE_RUNNING;
+    status.last_error = "frame 1: IMAGE truncated: no EOI marker in the 5000 bytes";
+    message(out, "status", 6, status);
+    control_t control;
+    control.header = status.header;
+    control.kind = control_t::KIND_ACK;
+    control.sender = "learner";
+    message(out, "control", 7, control);
+    message(out, "header", 8, status.header);
+
+    // A JPEG cut short, as a camera or a full disk leaves it.
+    std::vector<uint8_t> jpeg;
+    cv::imencode(".jpg", frames[0], jpeg);
+    jpeg.resize(jpeg.size() / 2);
+    write(out / "image_payload" / "truncated.jpg", jpeg);
+
+    const detector::CategoryModel model =
+        detector::importDpmModel(params.detector.model, params.detector.category).model;
+    const fs::path model_file = out / "model_file" / "inria.yaml";
+    fs::create_directories(model_file.parent_path());
+    detector::saveModelFile(model_file.string(), model);
+
+    CheckpointWriter payload;
+    payload.f64s(model.components.front().weights.data(), 64);
+    payload.str(model.category);
+    payload.i32(3);
+    payload.bytes({1, 2, 3, 4});
+    payload.u64(42);
+    write(out / "checkpoint" / "state.ckpt", encodeCheckpoint({"tracker", 0x5eed, "vtest", 1}, payload.payload()));
+    std::printf("odamot-fuzz-seeds: seeds in %s\n", out.c_str());
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "odamot-fuzz-seeds: %s\n", e.what());
+    return 1;
+  }
+}
