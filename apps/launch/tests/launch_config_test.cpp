@@ -40,6 +40,21 @@ TEST(LaunchConfig, ShippedProfilesLoadWithTheirVariablesExpanded) {
   }
 }
 
+TEST(LaunchConfig, TheTwoHostProfilesTogetherRunTheWholeSetOnATtl1Url) {
+  std::vector<std::string> names;
+  for (const char* name : {"host-tracking", "host-camera"}) {
+    const std::string path = std::string(ODAMOT_SOURCE_DIR) + "/config/launch/" + name + ".yaml";
+    const LaunchConfig c = LaunchConfig::load(path, {}, kBuiltins);
+    EXPECT_THAT(c.url, HasSubstr("ttl=1")) << name;
+    for (const ProcessSpec& p : c.processes) {
+      names.push_back(p.name);
+      EXPECT_THAT(p.command, ::testing::Contains(c.url)) << name << ": " << p.name;
+      for (const std::string& arg : p.command) EXPECT_EQ(arg.find("${"), std::string::npos) << p.name << ": " << arg;
+    }
+  }
+  EXPECT_THAT(names, ::testing::UnorderedElementsAre("features", "flow", "tracker", "learner", "player"));
+}
+
 TEST(LaunchConfig, CommandLineUrlAndPrefixWin) {
   auto builtins = kBuiltins;
   builtins["url"] = "udpm://239.255.76.67:9999?ttl=0";
