@@ -1,6 +1,7 @@
 // odamot-flow: IMAGE(t-1), IMAGE(t) -> FLOW(t), the dense optical flow of each
 // frame from the previous one (pipeline::FlowStage keeps the previous image).
 #include <optional>
+#include <string>
 
 #include "odamot/nodes/conversions.hpp"
 #include "odamot/nodes/node_main.hpp"
@@ -20,7 +21,9 @@ int main(int argc, char** argv) {
         // no previous image of t-1 and sends an empty flow, as for a first frame.
         Stage frames(node, {{{channels::kImage, 0, {}}}}, setup.inputs, [&](const Stage::Frame& frame) {
           const image_t& image = *std::get<0>(frame.inputs);
-          const cv::Mat bgr = nodes::decodeImage(image);
+          std::string damage;
+          const cv::Mat bgr = nodes::decodeImage(image, &damage);
+          if (!damage.empty()) node.countCorruptFrame(image.header, "IMAGE " + damage + "; processed as decoded");
           last = nodes::toMessage(stage.process(nodes::toFrameHeader(image.header), bgr), bgr.size());
           node.publish(channels::kFlow, *last);
         });

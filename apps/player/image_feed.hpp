@@ -1,5 +1,6 @@
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -29,7 +30,13 @@ void encodeImage(const cv::Mat& bgr, const ImageEncodingParams& params, image_t&
 // Headers are the source's: frame index and index / fps (or the logged ones).
 class ImageFeed {
  public:
+  // Told about a frame whose image is truncated or corrupt (io::inspectEncodedImage):
+  // `skipped` when the source's corrupt_frames policy left it out, else it is
+  // given as decoded. Called from next(), before it returns.
+  using DamageHandler = std::function<void(const header_t& frame, const std::string& what, bool skipped)>;
+
   virtual ~ImageFeed() = default;
+  void onDamage(DamageHandler handler) { on_damage_ = std::move(handler); }
   // Sequence name, the header.sequence of every image.
   virtual const std::string& sequence() const = 0;
   // Frames in the feed; -1 if unknown before the end (an LCM log).
@@ -37,7 +44,21 @@ class ImageFeed {
   // The next image in frame order, ready to publish; false after the last.
   // Throws InputError naming the file for a corrupt frame or log event.
   virtual bool next(image_t& msg) = 0;
+
+ protected:
+  void reportDamage(const header_t& frame, const std::string& what, bool skipped) const {
+    if (on_damage_) on_damage_(frame, what, skipped);
+  }
+
+ private:
+  DamageHandler on_damage_;
 };
+
+// Plays the feeds that `open` makes one after the other, `passes` times (0:
+// without end), with frame numbers and timestamps that keep rising: pass k's
+// frame f goes out as frame f + k x (frames of a pass), its time shifted
+// alike, so the stages see one long sequence (the soak test's source).
+std::unique_ptr<ImageFeed> loopImageFeed(std::function<std::unique_ptr<ImageFeed>()> open, int passes);
 
 // True if `path` is an LCM log file (it starts with LCM's event sync word).
 bool isLcmLog(const std::string& path);

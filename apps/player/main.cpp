@@ -33,6 +33,11 @@ const char* const kUsage = R"(usage: odamot-player --source PATH [options]
   --jpeg-quality Q     JPEG quality 1..100 (95)
   --fps F              frame rate for sources without one (image folders)
   --max-frames N       play the first N frames only
+  --loop N             play the source N times (0: without end), frame numbers
+                       and timestamps rising across passes (default 1)
+  --corrupt-frames P   a truncated or corrupt image file: decode (publish it as
+                       decoded, default) or skip (leave it out); either way a
+                       warning names it and STATUS counts it (corrupt_frames)
   --url URL            LCM URL (default: $LCM_DEFAULT_URL, else the ODAMOT default)
   --prefix P           channel name prefix
   --log-channel CH     channel of the images in an LCM log (IMAGE)
@@ -86,6 +91,7 @@ struct Options {
   odamot::transport::TransportParams transport;
   odamot::io::SequenceSourceParams sequence;
   odamot::player::ImageEncodingParams encoding;
+  int loop = 1;
 };
 
 Options parse(int argc, char** argv) {
@@ -148,6 +154,14 @@ Options parse(int argc, char** argv) {
       o.sequence.fps = toDouble(flag, value);
     } else if (flag == "--max-frames") {
       o.sequence.max_frames = toInt(flag, value);
+    } else if (flag == "--loop") {
+      o.loop = toInt(flag, value);
+      if (o.loop < 0) throw ConfigError("option --loop: expected N >= 0 passes (0: without end), got '" + value + "'");
+    } else if (flag == "--corrupt-frames") {
+      if (value != "decode" && value != "skip") {
+        throw ConfigError("option --corrupt-frames: expected decode or skip, got '" + value + "'");
+      }
+      o.sequence.corrupt_frames = value;
     } else if (flag == "--url") {
       o.transport.url = value;
     } else if (flag == "--prefix") {
@@ -176,8 +190,12 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    auto feed =
-        odamot::player::openImageFeed(options.source, options.sequence, options.encoding, options.player.log_channel);
+    auto feed = odamot::player::loopImageFeed(
+        [&] {
+          return odamot::player::openImageFeed(options.source, options.sequence, options.encoding,
+                                               options.player.log_channel);
+        },
+        options.loop);
     // Acknowledgements of any other sequence are errors, not pacing.
     options.transport.sequence = feed->sequence();
     odamot::transport::Node node("player", options.transport);

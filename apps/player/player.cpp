@@ -60,6 +60,16 @@ Player::Player(transport::Node& node, ImageFeed& feed, PlayerParams params)
                                [this](const model_set_t& models) { acknowledge(models.header.frame); });
   node_.subscribe<module_status_t>(channels::kStatus,
                                    [this](const module_status_t& s) { module_states_[s.module] = s.state; });
+  feed_.onDamage(
+      [this](const header_t& frame, const std::string& what, bool skipped) { onDamage(frame, what, skipped); });
+}
+
+void Player::onDamage(const header_t& frame, const std::string& what, bool skipped) {
+  node_.countCorruptFrame(frame, what + (skipped ? "; skipped" : "; published as decoded"));
+  if (skipped) {
+    node_.sendFrameSkipped(frame);
+    if (params_.mode != "realtime") skipped_[frame.frame] = frame;
+  }
 }
 
 void Player::acknowledge(int frame) {
@@ -68,6 +78,7 @@ void Player::acknowledge(int frame) {
     ++summary_.acknowledged;
     it = in_flight_.erase(it);
   }
+  skipped_.erase(skipped_.begin(), skipped_.upper_bound(frame));
 }
 
 bool Player::waitForModules(int8_t state, const char* what, const std::function<void()>& tick) {
@@ -156,6 +167,7 @@ bool Player::resendLateFrames(int64_t& wait_us) {
       ++summary_.resends;
       std::fprintf(stderr, "player: no acknowledgement of frame %d after %d ms, re-sending (%d of %d)\n", frame,
                    params_.ack_timeout_ms, f.resends, params_.max_resends);
+      for (const auto& [skipped_frame, header] : skipped_) node_.sendFrameSkipped(header);
       node_.publish(channels::kImage, f.msg);
       f.sent_us = now;
     }

@@ -73,6 +73,7 @@ class Player {
   bool waitForModules(int8_t state, const char* what, const std::function<void()>& tick);
   void acknowledge(int frame);
   void publishFrame(const image_t& msg);
+  void onDamage(const header_t& frame, const std::string& what, bool skipped);
   void printProgress(bool force);
 
   // One turn of the play loop: publish what is due and say how long to wait
@@ -93,6 +94,10 @@ class Player {
   ImageFeed& feed_;
   PlayerParams params_;
   std::map<int, InFlight> in_flight_;
+  // Frames left out (corrupt images, skip policy) and not yet passed by an
+  // acknowledgement: their FRAME_SKIPPED goes out again with every re-send,
+  // since a lost one would leave the stages waiting for the frame.
+  std::map<int, header_t> skipped_;
   std::map<std::string, int8_t> module_states_;
   PlayerSummary summary_;
   int64_t start_us_ = 0;

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 #include <string>
 
 #include <opencv2/core.hpp>
@@ -31,21 +32,26 @@ struct Options {
   std::string mode;
   std::string out = "logs/run";
   int max_frames = -1;
+  std::string corrupt_frames = "decode";
   std::vector<std::string> overrides;
 };
 
 void usage(std::ostream& os) {
   os << "usage: odamot-run --source <KITTI image_02/SSSS dir | MOT sequence dir | video> [--config FILE]\n"
-        "                  [--mode odamot|cit|cft|sort] [--out DIR] [--max-frames N] [--set key=value]...\n"
+        "                  [--mode odamot|cit|cft|sort] [--out DIR] [--max-frames N] [--corrupt-frames decode|skip]\n"
+        "                  [--set key=value]...\n"
         "Runs features, flow, tracker and learner in memory; writes <out>/<sequence>.txt (KITTI result\n"
         "format, or MOTChallenge format for MOT sources) and, when ground truth is found next to the\n"
         "source, <out>/<sequence>.json with the evaluation (the same as odamot-eval's on these files,\n"
         "with its --max-frames when given here), printed as a table.\n"
-        "--set overrides one config key, e.g. --set detector.model=car.yaml --set tracker.odamot.seed=2.\n";
+        "--set overrides one config key, e.g. --set detector.model=car.yaml --set tracker.odamot.seed=2.\n"
+        "--corrupt-frames: a truncated or corrupt image file is processed as decoded (default) or skipped;\n"
+        "either way a warning names it.\n";
 }
 
 Options parse(int argc, char** argv) {
-  const odamot::CommandLine cl(argc, argv, 1, {"config", "source", "mode", "out", "max-frames", "set"}, {"help"});
+  const odamot::CommandLine cl(argc, argv, 1,
+                               {"config", "source", "mode", "out", "max-frames", "corrupt-frames", "set"}, {"help"});
   if (cl.flag("help")) {
     usage(std::cout);
     std::exit(0);
@@ -56,6 +62,10 @@ Options parse(int argc, char** argv) {
   o.mode = cl.get("mode");
   o.out = cl.get("out", o.out);
   o.max_frames = cl.integer("max-frames", o.max_frames);
+  o.corrupt_frames = cl.get("corrupt-frames", o.corrupt_frames);
+  if (o.corrupt_frames != "decode" && o.corrupt_frames != "skip") {
+    throw odamot::ConfigError("--corrupt-frames: expected decode or skip, got '" + o.corrupt_frames + "'");
+  }
   o.overrides = cl.all("set");
   return o;
 }
@@ -87,6 +97,30 @@ class Progress {
   Clock::time_point start_;
 };
 
+// Warns on stderr about every damaged frame of the source it wraps.
+class DamageReporter : public odamot::io::SequenceSource {
+ public:
+  explicit DamageReporter(std::unique_ptr<odamot::io::SequenceSource> source) : source_(std::move(source)) {}
+  const std::string& name() const override { return source_->name(); }
+  double fps() const override { return source_->fps(); }
+  cv::Size size() const override { return source_->size(); }
+  int frameCount() const override { return source_->frameCount(); }
+  bool next(odamot::io::Frame& frame) override {
+    if (!source_->next(frame)) return false;
+    for (const auto& [index, what] : frame.skipped_before) {
+      std::fprintf(stderr, "odamot-run: warning: frame %d: %s; skipped\n", index, what.c_str());
+    }
+    if (!frame.damage.empty()) {
+      std::fprintf(stderr, "odamot-run: warning: frame %d: %s; processed as decoded\n", frame.index,
+                   frame.damage.c_str());
+    }
+    return true;
+  }
+
+ private:
+  std::unique_ptr<odamot::io::SequenceSource> source_;
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -99,8 +133,9 @@ int main(int argc, char** argv) {
 
     io::SequenceSourceParams source_params;
     source_params.max_frames = opt.max_frames;
+    source_params.corrupt_frames = opt.corrupt_frames;
     const io::SourceKind kind = io::detectSourceKind(opt.source);
-    auto source = io::openSequence(opt.source, source_params);
+    auto source = std::make_unique<DamageReporter>(io::openSequence(opt.source, source_params));
     std::filesystem::create_directories(opt.out);
     const std::string result_file = (std::filesystem::path(opt.out) / (source->name() + ".txt")).string();
 

@@ -59,12 +59,25 @@ class TrackerNode {
 
 int runInOrder(transport::Node& node, const nodes::NodeSetup& setup) {
   TrackerNode tracker(node, setup);
+  // The models of the frames before: after a frame the player skipped (a
+  // corrupt image), MODELS(t-1) never comes, and frame t uses the newest
+  // models before it, as odamot-run does.
+  std::map<int, model_set_t> earlier;
   using Stage = transport::FrameStage<features_t, flow_t, model_set_t>;
   Stage frames(node, {{{channels::kFeatures, 0, {}}, {channels::kFlow, 0, {}}, {channels::kModels, -1, {}}}},
                setup.inputs, [&](const Stage::Frame& frame) {
                  const auto& [features, flow, models] = frame.inputs;
-                 tracker.process(*features, *flow, models ? &*models : nullptr);
+                 const model_set_t* used = models ? &*models : nullptr;
+                 if (!used && frame.frame > setup.inputs.first_frame) {
+                   const auto before = earlier.lower_bound(frame.frame);
+                   if (before != earlier.begin()) used = &std::prev(before)->second;
+                 }
+                 tracker.process(*features, *flow, used);
                });
+  frames.tapInput<2>([&](const model_set_t& m) {
+    earlier[m.header.frame] = m;
+    while (earlier.size() > 4) earlier.erase(earlier.begin());
+  });
   frames.onRepeat([&](int frame) { tracker.republish(frame); });
   return node.run();
 }

@@ -21,7 +21,7 @@ grace_period_s: 5
 
 variables:
   # The variables of this profile.
-  names: [config, mode, source, max_frames, speed]
+  names: [config, mode, source, max_frames, speed, loop]
   # The pipeline profile every node reads.
   config: ${root}/config/fast.yaml
   # Tracker variant odamot, cit, cft or sort; "": the profile's own `mode`.
@@ -33,6 +33,8 @@ variables:
   max_frames: "-1"
   # Real-time speed factor of the player.
   speed: "1"
+  # Passes over the source (0: without end, frame numbers rising; the soak).
+  loop: "1"
 
 logger:
   # Record the output channels into ${run_dir}/outputs.lcmlog.
@@ -65,7 +67,7 @@ processes:
     required: true
   player:
     # Starts once the four stages report RUNNING, ends when they report FINISHED.
-    command: [odamot-player, --source, "${source}", --mode, realtime, --speed, "${speed}", --max-frames, "${max_frames}",
+    command: [odamot-player, --source, "${source}", --mode, realtime, --speed, "${speed}", --max-frames, "${max_frames}", --loop, "${loop}",
               --url, "${url}", --prefix, "${prefix}", --wait-for, "features,flow,tracker,learner"]
     # Environment entries NAME=value added to the launcher's.
     env: []

@@ -1,3 +1,3 @@
 odamot_add_module(io
   PUBLIC_DEPS odamot::common ${OpenCV_LIBS}
-  PRIVATE_DEPS Threads::Threads)
+  PRIVATE_DEPS Threads::Threads ZLIB::ZLIB)

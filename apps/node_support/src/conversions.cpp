@@ -7,6 +7,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "odamot/common/error.hpp"
+#include "odamot/io/encoded_image.hpp"
 #include "odamot/transport/message_codec.hpp"
 
 namespace odamot::nodes {
@@ -348,7 +350,8 @@ void requireCompatible(const pipeline::ModelFrame& frame, const features::Featur
   for (const auto& [id, m] : frame.models.targets) check(m, "target " + std::to_string(id));
 }
 
-cv::Mat decodeImage(const image_t& msg) {
+cv::Mat decodeImage(const image_t& msg, std::string* damage) {
+  if (damage != nullptr) damage->clear();
   cv::Mat bgr;
   switch (msg.encoding) {
     case image_t::ENCODING_GRAY:
@@ -358,16 +361,18 @@ cv::Mat decodeImage(const image_t& msg) {
     case image_t::ENCODING_BGR:
       bgr = cv::Mat(msg.height, msg.width, CV_8UC3, const_cast<uint8_t*>(msg.data.data())).clone();
       break;
-    default:
-      bgr = cv::imdecode(msg.data, cv::IMREAD_COLOR);
-      if (bgr.empty()) {
-        throw MessageError("field data: " + std::to_string(msg.data.size()) + " bytes of " +
-                           (msg.encoding == image_t::ENCODING_PNG ? "PNG" : "JPEG") + " do not decode");
+    default: {
+      // Checked before OpenCV sees the bytes: the header's size must be the
+      // message's, and a truncated or corrupt file is named, not decoded silently.
+      const io::EncodedImageInfo info = io::inspectEncodedImage(msg.data.data(), msg.data.size());
+      try {
+        bgr = io::decodeEncodedImage(msg.data.data(), msg.data.size(), info, "field data",
+                                     cv::Size(msg.width, msg.height));
+      } catch (const InputError& e) {
+        throw MessageError(e.what());
       }
-  }
-  if (bgr.cols != msg.width || bgr.rows != msg.height) {
-    throw MessageError("field data: decodes to " + std::to_string(bgr.cols) + " x " + std::to_string(bgr.rows) +
-                       ", but width x height is " + std::to_string(msg.width) + " x " + std::to_string(msg.height));
+      if (damage != nullptr) *damage = info.damage;
+    }
   }
   return bgr;
 }

@@ -229,10 +229,29 @@ TEST(Conversions, ImagesDecodeFromEveryEncoding) {
   cv::imencode(".png", bgr(cv::Rect(0, 0, 64, 48)), msg.data);
   msg.size = static_cast<int32_t>(msg.data.size());
   EXPECT_THAT([&] { decodeImage(msg); },
-              ::testing::ThrowsMessage<transport::MessageError>(HasSubstr("decodes to 64 x 48")));
+              ::testing::ThrowsMessage<transport::MessageError>(HasSubstr("gives 64 x 48, expected")));
+  cv::imencode(".png", bgr, msg.data);
   msg.data.resize(40);
   msg.size = 40;
-  EXPECT_THAT([&] { decodeImage(msg); }, ::testing::ThrowsMessage<transport::MessageError>(HasSubstr("do not decode")));
+  EXPECT_THAT([&] { decodeImage(msg); },
+              ::testing::ThrowsMessage<transport::MessageError>(HasSubstr("cannot decode the PNG bytes")));
+}
+
+TEST(Conversions, ATruncatedJpegDecodesAndItsDamageIsReported) {
+  const cv::Mat bgr = texturedImage(0);
+  image_t msg;
+  msg.header = toMessage(kHeader);
+  msg.width = bgr.cols;
+  msg.height = bgr.rows;
+  msg.encoding = image_t::ENCODING_JPEG;
+  cv::imencode(".jpg", bgr, msg.data);
+  std::string damage = "stale";
+  EXPECT_EQ(decodeImage(msg, &damage).size(), bgr.size());
+  EXPECT_EQ(damage, "");
+  msg.data.resize(msg.data.size() / 2);
+  msg.size = static_cast<int32_t>(msg.data.size());
+  EXPECT_EQ(decodeImage(msg, &damage).size(), bgr.size());
+  EXPECT_THAT(damage, HasSubstr("truncated: no EOI marker"));
 }
 
 }  // namespace

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <map>
 #include <utility>
 #include <vector>
@@ -15,6 +17,7 @@
 #include "odamot/common/config.hpp"
 #include "odamot/common/error.hpp"
 #include "odamot/common/header.hpp"
+#include "odamot/io/encoded_image.hpp"
 #include "odamot/io/mot_format.hpp"
 
 namespace odamot::io {
@@ -68,12 +71,20 @@ std::string missingRanges(const std::map<int, fs::path>& present, int first, int
   return text + " (" + std::to_string(missing) + " missing)";
 }
 
-cv::Mat decodeImage(const fs::path& file) {
+// The image of `file`, with what inspectEncodedImage found wrong with it.
+struct DecodedFile {
+  cv::Mat image;
+  std::string damage;
+};
+
+DecodedFile decodeImage(const fs::path& file) {
   std::error_code ec;
   if (!fs::is_regular_file(file, ec)) throw InputError(file.string(), 0, "image file not found");
-  cv::Mat image = cv::imread(file.string(), cv::IMREAD_COLOR);
-  if (image.empty()) throw InputError(file.string(), 0, "cannot decode image (unreadable, corrupt or not an image)");
-  return image;
+  std::ifstream in(file, std::ios::binary);
+  const std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (!in.good() && !in.eof()) throw InputError(file.string(), 0, "cannot read the image file");
+  const EncodedImageInfo info = inspectEncodedImage(bytes.data(), bytes.size());
+  return {decodeEncodedImage(bytes.data(), bytes.size(), info, file.string()), info.damage};
 }
 
 void requireFolder(const std::string& dir, const std::string& what) {
@@ -133,11 +144,11 @@ int limitedCount(int count, const SequenceSourceParams& params) {
 class ImageFolderSource : public SequenceSource {
  public:
   ImageFolderSource(std::string name, double fps, std::vector<fs::path> files, const SequenceSourceParams& params)
-      : name_(std::move(name)), fps_(fps), files_(std::move(files)) {
+      : name_(std::move(name)), fps_(fps), files_(std::move(files)), skip_damaged_(params.corrupt_frames == "skip") {
     files_.resize(static_cast<std::size_t>(limitedCount(static_cast<int>(files_.size()), params)));
     if (!files_.empty()) {
       first_image_ = decodeImage(files_.front());
-      size_ = first_image_.size();
+      size_ = first_image_.image.size();
     }
   }
 
@@ -147,9 +158,17 @@ class ImageFolderSource : public SequenceSource {
   int frameCount() const override { return static_cast<int>(files_.size()); }
 
   bool next(Frame& frame) override {
-    if (next_ >= files_.size()) return false;
+    frame.skipped_before.clear();
+    DecodedFile decoded;
+    while (true) {
+      if (next_ >= files_.size()) return false;
+      decoded = next_ == 0 ? std::exchange(first_image_, DecodedFile()) : decodeImage(files_[next_]);
+      if (decoded.damage.empty() || !skip_damaged_) break;
+      frame.skipped_before.emplace_back(static_cast<int>(next_), files_[next_].string() + ": " + decoded.damage);
+      ++next_;
+    }
     const fs::path& file = files_[next_];
-    cv::Mat image = next_ == 0 ? std::exchange(first_image_, cv::Mat()) : decodeImage(file);
+    cv::Mat& image = decoded.image;
     if (image.size() != size_) {
       throw InputError(file.string(), 0,
                        "image is " + sizeText(image.size()) + ", expected " + sizeText(size_) + " like " +
@@ -158,6 +177,7 @@ class ImageFolderSource : public SequenceSource {
     frame.index = static_cast<int>(next_);
     frame.utime = frameTimestampUs(frame.index, fps_);
     frame.image = std::move(image);
+    frame.damage = decoded.damage.empty() ? std::string() : file.string() + ": " + decoded.damage;
     ++next_;
     return true;
   }
@@ -167,8 +187,9 @@ class ImageFolderSource : public SequenceSource {
   double fps_;
   std::vector<fs::path> files_;
   cv::Size size_;
-  cv::Mat first_image_;  // decoded at opening to learn the size
+  DecodedFile first_image_;  // decoded at opening to learn the size
   std::size_t next_ = 0;
+  bool skip_damaged_ = false;
 };
 
 class VideoFileSource : public SequenceSource {
@@ -213,6 +234,8 @@ class VideoFileSource : public SequenceSource {
     frame.index = index_;
     frame.utime = frameTimestampUs(index_, fps_);
     frame.image = std::move(image);
+    frame.damage.clear();  // FFmpeg conceals damage in a video stream; none is reported
+    frame.skipped_before.clear();
     ++index_;
     return true;
   }
@@ -242,6 +265,7 @@ SequenceSourceParams SequenceSourceParams::fromConfig(const ConfigSection& secti
   SequenceSourceParams p;
   section.read("fps", p.fps, Range<double>{0.0, 1000.0});
   section.read("max_frames", p.max_frames, Range<int>{-1, 100000000});
+  section.read("corrupt_frames", p.corrupt_frames, {"decode", "skip"});
   section.finish();
   return p;
 }

@@ -1,5 +1,6 @@
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <memory>
 
@@ -122,11 +123,42 @@ TEST(SequenceSource, CorruptImageIsNamed) {
   Frame f;
   ASSERT_TRUE(source->next(f));
   ASSERT_TRUE(source->next(f));
-  EXPECT_THAT(errorOf([&] { source->next(f); }),
-              HasSubstr(bad.string() + ": cannot decode image (unreadable, corrupt or not an image)"));
+  EXPECT_THAT(errorOf([&] { source->next(f); }), HasSubstr(bad.string() + ": cannot decode the PNG bytes"));
   // A corrupt first frame fails at opening.
   writeText(seq_dir / numbered(0, ".png"), "");
   EXPECT_THAT(errorOf([&] { openKittiSequence(seq_dir.string()); }), HasSubstr(numbered(0, ".png")));
+}
+
+TEST(SequenceSource, TruncatedJpegDecodesButNamesTheDamage) {
+  const auto seq_dir = freshTestDir() / "image_02" / "0000";
+  fs::create_directories(seq_dir);
+  cv::Mat noise(375, 1242, CV_8UC3);
+  cv::randu(noise, 0, 255);
+  std::vector<uint8_t> jpeg;
+  ASSERT_TRUE(cv::imencode(".jpg", noise, jpeg));
+  for (int n = 0; n < 3; ++n) {
+    const std::size_t size = n == 1 ? 5000 : jpeg.size();
+    std::ofstream(seq_dir / numbered(n, ".jpg"), std::ios::binary)
+        .write(reinterpret_cast<const char*>(jpeg.data()), static_cast<std::streamsize>(size));
+  }
+  auto source = openKittiSequence(seq_dir.string());
+  const std::vector<Frame> frames = readAll(*source);
+  ASSERT_EQ(frames.size(), 3u);
+  EXPECT_EQ(frames[0].damage, "");
+  EXPECT_THAT(frames[1].damage, HasSubstr(numbered(1, ".jpg") + ": truncated: no EOI marker in the 5000 bytes"));
+  EXPECT_EQ(frames[1].image.size(), cv::Size(1242, 375)) << "OpenCV decodes the truncated file as a whole frame";
+  EXPECT_EQ(frames[2].damage, "") << "the damage of one frame is not carried to the next";
+
+  SequenceSourceParams skip;
+  skip.corrupt_frames = "skip";
+  auto skipping = openKittiSequence(seq_dir.string(), skip);
+  const std::vector<Frame> kept = readAll(*skipping);
+  ASSERT_EQ(kept.size(), 2u);
+  EXPECT_EQ(kept[1].index, 2);
+  ASSERT_EQ(kept[1].skipped_before.size(), 1u);
+  EXPECT_EQ(kept[1].skipped_before[0].first, 1);
+  EXPECT_THAT(kept[1].skipped_before[0].second, HasSubstr("truncated"));
+  EXPECT_TRUE(kept[0].skipped_before.empty());
 }
 
 TEST(SequenceSource, InconsistentImageSizeIsNamed) {

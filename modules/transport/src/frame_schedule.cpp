@@ -29,7 +29,9 @@ FrameSchedule::FrameSchedule(std::vector<FrameInput> inputs, FrameBufferParams p
 }
 
 bool FrameSchedule::needs(std::size_t slot, int frame) const {
-  return frame + inputs_[slot].frame_offset >= params_.first_frame;
+  const int source_frame = frame + inputs_[slot].frame_offset;
+  // An offset-0 input of a skipped frame is still "needed": that frame is given up, never handed over empty.
+  return source_frame >= params_.first_frame && (inputs_[slot].frame_offset == 0 || skipped_.count(source_frame) == 0);
 }
 
 bool FrameSchedule::complete(int frame, const Pending& p) const {
@@ -104,6 +106,12 @@ FrameHandover FrameSchedule::handOver(std::map<int, Pending>::iterator it) {
 
 std::optional<FrameHandover> FrameSchedule::takeInOrder() {
   while (!finished()) {
+    if (const auto skipped = skipped_.find(next_); skipped != skipped_.end()) {
+      giveUp(next_, next_, skipped->second);
+      pending_.erase(next_);
+      ++next_;
+      continue;
+    }
     auto head = pending_.begin();
     if (head != pending_.end() && head->first == next_ && complete(head->first, head->second)) {
       return handOver(head);
@@ -168,6 +176,15 @@ void FrameSchedule::endAt(int last_frame) {
     ++stale_;
     it = pending_.erase(it);
   }
+}
+
+void FrameSchedule::skip(int frame, const std::string& reason) {
+  if (frame < next_ - 1) return;  // handed over long ago; no later frame needs it any more
+  skipped_.emplace(frame, reason);
+  // Only the frames an input offset can still refer to are kept.
+  int reach = 0;
+  for (const FrameInput& input : inputs_) reach = std::max(reach, -input.frame_offset);
+  skipped_.erase(skipped_.begin(), skipped_.lower_bound(next_ - reach - 1));
 }
 
 void FrameSchedule::flush() { flushing_ = true; }

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 
 #include "odamot/transport/shutdown.hpp"
@@ -133,6 +134,10 @@ void Node::onControl(const control_t& msg) {
     for (const auto& handler : end_handlers_) {
       handler(msg.header);
     }
+  } else if (msg.kind == control_t::KIND_FRAME_SKIPPED) {
+    for (const auto& handler : skip_handlers_) {
+      handler(msg.header);
+    }
   } else {
     for (const auto& handler : ack_handlers_) {
       handler(msg);
@@ -150,6 +155,11 @@ void Node::onAck(std::function<void(const control_t&)> handler) {
   subscribeControl();
 }
 
+void Node::onFrameSkipped(std::function<void(const header_t&)> handler) {
+  skip_handlers_.push_back(std::move(handler));
+  subscribeControl();
+}
+
 void Node::onIdle(std::function<void()> hook) { idle_hooks_.push_back(std::move(hook)); }
 
 void Node::sendAck(const header_t& frame) {
@@ -164,6 +174,14 @@ void Node::sendEndOfSequence(const header_t& last_frame) {
   control_t msg;
   msg.header = last_frame;
   msg.kind = control_t::KIND_END_OF_SEQUENCE;
+  msg.sender = name_;
+  publish(channels::kControl, msg);
+}
+
+void Node::sendFrameSkipped(const header_t& frame) {
+  control_t msg;
+  msg.header = frame;
+  msg.kind = control_t::KIND_FRAME_SKIPPED;
   msg.sender = name_;
   publish(channels::kControl, msg);
 }
@@ -187,6 +205,13 @@ void Node::reportError(const std::string& what) {
   publishStatus();
 }
 
+void Node::countCorruptFrame(const header_t& frame, const std::string& what) {
+  ++counters_.corrupt_frames;
+  counters_.last_error = "frame " + std::to_string(frame.frame) + ": " + what;
+  std::fprintf(stderr, "%s: warning: %s\n", name_.c_str(), counters_.last_error.c_str());
+  publishStatus();
+}
+
 void Node::publishStatus() {
   module_status_t msg;
   msg.header = last_frame_;
@@ -199,6 +224,7 @@ void Node::publishStatus() {
   msg.frames_processed = counters_.frames_processed;
   msg.frames_dropped = counters_.frames_dropped;
   msg.errors = counters_.errors;
+  msg.corrupt_frames = counters_.corrupt_frames;
   msg.last_error = counters_.last_error;
   next_heartbeat_ = std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                                            std::chrono::duration<double>(params_.heartbeat_period_s));

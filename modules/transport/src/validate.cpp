@@ -274,12 +274,17 @@ void validate(const module_status_t& msg) {
   }
   requireFinite("processing_ms", msg.processing_ms);
   requireFinite("input_lag_ms", msg.input_lag_ms);
+  requireNonNegative("frames_processed", msg.frames_processed);
+  requireNonNegative("frames_dropped", msg.frames_dropped);
+  requireNonNegative("errors", msg.errors);
+  requireNonNegative("corrupt_frames", msg.corrupt_frames);
 }
 
 void validate(const control_t& msg) {
   validate(msg.header);
-  if (msg.kind != control_t::KIND_END_OF_SEQUENCE && msg.kind != control_t::KIND_ACK) {
-    fail("kind", "expected 1 (end of sequence) or 2 (ACK), got " + std::to_string(msg.kind));
+  if (msg.kind != control_t::KIND_END_OF_SEQUENCE && msg.kind != control_t::KIND_ACK &&
+      msg.kind != control_t::KIND_FRAME_SKIPPED) {
+    fail("kind", "expected 1 (end of sequence), 2 (ACK) or 3 (frame skipped), got " + std::to_string(msg.kind));
   }
   if (msg.sender.empty()) {
     fail("sender", "is empty");

@@ -156,6 +156,24 @@ TEST(FrameBuffer, WaitsForALostMessageWhileTheWindowAllows) {
   EXPECT_TRUE(buffer.schedule().takeGaps().empty());
 }
 
+TEST(FrameBuffer, AFrameTheSourceSkippedIsGivenUpAtOnceAndItsModelsAreNotAwaited) {
+  TrackerBuffer buffer(kTrackerInputs, {});
+  // Frame 2 is skipped by the player (announced early, as the player reads
+  // ahead): nothing of frame 2 comes, and frame 3 cannot get MODELS(2).
+  buffer.skip(2, "skipped by the player (corrupt image)");
+  std::vector<Message> messages;
+  for (const Message& m : allInputs(5)) {
+    if (m.frame != 2) messages.push_back(m);
+  }
+  EXPECT_THAT(feed(buffer, messages), ElementsAre("0:F0|W0|-", "1:F1|W1|M0", "3:F3|W3|-", "4:F4|W4|M3"));
+  const std::vector<FrameGap> gaps = buffer.schedule().takeGaps();
+  ASSERT_EQ(gaps.size(), 1u);
+  EXPECT_EQ(gaps[0].first, 2);
+  EXPECT_EQ(gaps[0].last, 2);
+  EXPECT_EQ(gaps[0].reason, "skipped by the player (corrupt image)");
+  EXPECT_EQ(buffer.schedule().pendingFrames(), 0);
+}
+
 TEST(FrameBuffer, NewestDeliverySkipsToTheNewestCompleteFrameAndCountsDrops) {
   FrameBufferParams params;
   params.delivery = Delivery::kNewest;

@@ -69,7 +69,10 @@ void requireCompatible(const pipeline::FeatureFrame& frame, const features::Feat
 void requireCompatible(const pipeline::ModelFrame& frame, const features::FeatureExtractor& extractor);
 
 // IMAGE(t) as 8-bit BGR (grey and BGR raw, PNG, JPEG). Throws MessageError for
-// bytes that do not decode, or decode to another size than the header says.
-cv::Mat decodeImage(const image_t& msg);
+// bytes that do not decode, or whose PNG/JPEG header gives another size than
+// the message (checked before decoding). `damage`, when given, receives what
+// io::inspectEncodedImage found wrong with bytes that still decoded (a JPEG
+// cut short decodes with grey rows), else "".
+cv::Mat decodeImage(const image_t& msg, std::string* damage = nullptr);
 
 }  // namespace odamot::nodes

@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <opencv2/core.hpp>
 
@@ -20,6 +22,13 @@ struct Frame {
   int index = 0;      // 0-based position in the sequence (a MOTChallenge frame number is index + 1)
   int64_t utime = 0;  // index / fps in microseconds (odamot::frameTimestampUs), never the wall clock
   cv::Mat image;      // 8-bit BGR
+  // What is wrong with the frame's file, naming it (a truncated or corrupt
+  // PNG/JPEG that still decoded: io::inspectEncodedImage); empty when whole.
+  std::string damage;
+  // With SequenceSourceParams::corrupt_frames "skip": the damaged frames
+  // skipped since the previous frame, each with what was wrong (a damaged last
+  // frame of the sequence is skipped without a report).
+  std::vector<std::pair<int, std::string>> skipped_before;
 };
 
 // Gives the frames of one sequence in order, each exactly once.
@@ -48,6 +57,10 @@ struct SequenceSourceParams {
   double fps = 0;
   // Stop after this many frames; -1 reads them all.
   int max_frames = -1;
+  // A frame whose image file is truncated or corrupt but still decodes:
+  // "decode" gives it as decoded (Frame::damage says what is wrong), "skip"
+  // leaves it out (Frame::skipped_before of the next frame says so).
+  std::string corrupt_frames = "decode";
 
   static SequenceSourceParams fromConfig(const ConfigSection& section);
 };

@@ -56,6 +56,8 @@ class FrameBuffer {
     return frame;
   }
 
+  void skip(int frame, const std::string& reason) { schedule_.skip(frame, reason); }
+
   void endAt(int last_frame) {
     schedule_.endAt(last_frame);
     stored_.erase(stored_.upper_bound(last_frame), stored_.end());

@@ -87,6 +87,11 @@ class FrameSchedule {
   // The sequence ends at `last_frame`: later frames are refused, and
   // finished() becomes true once it is handed over or given up.
   void endAt(int last_frame);
+  // The source will never send frame `frame` (the player skipped a corrupt
+  // image): the stage's frame `frame` is given up with `reason` when its turn
+  // comes, and an input that would come from it for another frame (the
+  // tracker's MODELS(t-1) of frame t = frame + 1) is not awaited.
+  void skip(int frame, const std::string& reason);
   // Stop waiting: incomplete frames are given up instead of awaited.
   void flush();
   bool finished() const;
@@ -125,6 +130,7 @@ class FrameSchedule {
   std::optional<int> last_;
   bool flushing_ = false;
   std::vector<FrameGap> gaps_;
+  std::map<int, std::string> skipped_;  // source frames announced as skipped, with the reason
   int64_t duplicates_ = 0;
   int64_t stale_ = 0;
   int64_t dropped_ = 0;

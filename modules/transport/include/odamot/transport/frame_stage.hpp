@@ -42,6 +42,8 @@ class FrameStage {
       : node_(node), buffer_(frameInputs(inputs), params), process_(std::move(process)) {
     subscribeAll(inputs, std::make_index_sequence<kInputs>{});
     node_.onEndOfSequence([this](const header_t& last) { onEnd(last); });
+    node_.onFrameSkipped(
+        [this](const header_t& frame) { buffer_.skip(frame.frame, "skipped by the player (corrupt image)"); });
     node_.onIdle([this] { drain(); });
   }
 
@@ -55,6 +57,14 @@ class FrameStage {
   // was lost. The stage re-publishes what it sent for t, so a lost output
   // cannot stall a lockstep run (re-sent inputs are otherwise ignored).
   void onRepeat(std::function<void(int frame)> handler) { repeat_ = std::move(handler); }
+
+  // Called with every valid message of input I as it arrives, before the
+  // buffer takes (or ignores) it: for a stage that also keeps inputs of frames
+  // it will not be handed (the tracker's newest MODELS, after a skipped frame).
+  template <std::size_t I>
+  void tapInput(std::function<void(const typename Buffer::template Input<I>&)> tap) {
+    std::get<I>(taps_) = std::move(tap);
+  }
 
  private:
   static std::array<FrameInput, kInputs> frameInputs(const std::array<StageInput, kInputs>& inputs) {
@@ -76,6 +86,7 @@ class FrameStage {
     node_.subscribe<Msg>(
         input.channel,
         [this, offset = input.frame_offset](Msg msg) {
+          if (const auto& tap = std::get<I>(taps_)) tap(msg);
           const int frame = msg.header.frame;
           const Offer result = buffer_.template offer<I>(frame, std::move(msg), monotonicMicros());
           if (result == Offer::kStale && repeat_ && last_processed_ && frame - offset == *last_processed_) {
@@ -143,6 +154,7 @@ class FrameStage {
   Buffer buffer_;
   std::function<void(const Frame&)> process_;
   std::function<void(int)> repeat_;
+  std::tuple<std::function<void(const Msgs&)>...> taps_;
   std::optional<int> last_processed_;
   std::optional<int64_t> end_deadline_;
 };

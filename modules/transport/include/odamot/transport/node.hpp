@@ -30,6 +30,7 @@ struct NodeCounters {
   int64_t frames_processed = 0;
   int64_t frames_dropped = 0;
   int64_t errors = 0;
+  int64_t corrupt_frames = 0;
   std::string last_error;
 };
 
@@ -90,9 +91,13 @@ class Node {
   // CONTROL protocol.
   void sendAck(const header_t& frame);
   void sendEndOfSequence(const header_t& last_frame);
+  // The player left `frame` out (a corrupt image under the skip policy).
+  void sendFrameSkipped(const header_t& frame);
   // `handler` gets the header of the current sequence's last frame.
   void onEndOfSequence(std::function<void(const header_t&)> handler);
   void onAck(std::function<void(const control_t&)> handler);
+  // `handler` gets the header of a frame the player skipped.
+  void onFrameSkipped(std::function<void(const header_t&)> handler);
   // Runs after every loop iteration: after each batch of messages and on
   // every wake-up without messages (at least once per heartbeat period).
   void onIdle(std::function<void()> hook);
@@ -107,6 +112,9 @@ class Node {
   void countDropped(int64_t frames, const std::string& why);
   // Counts an error and publishes a status with it at once.
   void reportError(const std::string& what);
+  // Counts a frame whose image is damaged (truncated, corrupt) but usable or
+  // skipped; warns on stderr with `what` and publishes a status at once.
+  void countCorruptFrame(const header_t& frame, const std::string& what);
   void setQueueDepth(int frames) { queue_depth_ = frames; }
   const NodeCounters& counters() const { return counters_; }
   int8_t state() const { return state_; }
@@ -146,6 +154,7 @@ class Node {
   bool control_subscribed_ = false;
   std::vector<std::function<void(const header_t&)>> end_handlers_;
   std::vector<std::function<void(const control_t&)>> ack_handlers_;
+  std::vector<std::function<void(const header_t&)>> skip_handlers_;
   std::vector<std::function<void()>> idle_hooks_;
   std::string sequence_;
   header_t last_frame_;
