@@ -106,6 +106,30 @@ TEST(MessageCodec, EveryFailureSaysWhatWasWrong) {
   EXPECT_THAT(decodeError<image_t>(negative), HasSubstr("image_t payload"));
 }
 
+TEST(MessageCodec, ACountBeyondThePayloadIsRefusedBeforeAnythingIsAllocated) {
+  // features_t with 2^31 - 1 proposals announced in a small payload: the
+  // generated decoder would resize its vectors to that first (fuzzing found
+  // it: fuzz/corpus/lcm_messages/).
+  features_t f = smallFeatures();
+  f.num_proposals = 0;
+  f.boxes.clear();
+  f.objectness.clear();
+  std::vector<uint8_t> bytes = encodeMessage(f);
+  // num_proposals follows the fingerprint, the header and the image size.
+  const std::size_t at = 8 + 8 + 4 + f.header.sequence.size() + 1 + 4 + 8;
+  ASSERT_EQ(bytes[at + 3], 0);
+  bytes[at] = 0x7F;
+  bytes[at + 1] = bytes[at + 2] = bytes[at + 3] = 0xFF;
+  EXPECT_THAT(decodeError<features_t>(bytes), HasSubstr("field num_proposals: count 2147483647"));
+  f = smallFeatures();
+  std::vector<uint8_t> whole = encodeMessage(f);
+  for (std::size_t cut = 8; cut < whole.size(); ++cut) {
+    EXPECT_THAT(decodeError<features_t>(std::vector<uint8_t>(whole.begin(), whole.begin() + cut)),
+                HasSubstr("features_t payload"))
+        << cut;
+  }
+}
+
 TEST(Validate, AcceptsWellFormedMessages) {
   EXPECT_EQ(validationError(grayImage(4, 2)), "");
   EXPECT_EQ(validationError(smallFeatures()), "");

@@ -23,6 +23,10 @@ std::string hex(int64_t fingerprint);
 // fingerprint is `expected` (payload shorter than a fingerprint, or another
 // fingerprint). Returns normally when the fingerprint matches.
 void checkFingerprint(const void* data, std::size_t size, const char* type_name, int64_t expected);
+// Throws MessageError if an array count in the payload announces more
+// elements than the bytes left can hold (checked before the generated decoder
+// allocates for it). `data` has a matching fingerprint.
+void checkArrayCounts(const char* type_name, const void* data, std::size_t size);
 }  // namespace detail
 
 // Decodes an LCM payload into Msg. Unlike LCM's typed handler, every failure
@@ -31,6 +35,7 @@ void checkFingerprint(const void* data, std::size_t size, const char* type_name,
 template <class Msg>
 Msg decodeMessage(const void* data, std::size_t size) {
   detail::checkFingerprint(data, size, Msg::getTypeName(), Msg::getHash());
+  detail::checkArrayCounts(Msg::getTypeName(), data, size);
   Msg msg;
   int used = -1;
   try {
