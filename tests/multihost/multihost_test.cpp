@@ -21,7 +21,7 @@ using std::chrono::seconds;
 
 // Runs a command to its end; its exit code.
 int run(const std::vector<std::string>& argv, std::chrono::seconds timeout = seconds(30)) {
-  ChildProcess p(argv);
+  process::ChildProcess p(argv);
   return p.waitExit(timeout).value_or(-1);
 }
 
@@ -76,9 +76,9 @@ class TwoHosts {
   const std::string& tracking() const { return tracking_; }
   // Bytes the camera host sent over the link.
   long long cameraTxBytes() const {
-    ChildProcess p({"/bin/sh", "-c",
-                    ipTool() + " netns exec " + camera_ + " cat /sys/class/net/" + veth_camera_ +
-                        "/statistics/tx_bytes > " + (scratchDir() / "tx_bytes").string()});
+    process::ChildProcess p({"/bin/sh", "-c",
+                             ipTool() + " netns exec " + camera_ + " cat /sys/class/net/" + veth_camera_ +
+                                 "/statistics/tx_bytes > " + (scratchDir() / "tx_bytes").string()});
     p.waitExit(seconds(10));
     std::ifstream file(scratchDir() / "tx_bytes");
     long long bytes = -1;
@@ -93,10 +93,10 @@ class TwoHosts {
 std::string resultsOf(const fs::path& run_dir, const std::string& prefix) {
   const fs::path out = run_dir / "results";
   const std::string log = (run_dir / "outputs.lcmlog").string();
-  ChildProcess tool(
+  process::ChildProcess tool(
       {binPath("odamot-log-results"), "--log", log, "--prefix", prefix, "--out", out.string(), "--class", "car"});
   EXPECT_EQ(tool.waitExit(seconds(60)), 0);
-  const auto recorded = nodes::readTrackLog(log, prefix + "TRACKS");
+  const auto recorded = nodes::readRecordedTracks(log, prefix + "TRACKS");
   EXPECT_EQ(static_cast<int>(recorded.frames.size()), 10);
   return readFile(out / (recorded.sequence + ".txt"));
 }
@@ -131,9 +131,9 @@ TEST(MultiHost, TwoNamespacesOverTtl1GiveTheSingleHostResultByteForByte) {
     return hosts.in(ns, argv);
   };
   const long long tx_before = hosts.cameraTxBytes();
-  ChildProcess tracking(launcher("host-tracking", hosts.tracking(), "tracking", {}));
-  ChildProcess camera(launcher("host-camera", hosts.camera(), "camera",
-                               {"source=" + in.sequence_dir, "max_frames=" + std::to_string(kFrames)}));
+  process::ChildProcess tracking(launcher("host-tracking", hosts.tracking(), "tracking", {}));
+  process::ChildProcess camera(launcher("host-camera", hosts.camera(), "camera",
+                                        {"source=" + in.sequence_dir, "max_frames=" + std::to_string(kFrames)}));
   const std::optional<int> camera_code = camera.waitExit(seconds(180));
   const std::optional<int> tracking_code = tracking.waitExit(seconds(60));
   const fs::path tracking_dir = scratchDir() / "tracking";
