@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
                                 last = nodes::toMessage(stage.process(nodes::toFrameHeader(image.header), bgr));
                                 node.publish(channels::kFeatures, *last);
                               });
+                          if (transport::Node::restartCount() > 0) frames.resumeWithoutState();
                           frames.onRepeat([&](int frame) {
                             if (last && last->header.frame == frame) node.publish(channels::kFeatures, *last);
                           });

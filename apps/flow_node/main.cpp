@@ -2,6 +2,7 @@
 // frame from the previous one (pipeline::FlowStage keeps the previous image).
 #include <optional>
 #include <string>
+#include <utility>
 
 #include "odamot/nodes/conversions.hpp"
 #include "odamot/nodes/node_main.hpp"
@@ -19,14 +20,23 @@ int main(int argc, char** argv) {
         using Stage = transport::FrameStage<image_t>;
         // Frames come in order; after a skipped frame (real rate) the stage has
         // no previous image of t-1 and sends an empty flow, as for a first frame.
+        // Restarted in order (lockstep), the first image it gets is the player's
+        // re-sent IMAGE(t-1): it only becomes the previous image, and FLOW(t) is
+        // the one an uninterrupted run computes.
+        bool warming_up = transport::Node::restartCount() > 0 && setup.inputs.delivery == transport::Delivery::kInOrder;
         Stage frames(node, {{{channels::kImage, 0, {}}}}, setup.inputs, [&](const Stage::Frame& frame) {
           const image_t& image = *std::get<0>(frame.inputs);
           std::string damage;
           const cv::Mat bgr = nodes::decodeImage(image, &damage);
           if (!damage.empty()) node.countCorruptFrame(image.header, "IMAGE " + damage + "; processed as decoded");
-          last = nodes::toMessage(stage.process(nodes::toFrameHeader(image.header), bgr), bgr.size());
+          const pipeline::FlowFrame flow = stage.process(nodes::toFrameHeader(image.header), bgr);
+          if (std::exchange(warming_up, false) && flow.previous_frame < 0 && frame.frame > setup.inputs.first_frame) {
+            return;
+          }
+          last = nodes::toMessage(flow, bgr.size());
           node.publish(channels::kFlow, *last);
         });
+        if (transport::Node::restartCount() > 0) frames.resumeWithoutState();
         frames.onRepeat([&](int frame) {
           if (last && last->header.frame == frame) node.publish(channels::kFlow, *last);
         });

@@ -82,6 +82,9 @@ LaunchConfig LaunchConfig::load(const std::string& path, const std::map<std::str
     s.read("env", p.env);
     s.read("heartbeat", p.heartbeat);
     s.read("required", p.required);
+    s.read("restart", p.restart, {"never", "on-failure"});
+    s.read("max_restarts", p.max_restarts, Range<int>{0, 1000});
+    s.read("restart_backoff_s", p.restart_backoff_s, Range<double>{0.0, 600.0});
     s.finish();
     p.role = p.heartbeat.empty() ? ProcessRole::kTool : ProcessRole::kNode;
     if (p.command.empty()) throw ConfigError(s.where("command") + ": empty command");

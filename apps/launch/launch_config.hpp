@@ -42,6 +42,15 @@ struct ProcessSpec {
   bool required = true;
   // kNode with a heartbeat, kTool without (load() sets it).
   ProcessRole role = ProcessRole::kTool;
+  // When the process dies (exits non-zero or is killed): never (stay dead; a
+  // required process then fails the run) or on-failure (start it again, with
+  // ODAMOT_RESTART=<n> in its environment, so that a node resumes from its
+  // checkpoint and asks for what it lacks: docs/operations.md, "Restart and resume").
+  std::string restart = "never";
+  // Restarts at most; one more death fails the run (if required).
+  int max_restarts = 3;
+  // Seconds before the first restart, doubled for each further one.
+  double restart_backoff_s = 0.5;
 };
 
 struct LoggerSpec {

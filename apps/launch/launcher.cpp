@@ -3,6 +3,7 @@
 #include <poll.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -108,9 +109,24 @@ void Launcher::startAndWait(const ProcessSpec& spec) {
   process.markUp();
 }
 
-std::optional<std::string> Launcher::onExit(const ManagedProcess& process, const process::ExitStatus& status) const {
+std::optional<std::string> Launcher::onExit(ManagedProcess& process, const process::ExitStatus& status) {
   const std::string what = "process '" + process.name() + "' " + status.describe();
   if (status.succeeded()) return std::nullopt;
+  const ProcessSpec& spec = process.spec();
+  if (spec.restart == "on-failure" && !stopping_ && !transport::shutdownRequested()) {
+    if (process.restarts() < spec.max_restarts) {
+      const double delay = spec.restart_backoff_s * static_cast<double>(1 << std::min(process.restarts(), 16));
+      std::fprintf(stderr, "%sodamot-launch: %s; restarting it (%d of %d) in %.1f s\n",
+                   live_status_ && ::isatty(STDERR_FILENO) ? "\n" : "", what.c_str(), process.restarts() + 1,
+                   spec.max_restarts, delay);
+      restarts_.emplace_back(&process, monotonicMicros() + micros(delay));
+      return std::nullopt;
+    }
+    if (spec.required) {
+      return "required " + what + " after " + std::to_string(process.restarts()) + " restarts; see " +
+             process.logPath();
+    }
+  }
   if (process.spec().required) return "required " + what + "; see " + process.logPath();
   std::fprintf(stderr, "%sodamot-launch: %s\n", live_status_ && ::isatty(STDERR_FILENO) ? "\n" : "", what.c_str());
   return std::nullopt;
@@ -131,8 +147,28 @@ std::optional<std::string> Launcher::pump(int timeout_ms) {
     std::optional<std::string> verdict = onExit(*p, *status);
     if (verdict && !failure) failure = std::move(verdict);
   }
+  if (!failure && !stopping_) restartDue();
+  for (const auto& p : processes_) {
+    if (p->state() == ProcessState::kStarting && p->restarts() > 0 && isUp(*p)) p->markUp();
+  }
   printStatus(false);
   return failure;
+}
+
+void Launcher::restartDue() {
+  const int64_t now = monotonicMicros();
+  for (auto it = restarts_.begin(); it != restarts_.end();) {
+    if (it->second > now) {
+      ++it;
+      continue;
+    }
+    ManagedProcess& process = *it->first;
+    it = restarts_.erase(it);
+    process.restart();
+    std::fprintf(stderr, "%sodamot-launch: process '%s' restarted (%d of %d)\n",
+                 live_status_ && ::isatty(STDERR_FILENO) ? "\n" : "", process.name().c_str(), process.restarts(),
+                 process.spec().max_restarts);
+  }
 }
 
 bool Launcher::complete() const {
@@ -166,6 +202,8 @@ void Launcher::stop(const std::vector<ManagedProcess*>& processes) {
 }
 
 void Launcher::stopAll() {
+  stopping_ = true;
+  restarts_.clear();
   // The pipeline first, the recorder last, so that it records the final statuses.
   std::vector<ManagedProcess*> pipeline, recorders;
   for (const auto& p : processes_) (p->role() == ProcessRole::kRecorder ? recorders : pipeline).push_back(p.get());

@@ -48,8 +48,11 @@ class Launcher {
   // Reads output, STATUS and exits for up to `timeout_ms`. Returns the
   // failure of the run (a required process died), if any.
   std::optional<std::string> pump(int timeout_ms);
-  // Decides what an exit means: the failure of the run, or nothing.
-  std::optional<std::string> onExit(const ManagedProcess& process, const process::ExitStatus& status) const;
+  // Decides what an exit means: the failure of the run, a restart (the
+  // process's restart policy), or nothing.
+  std::optional<std::string> onExit(ManagedProcess& process, const process::ExitStatus& status);
+  // Starts the processes whose restart is due.
+  void restartDue();
   bool complete() const;
   void stopAll();
   void stop(const std::vector<ManagedProcess*>& processes);
@@ -70,6 +73,9 @@ class Launcher {
   std::unique_ptr<StatusBoard> board_;
   // In start order.
   std::vector<std::unique_ptr<ManagedProcess>> processes_;
+  // Processes waiting for their restart, and when it is due (monotonic us).
+  std::vector<std::pair<ManagedProcess*, int64_t>> restarts_;
+  bool stopping_ = false;
   int64_t last_status_us_ = 0;
   int64_t start_us_ = 0;
 };

@@ -14,8 +14,10 @@ ManagedProcess::ManagedProcess(ProcessSpec spec, std::string log_path)
 
 void ManagedProcess::start(std::vector<std::string> argv) {
   if (alive()) throw std::runtime_error("'" + name() + "' is already running");
+  argv_ = argv;
   process::SpawnOptions options;
   options.env = spec_.env;
+  if (restarts_ > 0) options.env.push_back("ODAMOT_RESTART=" + std::to_string(restarts_));
   options.capture_output = true;
   // Its own process group: a Ctrl-C reaches the launcher only, which stops
   // the processes in order; signals to the group reach a process's children.
@@ -28,6 +30,12 @@ void ManagedProcess::start(std::vector<std::string> argv) {
   exit_status_.reset();
   state_ = ProcessState::kStarting;
   logLine("launch", child_->commandLine());
+}
+
+void ManagedProcess::restart() {
+  if (state_ != ProcessState::kExited) throw std::runtime_error("'" + name() + "' has not exited: no restart");
+  ++restarts_;
+  start(argv_);
 }
 
 void ManagedProcess::markUp() {

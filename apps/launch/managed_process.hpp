@@ -46,6 +46,11 @@ class ManagedProcess {
   // process group of its own, with the spec's environment. Throws
   // std::runtime_error if it cannot start or is alive already.
   void start(std::vector<std::string> argv);
+  // Starts the exited process again (as start(), with ODAMOT_RESTART=<n> added
+  // to its environment, n = 1, 2, ...) and counts it.
+  void restart();
+  // Restarts so far.
+  int restarts() const { return restarts_; }
   void markUp();
   // SIGINT to its process group.
   void interrupt();
@@ -67,6 +72,8 @@ class ManagedProcess {
   std::string log_path_;
   std::ofstream log_;
   std::unique_ptr<process::ChildProcess> child_;
+  std::vector<std::string> argv_;
+  int restarts_ = 0;
   ProcessState state_ = ProcessState::kNotStarted;
   std::optional<process::ExitStatus> exit_status_;
 };

@@ -39,9 +39,12 @@ std::string StatusBoard::statusLine(int64_t elapsed_s, const std::vector<const M
       std::snprintf(text, sizeof text, " %s -", p->name().c_str());
     } else {
       const module_status_t& s = it->second.last;
-      std::snprintf(text, sizeof text, " %s f%d %.1f/s lag %.0fms drop %lld err %lld%s", p->name().c_str(),
+      const std::string corrupt = s.corrupt_frames > 0 ? " corrupt " + std::to_string(s.corrupt_frames) : std::string();
+      const std::string restarts = p->restarts() > 0 ? " restarts " + std::to_string(p->restarts()) : std::string();
+      std::snprintf(text, sizeof text, " %s f%d %.1f/s lag %.0fms drop %lld err %lld%s%s%s", p->name().c_str(),
                     s.header.frame, it->second.fps, s.input_lag_ms, static_cast<long long>(s.frames_dropped),
-                    static_cast<long long>(s.errors), p->state() == ProcessState::kExited ? " (exited)" : "");
+                    static_cast<long long>(s.errors), corrupt.c_str(), restarts.c_str(),
+                    p->state() == ProcessState::kExited ? " (exited)" : "");
     }
     line += text;
   }
@@ -52,14 +55,16 @@ void StatusBoard::writeSummary(const std::string& path, const std::string& resul
                                const std::vector<const ManagedProcess*>& processes) const {
   std::ofstream out(path);
   out << "result: " << result << "\n";
-  out << "module frames_processed frames_dropped errors last_frame processing_ms input_lag_ms last_error\n";
+  out << "module frames_processed frames_dropped errors corrupt_frames last_frame processing_ms input_lag_ms "
+         "last_error\n";
   for (const auto& [name, view] : modules_) {
     const module_status_t& s = view.last;
-    out << name << ' ' << s.frames_processed << ' ' << s.frames_dropped << ' ' << s.errors << ' ' << s.header.frame
-        << ' ' << s.processing_ms << ' ' << s.input_lag_ms << " \"" << s.last_error << "\"\n";
+    out << name << ' ' << s.frames_processed << ' ' << s.frames_dropped << ' ' << s.errors << ' ' << s.corrupt_frames
+        << ' ' << s.header.frame << ' ' << s.processing_ms << ' ' << s.input_lag_ms << " \"" << s.last_error << "\"\n";
   }
   for (const ManagedProcess* p : processes) {
-    out << "process " << p->name() << ": " << (p->exitStatus() ? p->exitStatus()->describe() : "still running") << "\n";
+    out << "process " << p->name() << ": " << (p->exitStatus() ? p->exitStatus()->describe() : "still running")
+        << (p->restarts() > 0 ? " (restarted " + std::to_string(p->restarts()) + " times)" : std::string()) << "\n";
   }
 }
 

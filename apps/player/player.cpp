@@ -60,8 +60,25 @@ Player::Player(transport::Node& node, ImageFeed& feed, PlayerParams params)
                                [this](const model_set_t& models) { acknowledge(models.header.frame); });
   node_.subscribe<module_status_t>(channels::kStatus,
                                    [this](const module_status_t& s) { module_states_[s.module] = s.state; });
+  node_.onResend([this](const control_t& request) { onResend(request); });
   feed_.onDamage(
       [this](const header_t& frame, const std::string& what, bool skipped) { onDamage(frame, what, skipped); });
+}
+
+void Player::onResend(const control_t& request) {
+  const int from = request.header.frame - 1;
+  int resent = 0;
+  for (const auto& [frame, header] : skipped_) node_.sendFrameSkipped(header);
+  for (const image_t& msg : recent_) {
+    if (msg.header.frame < from) continue;
+    node_.publish(channels::kImage, msg);
+    ++resent;
+  }
+  // The wait for an acknowledgement starts again with the re-sent frames.
+  const int64_t now = monotonicMicros();
+  for (auto& [frame, f] : in_flight_) f.sent_us = now;
+  std::fprintf(stderr, "player: '%s' restarted and resumes at frame %d: %d images sent again\n", request.sender.c_str(),
+               request.header.frame, resent);
 }
 
 void Player::onDamage(const header_t& frame, const std::string& what, bool skipped) {
@@ -111,6 +128,10 @@ void Player::publishFrame(const image_t& msg) {
   const int64_t start = monotonicMicros();
   node_.publish(channels::kImage, msg);
   ++summary_.published;
+  if (params_.mode != "realtime") {
+    recent_.push_back(msg);
+    while (static_cast<int>(recent_.size()) > params_.window + 1) recent_.pop_front();
+  }
   last_header_ = msg.header;
   node_.frameDone(msg.header, (monotonicMicros() - start) / 1e3, 0);
 }

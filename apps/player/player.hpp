@@ -1,5 +1,6 @@
 #pragma once
 
+#include <deque>
 #include <functional>
 #include <map>
 #include <string>
@@ -74,6 +75,8 @@ class Player {
   void acknowledge(int frame);
   void publishFrame(const image_t& msg);
   void onDamage(const header_t& frame, const std::string& what, bool skipped);
+  // CONTROL RESEND from a restarted node: the kept images from frame - 1 on.
+  void onResend(const control_t& request);
   void printProgress(bool force);
 
   // One turn of the play loop: publish what is due and say how long to wait
@@ -98,6 +101,10 @@ class Player {
   // acknowledgement: their FRAME_SKIPPED goes out again with every re-send,
   // since a lost one would leave the stages waiting for the frame.
   std::map<int, header_t> skipped_;
+  // The last images published (lockstep and window modes: window + 1 of
+  // them), for a restarted node's re-send request: the oldest unacknowledged
+  // frame and the one before it, which the flow stage needs.
+  std::deque<image_t> recent_;
   std::map<std::string, int8_t> module_states_;
   PlayerSummary summary_;
   int64_t start_us_ = 0;

@@ -55,20 +55,33 @@ processes:
     command: [odamot-features, --config, "${config}", --lcm-url, "${url}", --prefix, "${prefix}", --delivery, in_order, --mode, "${mode}"]
     # Its module name on STATUS: started when its heartbeat is seen.
     heartbeat: features
-    # The run fails if a required process dies.
+    # The run fails if a required process dies (and is not restarted).
     required: true
+    # never, or on-failure: a process that dies is started again (at most
+    # max_restarts times, after restart_backoff_s, doubled each time) and
+    # resumes (docs/operations.md, "Restart and resume"). Features and flow
+    # keep no state across frames; the tracker and the learner do not
+    # checkpoint their state yet, so a restarted one could not go on exactly.
+    restart: on-failure
+    max_restarts: 3
+    restart_backoff_s: 0.5
   flow:
     command: [odamot-flow, --config, "${config}", --lcm-url, "${url}", --prefix, "${prefix}", --delivery, in_order, --mode, "${mode}"]
     heartbeat: flow
     required: true
+    restart: on-failure
+    max_restarts: 3
+    restart_backoff_s: 0.5
   tracker:
     command: [odamot-tracker, --config, "${config}", --lcm-url, "${url}", --prefix, "${prefix}", --delivery, in_order, --mode, "${mode}"]
     heartbeat: tracker
     required: true
+    restart: never
   learner:
     command: [odamot-learner, --config, "${config}", --lcm-url, "${url}", --prefix, "${prefix}", --delivery, in_order, --mode, "${mode}"]
     heartbeat: learner
     required: true
+    restart: never
   player:
     # Starts once the four stages report RUNNING, ends when they report FINISHED.
     command: [odamot-player, --source, "${source}", --mode, "${pacing}", --ack-timeout-ms, "${ack_timeout_ms}", --max-frames, "${max_frames}",

@@ -171,6 +171,37 @@ TEST(Faults, KillingARequiredNodeMidRunStopsTheSetAndNamesIt) {
   }
 }
 
+TEST(Faults, AtRealRateAKilledFeaturesNodeIsRestartedTheLostFramesCountedAndTheRunGoesOn) {
+  const std::string run_name = "restart";
+  const std::string prefix = uniqueChannelPrefix() + run_name + "_";
+  Bus bus(prefix);
+  const SyntheticInputs& in = syntheticInputs();
+  // 2 frames a second: the restart (0.5 s backoff, then the start-up) costs frames.
+  ChildProcess launcher({binPath("odamot-launch"), "realtime", "--logs", scratchDir().string(), "--run-id", run_name,
+                         "--url", uniqueTestUrl(), "--prefix", prefix, "--no-status", "--set", "config=" + in.profile,
+                         "--set", "source=" + in.sequence_dir, "--set", "speed=0.2"});
+  ASSERT_TRUE(bus.spinUntil(
+      [&] { return !bus.statuses("features").empty() && bus.statuses("features").back().frames_processed >= 1; },
+      seconds(60)));
+  const std::optional<pid_t> features = findProcess("odamot-features", prefix);
+  ASSERT_TRUE(features) << "odamot-features of this run not found in /proc";
+  ::kill(*features, SIGKILL);
+
+  // The bus keeps listening meanwhile, so that the tracker's last status is its final one.
+  std::optional<int> code;
+  bus.spinUntil([&] { return (code = launcher.waitExit(milliseconds(0))).has_value(); }, seconds(90));
+  ASSERT_TRUE(code.has_value()) << "odamot-launch did not end";
+  const std::string summary = readFile(scratchDir() / run_name / "summary.txt");
+  EXPECT_EQ(*code, 0) << summary;
+  EXPECT_THAT(summary, HasSubstr("process features: exited with code 0 (restarted 1 times)"));
+  // Every frame is accounted for by the tracker: tracked, or dropped (the
+  // ones lost while features was down).
+  ASSERT_FALSE(bus.statuses("tracker").empty());
+  const module_status_t& tracker = bus.statuses("tracker").back();
+  EXPECT_EQ(tracker.frames_processed + tracker.frames_dropped, 10) << summary;
+  EXPECT_GE(tracker.frames_dropped, 1) << "no frame was lost while features was down: " << summary;
+}
+
 TEST(Faults, AProcessThatIgnoresSigintIsKilledAfterTheGracePeriod) {
   // Real processes without a heartbeat: one ignores SIGINT, a required one fails.
   const fs::path file = scratchDir() / "stubborn.yaml";

@@ -1,4 +1,5 @@
 #include <fstream>
+#include <map>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -53,6 +54,34 @@ TEST(LaunchConfig, TheTwoHostProfilesTogetherRunTheWholeSetOnATtl1Url) {
     }
   }
   EXPECT_THAT(names, ::testing::UnorderedElementsAre("features", "flow", "tracker", "learner", "player"));
+}
+
+TEST(LaunchConfig, RestartPolicyIsReadAndCheckedPerProcess) {
+  const std::string path = std::string(ODAMOT_SOURCE_DIR) + "/config/launch/lockstep.yaml";
+  const LaunchConfig shipped = LaunchConfig::load(path, {}, kBuiltins);
+  std::map<std::string, std::string> policy;
+  for (const ProcessSpec& p : shipped.processes) policy[p.name] = p.restart;
+  // Only the stages without state across frames resume exactly after a restart.
+  EXPECT_EQ(policy["features"], "on-failure");
+  EXPECT_EQ(policy["flow"], "on-failure");
+  EXPECT_EQ(policy["tracker"], "never");
+  EXPECT_EQ(policy["learner"], "never");
+  const std::string own = writeFile("restart.yaml",
+                                    "start_order: [a]\nprocesses:\n  a:\n    command: [x]\n"
+                                    "    restart: on-failure\n    max_restarts: 5\n    restart_backoff_s: 2\n");
+  const ProcessSpec a = LaunchConfig::load(own, {}, kBuiltins).processes.front();
+  EXPECT_EQ(a.restart, "on-failure");
+  EXPECT_EQ(a.max_restarts, 5);
+  EXPECT_EQ(a.restart_backoff_s, 2.0);
+  EXPECT_EQ(LaunchConfig::load(writeFile("plain.yaml", "start_order: [a]\nprocesses:\n  a:\n    command: [x]\n"), {},
+                               kBuiltins)
+                .processes.front()
+                .restart,
+            "never");
+  const std::string bad =
+      writeFile("bad_restart.yaml", "start_order: [a]\nprocesses:\n  a:\n    command: [x]\n    restart: always\n");
+  EXPECT_THAT([&] { LaunchConfig::load(bad, {}, kBuiltins); },
+              ::testing::ThrowsMessage<ConfigError>(HasSubstr("processes.a.restart")));
 }
 
 TEST(LaunchConfig, CommandLineUrlAndPrefixWin) {

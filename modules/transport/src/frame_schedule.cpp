@@ -63,6 +63,10 @@ Offer FrameSchedule::offer(std::size_t slot, int message_frame, int64_t arrival,
     throw std::out_of_range("FrameSchedule::offer: no input " + std::to_string(slot));
   }
   const int frame = message_frame - inputs_[slot].frame_offset;
+  if (adopt_first_ && pending_.empty() && frame >= params_.first_frame) {
+    adopt_first_ = false;
+    next_ = frame;
+  }
   if (frame < next_ || !needs(slot, frame)) {
     ++stale_;
     return Offer::kStale;

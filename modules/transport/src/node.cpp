@@ -6,6 +6,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 
 #include "odamot/transport/shutdown.hpp"
@@ -138,6 +139,12 @@ void Node::onControl(const control_t& msg) {
     for (const auto& handler : skip_handlers_) {
       handler(msg.header);
     }
+  } else if (msg.kind == control_t::KIND_RESEND) {
+    // A node's own request comes back to it over multicast: not for itself.
+    if (msg.sender == name_) return;
+    for (const auto& handler : resend_handlers_) {
+      handler(msg);
+    }
   } else {
     for (const auto& handler : ack_handlers_) {
       handler(msg);
@@ -158,6 +165,19 @@ void Node::onAck(std::function<void(const control_t&)> handler) {
 void Node::onFrameSkipped(std::function<void(const header_t&)> handler) {
   skip_handlers_.push_back(std::move(handler));
   subscribeControl();
+}
+
+void Node::onResend(std::function<void(const control_t&)> handler) {
+  resend_handlers_.push_back(std::move(handler));
+  subscribeControl();
+}
+
+int Node::restartCount() {
+  const char* value = std::getenv("ODAMOT_RESTART");
+  if (value == nullptr || *value == '\0') return 0;
+  char* end = nullptr;
+  const long n = std::strtol(value, &end, 10);
+  return *end == '\0' && n > 0 && n < 1000000 ? static_cast<int>(n) : 0;
 }
 
 void Node::onIdle(std::function<void()> hook) { idle_hooks_.push_back(std::move(hook)); }
@@ -182,6 +202,14 @@ void Node::sendFrameSkipped(const header_t& frame) {
   control_t msg;
   msg.header = frame;
   msg.kind = control_t::KIND_FRAME_SKIPPED;
+  msg.sender = name_;
+  publish(channels::kControl, msg);
+}
+
+void Node::sendResend(const header_t& frame) {
+  control_t msg;
+  msg.header = frame;
+  msg.kind = control_t::KIND_RESEND;
   msg.sender = name_;
   publish(channels::kControl, msg);
 }

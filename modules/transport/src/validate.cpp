@@ -282,9 +282,9 @@ void validate(const module_status_t& msg) {
 
 void validate(const control_t& msg) {
   validate(msg.header);
-  if (msg.kind != control_t::KIND_END_OF_SEQUENCE && msg.kind != control_t::KIND_ACK &&
-      msg.kind != control_t::KIND_FRAME_SKIPPED) {
-    fail("kind", "expected 1 (end of sequence), 2 (ACK) or 3 (frame skipped), got " + std::to_string(msg.kind));
+  if (msg.kind < control_t::KIND_END_OF_SEQUENCE || msg.kind > control_t::KIND_RESEND) {
+    fail("kind",
+         "expected 1 (end of sequence), 2 (ACK), 3 (frame skipped) or 4 (re-send), got " + std::to_string(msg.kind));
   }
   if (msg.sender.empty()) {
     fail("sender", "is empty");

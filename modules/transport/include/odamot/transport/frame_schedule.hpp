@@ -94,6 +94,9 @@ class FrameSchedule {
   void skip(int frame, const std::string& reason);
   // Stop waiting: incomplete frames are given up instead of awaited.
   void flush();
+  // The stage restarted without state: the first frame a message arrives for
+  // (from first_frame on) becomes the next frame, whatever came before.
+  void adoptFirstFrame() { adopt_first_ = true; }
   bool finished() const;
 
   // The frame the schedule waits for next.
@@ -129,6 +132,7 @@ class FrameSchedule {
   int next_;
   std::optional<int> last_;
   bool flushing_ = false;
+  bool adopt_first_ = false;
   std::vector<FrameGap> gaps_;
   std::map<int, std::string> skipped_;  // source frames announced as skipped, with the reason
   int64_t duplicates_ = 0;

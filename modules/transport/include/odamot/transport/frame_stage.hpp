@@ -44,6 +44,10 @@ class FrameStage {
     node_.onEndOfSequence([this](const header_t& last) { onEnd(last); });
     node_.onFrameSkipped(
         [this](const header_t& frame) { buffer_.skip(frame.frame, "skipped by the player (corrupt image)"); });
+    // A restarted process asks for what it may lack: our last output.
+    node_.onResend([this](const control_t& request) {
+      if (repeat_ && last_processed_ && *last_processed_ >= request.header.frame - 1) repeat_(*last_processed_);
+    });
     node_.onIdle([this] { drain(); });
   }
 
@@ -51,6 +55,20 @@ class FrameStage {
   FrameStage& operator=(const FrameStage&) = delete;
 
   const Buffer& buffer() const { return buffer_; }
+
+  // After a restart, for a stage that keeps no state across frames (features,
+  // flow): the first frame that arrives is its first, and it asks the others
+  // (CONTROL RESEND) to send again what it needs, each second until it has
+  // processed a frame. The player answers with its images from the oldest
+  // unacknowledged frame's predecessor on. The request names the sequence,
+  // which the node learns from the other modules' heartbeats.
+  void resumeWithoutState() {
+    buffer_.schedule().adoptFirstFrame();
+    resuming_ = true;
+    node_.template subscribe<module_status_t>(channels::kStatus, [](const module_status_t&) {});
+  }
+  // A frame was processed since the start (or the restart).
+  bool processedAny() const { return last_processed_.has_value(); }
 
   // Called with frame t when an input of t arrives again after t was
   // processed: a lockstep re-send, which means the stage's output or ACK of t
@@ -103,6 +121,14 @@ class FrameStage {
 
   void drain() {
     FrameSchedule& schedule = buffer_.schedule();
+    if (resuming_ && !last_processed_ && !node_.sequence().empty() && monotonicMicros() - last_request_us_ >= 1000000) {
+      header_t from;
+      from.sequence = node_.sequence();
+      from.frame = 0;
+      from.utime = 0;
+      node_.sendResend(from);
+      last_request_us_ = monotonicMicros();
+    }
     if (end_deadline_ && monotonicMicros() >= *end_deadline_) {
       schedule.flush();
     }
@@ -157,6 +183,8 @@ class FrameStage {
   std::tuple<std::function<void(const Msgs&)>...> taps_;
   std::optional<int> last_processed_;
   std::optional<int64_t> end_deadline_;
+  bool resuming_ = false;
+  int64_t last_request_us_ = 0;
 };
 
 }  // namespace odamot::transport

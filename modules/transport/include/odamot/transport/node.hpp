@@ -93,11 +93,19 @@ class Node {
   void sendEndOfSequence(const header_t& last_frame);
   // The player left `frame` out (a corrupt image under the skip policy).
   void sendFrameSkipped(const header_t& frame);
+  // This node was restarted and resumes at `frame` (0: takes the first frame
+  // that comes): the others are asked to send again what it may lack.
+  void sendResend(const header_t& frame);
   // `handler` gets the header of the current sequence's last frame.
   void onEndOfSequence(std::function<void(const header_t&)> handler);
   void onAck(std::function<void(const control_t&)> handler);
   // `handler` gets the header of a frame the player skipped.
   void onFrameSkipped(std::function<void(const header_t&)> handler);
+  // `handler` gets another process's re-send request (KIND_RESEND).
+  void onResend(std::function<void(const control_t&)> handler);
+  // The launcher restarted this process (ODAMOT_RESTART=<n> in the
+  // environment, n >= 1): how many times; 0 for a first start.
+  static int restartCount();
   // Runs after every loop iteration: after each batch of messages and on
   // every wake-up without messages (at least once per heartbeat period).
   void onIdle(std::function<void()> hook);
@@ -155,6 +163,7 @@ class Node {
   std::vector<std::function<void(const header_t&)>> end_handlers_;
   std::vector<std::function<void(const control_t&)>> ack_handlers_;
   std::vector<std::function<void(const header_t&)>> skip_handlers_;
+  std::vector<std::function<void(const control_t&)>> resend_handlers_;
   std::vector<std::function<void()>> idle_hooks_;
   std::string sequence_;
   header_t last_frame_;
