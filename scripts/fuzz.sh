@@ -4,17 +4,22 @@
 # from real files. Prints executions/s, coverage and findings per target, and
 # exits non-zero if any target found a crash (its input is kept in
 # <build>/findings/<target>/). docs/operations.md, "Fuzzing".
-#   scripts/fuzz.sh [--seconds N] [target...]      (./odamot fuzz)
+#   scripts/fuzz.sh [--seconds N] [--no-fail] [target...]      (./odamot fuzz)
+# --no-fail (CI): a new finding is reported and kept, but the exit code stays
+# 0; crashes found and fixed before are the regression tests of `ctest -L fuzz`,
+# which do fail.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${ODAMOT_FUZZ_BUILD_DIR:-$root/build-fuzz}"
 shared="${ODAMOT_SHARED_DIR:-$root/../shared}"
 seconds=10
+no_fail=false
 targets=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --seconds) seconds="$2"; shift 2 ;;
-    -h|--help) sed -n '2,8p' "$0"; exit 0 ;;
+    --no-fail) no_fail=true; shift ;;
+    -h|--help) sed -n '2,11p' "$0"; exit 0 ;;
     -*) echo "fuzz: unknown option $1" >&2; exit 2 ;;
     *) targets+=("$1"); shift ;;
   esac
@@ -107,5 +112,10 @@ done
 echo
 echo "fuzz targets, ${seconds} s each (logs in $build/logs/):"
 printf '  %s\n' "${results[@]}"
+if $no_fail && [ "$failed" -gt 0 ]; then
+  # Not the "N passed, N failed" line: the run's verdict is the test suite's.
+  echo "fuzz (report only): $failed of $((passed + failed)) targets have new findings in $build/findings/"
+  exit 0
+fi
 echo "fuzz: $passed passed, $failed failed"
 [ "$failed" -eq 0 ]

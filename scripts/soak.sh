@@ -61,7 +61,7 @@ while [ "$(date +%s)" -lt "$end" ]; do
     cpu=$(awk -v t="$ticks" '{print ($14 + $15) / t}' "/proc/$pid/stat")
     # "features f57 4.5/s lag 100ms drop 12 err 0" in the launcher's status line.
     frame=$(echo "$status" | grep -oE " $name f-?[0-9]+" | grep -oE -- '-?[0-9]+$' || echo "")
-    dropped=$(echo "$status" | grep -oE " $name f-?[0-9]+ [^|]* drop [0-9]+" | grep -oE '[0-9]+$' || echo "")
+    dropped=$(echo "$status" | grep -oE " $name f-?[0-9]+ [0-9.]+/s lag [0-9]+ms drop [0-9]+" | grep -oE '[0-9]+$' || echo "")
     echo "$now,$name,$pid,$rss,$cpu,${frame:-},${dropped:-}" >> "$samples"
   done
   [ -n "$crashed" ] && break
