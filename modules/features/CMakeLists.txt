@@ -1,3 +1,4 @@
 odamot_add_module(features
   PUBLIC_DEPS odamot::common Eigen3::Eigen opencv_core opencv_imgproc
-  TEST_LIBS opencv_imgcodecs)
+  PRIVATE_DEPS opencv_dnn
+  TEST_LIBS opencv_imgcodecs opencv_dnn opencv_videoio)

@@ -86,6 +86,7 @@ void saveModelFile(const std::string& path, const CategoryModel& model) {
     out << YAML::BeginMap;
     out << YAML::Key << "rows" << YAML::Value << c.geometry.rows;
     out << YAML::Key << "cols" << YAML::Value << c.geometry.cols;
+    if (c.geometry.level >= 0) out << YAML::Key << "level" << YAML::Value << c.geometry.level;
     out << YAML::Key << "bias" << YAML::Value << c.bias;
     if (c.calibration) {
       out << YAML::Key << "calibration" << YAML::Value << YAML::Flow << YAML::BeginSeq << c.calibration->a
@@ -135,13 +136,17 @@ CategoryModel loadModelFile(const std::string& path) {
     const YAML::Node n = components[c];
     const std::string where = "components[" + std::to_string(c) + "]";
     if (!n.IsMap()) throw r.error(n, where, "expected a mapping");
-    r.onlyKeys(n, where, {"rows", "cols", "bias", "calibration", "weights"});
+    r.onlyKeys(n, where, {"rows", "cols", "level", "bias", "calibration", "weights"});
     LinearModel m;
     m.feature_kind = model.feature_kind;
     m.geometry.rows = r.number<int>(r.required(n, "rows", where + ".rows"), where + ".rows", "an integer");
     m.geometry.cols = r.number<int>(r.required(n, "cols", where + ".cols"), where + ".cols", "an integer");
     if (m.geometry.rows < 0 || m.geometry.cols < 0 || (m.geometry.rows == 0) != (m.geometry.cols == 0)) {
       throw r.error(n["rows"], where + ".rows", "rows and cols must both be positive, or both 0");
+    }
+    if (n["level"]) {
+      m.geometry.level = r.number<int>(n["level"], where + ".level", "an integer");
+      if (m.geometry.level < 0) throw r.error(n["level"], where + ".level", "must be >= 0");
     }
     m.bias = r.number<double>(r.required(n, "bias", where + ".bias"), where + ".bias", "a number");
     if (n["calibration"]) {

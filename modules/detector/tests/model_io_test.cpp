@@ -140,6 +140,18 @@ TEST(ModelFile, RoundTripIsExact) {
   back.validate(features::FhogExtractor());
 }
 
+TEST(ModelFile, AComponentsLevelRoundTrips) {
+  CategoryModel m = smallModel();
+  m.components[0].geometry.level = 1;
+  const std::string path = tempPath("levels.yaml");
+  saveModelFile(path, m);
+  const CategoryModel back = loadModelFile(path);
+  EXPECT_EQ(back.components[0].geometry.level, 1);
+  EXPECT_EQ(back.components[1].geometry.level, -1);
+  writeText(path, std::regex_replace(readText(path), std::regex("level: 1"), "level: -2"));
+  EXPECT_THAT(inputErrorOf([&] { loadModelFile(path); }), HasSubstr("components[0].level': must be >= 0"));
+}
+
 TEST(ModelFile, CorruptFilesGiveFileLineAndKey) {
   const std::string good = tempPath("good.yaml");
   saveModelFile(good, smallModel());

@@ -10,3 +10,4 @@
 #include "odamot/common/fingerprint.hpp"
 #include "odamot/common/header.hpp"
 #include "odamot/common/random.hpp"
+#include "odamot/common/sha256.hpp"

@@ -5,6 +5,7 @@
 #include "odamot/detector/average_precision.hpp"
 #include "odamot/detector/calibration.hpp"
 #include "odamot/detector/dpm_import.hpp"
+#include "odamot/detector/head_import.hpp"
 #include "odamot/detector/linear_model.hpp"
 #include "odamot/detector/logistic_regression.hpp"
 #include "odamot/detector/model_file.hpp"

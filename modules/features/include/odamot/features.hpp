@@ -1,6 +1,8 @@
 #pragma once
 
 // Umbrella header of the features module: dense feature maps and window pooling.
+#include "odamot/features/cnn.hpp"
+#include "odamot/features/darknet.hpp"
 #include "odamot/features/dense_scoring.hpp"
 #include "odamot/features/extractor.hpp"
 #include "odamot/features/feature_map.hpp"

@@ -26,7 +26,7 @@ struct Calibration {
 double sigmoid(double x);
 
 struct LinearModel {
-  std::string feature_kind;             // "fhog" or "minifv"
+  std::string feature_kind;             // "fhog", "minifv" or "cnn"
   features::TemplateGeometry geometry;  // 0 x 0 for features without a grid
   Eigen::VectorXd weights;              // layout of the feature's pooled descriptor
   double bias = 0;

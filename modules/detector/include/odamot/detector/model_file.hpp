@@ -11,6 +11,7 @@
 //   components:
 //     - rows: 4                     # template cells (0, 0 without a grid)
 //       cols: 11
+//       level: 0                    # optional: the map level (cnn); absent: -1
 //       bias: -4.22
 //       calibration: [1.3, 2.1]     # optional Platt (a, b)
 //       weights: [0.01, ...]        # rows*cols*channels values

@@ -1,0 +1,120 @@
+// Head-decoded proposals equal the boxes OpenCV's YOLO layers decode.
+
+#include "odamot/proposals/head_proposals.hpp"
+
+#include <opencv2/dnn.hpp>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "odamot/common/error.hpp"
+#include "odamot_test/yolo_model.hpp"
+
+namespace odamot::proposals {
+namespace {
+
+const features::CnnExtractor& extractor() {
+  static const features::CnnExtractor e(testing::yoloFastestParams());
+  return e;
+}
+
+struct Reference {
+  Box box;
+  double objectness;
+  double person;
+  int component;
+};
+
+// OpenCV's own decoding (its region layers), in image pixels, clipped.
+std::vector<Reference> openCvBoxes(const cv::Mat& image) {
+  const std::string dir = testing::yoloFastestDir().string();
+  cv::dnn::Net net = cv::dnn::readNetFromDarknet(dir + "/yolo-fastest-1.1.cfg", dir + "/yolo-fastest-1.1.weights");
+  const features::CnnInputGeometry g = extractor().pooler().inputGeometry(image.cols, image.rows);
+  cv::Mat canvas(g.height, g.width, CV_8UC3, cv::Scalar::all(128));
+  image.copyTo(canvas(cv::Rect(0, 0, image.cols, image.rows)));
+  net.setInput(cv::dnn::blobFromImage(canvas, 1.0 / 255, cv::Size(), cv::Scalar(), true, false));
+  std::vector<cv::Mat> outs;
+  net.forward(outs, std::vector<std::string>{"yolo_130", "yolo_121"});
+  std::vector<Reference> refs;
+  for (int level = 0; level < 2; ++level) {
+    for (int i = 0; i < outs[level].rows; ++i) {
+      const float* r = outs[level].ptr<float>(i);
+      const double w = r[2] * g.width, h = r[3] * g.height;
+      refs.push_back({clip({r[0] * g.width - w / 2, r[1] * g.height - h / 2, w, h}, image.cols, image.rows), r[4], r[5],
+                      3 * level + i % 3});
+    }
+  }
+  return refs;
+}
+
+TEST(HeadProposals, EveryBoxIsOpenCvsDecodingOfTheSameCellAndAnchor) {
+  const cv::Mat image = testing::vtestFrame(10);
+  ASSERT_FALSE(image.empty()) << testing::kVtestVideo;
+  const features::FeatureMap map = extractor().computeMap(image);
+  HeadProposalParams all;
+  all.top_k = 1000000;
+  all.nms_iou = 1.0;  // nothing suppressed
+  const HeadProposals objectness(all, extractor().pooler().model().heads, -1);
+  const std::vector<Proposal> mine = objectness.propose({image, &map, 0});
+  const std::vector<Reference> theirs = openCvBoxes(image);
+  // 48x36 and 24x18 cells, 3 anchors each.
+  ASSERT_EQ(mine.size(), theirs.size());
+  ASSERT_EQ(theirs.size(), 3u * (48 * 36 + 24 * 18));
+  // Proposals come best first; match each reference with a box of the same
+  // component and score.
+  int matched = 0;
+  for (const Reference& r : theirs) {
+    if (r.objectness < 0.05) continue;
+    const auto it = std::find_if(mine.begin(), mine.end(), [&](const Proposal& p) {
+      return p.component == r.component && std::abs(p.objectness - r.objectness) < 1e-5 && iou(p.box, r.box) > 0.9999;
+    });
+    if (it == mine.end()) {
+      double best = 0;
+      const Proposal* near = nullptr;
+      for (const Proposal& p : mine) {
+        if (p.component == r.component && iou(p.box, r.box) > best) {
+          best = iou(p.box, r.box);
+          near = &p;
+        }
+      }
+      ADD_FAILURE() << "OpenCV's " << r.box << " (component " << r.component << ", objectness " << r.objectness
+                    << ") has no match; nearest " << (near ? near->box : Box{}) << " IoU " << best << " objectness "
+                    << (near ? near->objectness : 0);
+    }
+    ++matched;
+  }
+  EXPECT_GT(matched, 20);
+}
+
+TEST(HeadProposals, TheClassScoreIsYolosAndNmsKeepsTheBestFirst) {
+  const cv::Mat image = testing::vtestFrame(10);
+  const features::FeatureMap map = extractor().computeMap(image);
+  HeadProposalParams p;
+  p.top_k = 50;
+  p.nms_iou = 0.5;
+  const HeadProposals person(p, extractor().pooler().model().heads, 0);
+  const std::vector<Proposal> boxes = person.propose({image, &map, 0});
+  ASSERT_EQ(boxes.size(), 50u);
+  for (size_t i = 1; i < boxes.size(); ++i) EXPECT_GE(boxes[i - 1].objectness, boxes[i].objectness);
+  for (size_t i = 0; i < boxes.size(); ++i) {
+    for (size_t j = i + 1; j < boxes.size(); ++j) EXPECT_LE(iou(boxes[i].box, boxes[j].box), 0.5);
+  }
+  // vtest.avi frame 10 has several walkers whose YOLO person score is high.
+  const std::vector<Reference> theirs = openCvBoxes(image);
+  double best = 0;
+  for (const Reference& r : theirs) best = std::max(best, r.person);
+  EXPECT_NEAR(boxes.front().objectness, best, 1e-5);
+  EXPECT_GT(best, 0.5);
+}
+
+TEST(HeadProposals, RefusesAMapOfAnotherKind) {
+  const HeadProposals person({}, extractor().pooler().model().heads, 0);
+  features::FeatureMap fhog;
+  fhog.kind = "fhog";
+  EXPECT_THROW(person.propose({cv::Mat(), &fhog, 0}), std::invalid_argument);
+  EXPECT_THROW(person.propose({cv::Mat(), nullptr, 0}), std::invalid_argument);
+  EXPECT_THROW(HeadProposals({}, extractor().pooler().model().heads, 80), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace odamot::proposals
