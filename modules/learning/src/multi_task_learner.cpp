@@ -53,9 +53,15 @@ LinearModel updateCategoryMean(const LinearModel& previous, double previous_coun
 
 LearnerParams LearnerParams::fromConfig(const ConfigSection& s) {
   LearnerParams p;
-  s.read("warm_start", p.warm_start);
-  s.read("multi_task", p.multi_task);
-  s.read("adapt_category", p.adapt_category);
+  // The variant switches are not keys: a profile's `mode` sets all three, so
+  // a key here could only contradict it.
+  for (const char* key : {"warm_start", "multi_task", "adapt_category"}) {
+    if (s.has(key)) {
+      throw ConfigError(s.where(key) +
+                        ": the tracker variant is chosen by `mode` (odamot|cit|cft|sort), which sets "
+                        "warm_start, multi_task and adapt_category; remove this key and set `mode` instead");
+    }
+  }
   s.read("lambda", p.lambda, Range<double>{0.0, 1e6});
   s.read("learning_rate", p.learning_rate, Range<double>{0.0, 10.0});
   s.read("epochs", p.epochs, Range<int>{0, 1000});

@@ -305,12 +305,27 @@ TEST(MultiTaskLearner, FoldsTheCalibrationOfImportedModels) {
 }
 
 TEST(LearnerParams, ReadsItsSection) {
-  const auto p = LearnerParams::fromConfig(
-      ConfigSection::loadString("learner:\n  lambda: 0.5\n  warm_start: false\n  epochs: 2\n").section("learner"));
+  const auto p =
+      LearnerParams::fromConfig(ConfigSection::loadString("learner:\n  lambda: 0.5\n  epochs: 2\n").section("learner"));
   EXPECT_EQ(p.lambda, 0.5);
-  EXPECT_FALSE(p.warm_start);
   EXPECT_EQ(p.epochs, 2);
+  EXPECT_TRUE(p.warm_start && p.multi_task && p.adapt_category);
   EXPECT_THROW(LearnerParams::fromConfig(ConfigSection::loadString("l:\n  lamda: 1\n").section("l")), ConfigError);
+}
+
+TEST(LearnerParams, VariantSwitchesAreNotKeys) {
+  for (const std::string key : {"warm_start", "multi_task", "adapt_category"}) {
+    EXPECT_THAT(
+        [&] {
+          LearnerParams::fromConfig(
+              ConfigSection::loadString("learner:\n  lambda: 0.5\n  " + key + ": false\n", "p.yaml")
+                  .section("learner"));
+        },
+        ::testing::ThrowsMessage<ConfigError>(
+            ::testing::AllOf(::testing::HasSubstr("p.yaml:3"), ::testing::HasSubstr("learner." + key),
+                             ::testing::HasSubstr("chosen by `mode` (odamot|cit|cft|sort)"))))
+        << key;
+  }
 }
 
 }  // namespace

@@ -119,6 +119,16 @@ TEST(PipelineParams, ModesSetTheLearnerSwitches) {
   EXPECT_THROW(parseMode("fast"), std::invalid_argument);
 }
 
+TEST(PipelineParams, ModeAloneChoosesTheVariant) {
+  const std::string fast = std::string(ODAMOT_SOURCE_DIR) + "/config/fast.yaml";
+  EXPECT_FALSE(PipelineParams::load(fast, {"mode=cft"}).learner.multi_task);
+  EXPECT_FALSE(PipelineParams::load(fast, {"mode=cft"}).learner.warm_start);
+  // --set learner.multi_task=false used to be accepted and then overwritten by the mode.
+  EXPECT_THAT([&] { PipelineParams::load(fast, {"learner.multi_task=false"}); },
+              ::testing::ThrowsMessage<ConfigError>(::testing::AllOf(::testing::HasSubstr("learner.multi_task"),
+                                                                     ::testing::HasSubstr("chosen by `mode`"))));
+}
+
 TEST(PipelineParams, ProfilesInConfigLoad) {
   // Every profile parses; loading its models is the runs' business (car-voc2007
   // needs ../shared, car-uiuc a model trained first).

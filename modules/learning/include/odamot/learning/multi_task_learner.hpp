@@ -15,6 +15,10 @@ namespace odamot::learning {
 using detector::LinearModel;
 
 struct LearnerParams {
+  // The three switches of the paper's variants (Table 2) are set by the
+  // profile's `mode` (pipeline::PipelineParams::setMode), never by config
+  // keys: fromConfig rejects them with a message saying so.
+  //
   // Paper §3.2: a new target starts from the category model (CIT, ODAMOT) or
   // from zero (CFT).
   bool warm_start = true;

@@ -79,8 +79,9 @@ struct PipelineParams {
   // `overrides` are "dotted.key=value" settings applied over the file.
   static PipelineParams load(const std::string& path, const std::vector<std::string>& overrides = {});
   static PipelineParams fromConfig(const ConfigSection& root);
-  // Switches the learner for a variant (CIT: warm start only; CFT: none;
-  // ODAMOT: all three), overriding the file's switches.
+  // Sets the learner's switches for a variant (CIT: warm start only; CFT:
+  // none; ODAMOT: all three). The only way to set them: a profile's learner
+  // section may not name them (LearnerParams::fromConfig).
   void setMode(Mode m);
 };
 
