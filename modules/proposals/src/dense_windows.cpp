@@ -160,6 +160,109 @@ class BinnedSuppressor {
   std::vector<Bin> bins_;
 };
 
+// Every allowed placement of every filter on every level of a map, in
+// (level, filter, row, col) order, with the dense scores it comes from.
+struct Placements {
+  std::vector<std::vector<features::DenseScores>> dense;  // by level, then filter
+  std::vector<Placement> all;
+  int image_width = 0;
+  int image_height = 0;
+
+  Box boxOf(const Placement& p) const {
+    return clip(dense[p.level][p.filter].placementBox(p.row, p.col), image_width, image_height);
+  }
+};
+
+// A placement may hang outside the level by up to `outside` of its filter's
+// rows and columns (DPM's padding).
+Placements allowedPlacements(const features::FeatureMap& map, const std::vector<features::GridFilter>& filters,
+                             double outside) {
+  int max_rows = 0, max_cols = 0;
+  for (const auto& f : filters) {
+    max_rows = std::max(max_rows, f.geometry.rows);
+    max_cols = std::max(max_cols, f.geometry.cols);
+  }
+  const int pad_rows = static_cast<int>(std::floor(outside * max_rows));
+  const int pad_cols = static_cast<int>(std::floor(outside * max_cols));
+  Placements out;
+  out.image_width = map.image_width;
+  out.image_height = map.image_height;
+  out.dense.reserve(map.levels.size());
+  for (size_t l = 0; l < map.levels.size(); ++l) {
+    const features::FeatureLevel& level = map.levels[l];
+    out.dense.push_back(features::scoreDense(level, filters, pad_rows, pad_cols));
+    for (size_t f = 0; f < filters.size(); ++f) {
+      const cv::Mat& s = out.dense.back()[f].scores;
+      const features::TemplateGeometry& g = filters[f].geometry;
+      for (int r = 0; r < s.rows; ++r) {
+        if (cellsOutside(r - pad_rows, g.rows, level.rows) > outside * g.rows) continue;
+        const float* row = s.ptr<float>(r);
+        for (int c = 0; c < s.cols; ++c) {
+          if (cellsOutside(c - pad_cols, g.cols, level.cols) > outside * g.cols) continue;
+          out.all.push_back({row[c], static_cast<int>(l), static_cast<int>(f), r, c});
+        }
+      }
+    }
+  }
+  return out;
+}
+
+// The top_k best placements after greedy NMS in score order; ties keep
+// enumeration order (a total order, so the result does not depend on the sort
+// implementation). Only a prefix of the order is sorted at a time: NMS usually
+// stops long before the end. The kept placements are added to `taken`.
+std::vector<Proposal> bestPlacements(const Placements& placements, const DenseWindowParams& params,
+                                     std::unordered_set<uint64_t>& taken) {
+  const std::vector<Placement>& all = placements.all;
+  std::vector<int> order(all.size());
+  std::iota(order.begin(), order.end(), 0);
+  const auto better = [&](int a, int b) { return all[a].score != all[b].score ? all[a].score > all[b].score : a < b; };
+  BinnedSuppressor suppressor(params.nms_iou);
+  std::vector<Proposal> out;
+  const size_t chunk = std::max<size_t>(4096, 16 * static_cast<size_t>(params.top_k));
+  for (size_t begin = 0; begin < order.size() && static_cast<int>(out.size()) < params.top_k; begin += chunk) {
+    const auto first = order.begin() + static_cast<std::ptrdiff_t>(begin);
+    const auto last = order.begin() + static_cast<std::ptrdiff_t>(std::min(order.size(), begin + chunk));
+    std::nth_element(first, last - 1, order.end(), better);
+    std::sort(first, last, better);
+    for (auto it = first; it != last && static_cast<int>(out.size()) < params.top_k; ++it) {
+      const Placement& p = all[*it];
+      const Box box = placements.boxOf(p);
+      if (box.area() <= 0 || !suppressor.tryKeep(box)) continue;
+      taken.insert(placementKey(p.level, p.filter, p.row, p.col));
+      out.push_back({box, p.score, p.filter, false});
+    }
+  }
+  return out;
+}
+
+// sample_ratio * top_k placements not yet taken, for the learner's
+// low-scoring negatives: uniform over the levels (scales) that hold a
+// placement, then over that level's placements, any filter; seeded per frame.
+void appendSampledPlacements(const Placements& placements, const DenseWindowParams& params, uint64_t frame,
+                             std::unordered_set<uint64_t>& taken, std::vector<Proposal>& out) {
+  const std::vector<Placement>& all = placements.all;
+  std::vector<std::vector<int>> by_level(placements.dense.size());
+  for (size_t i = 0; i < all.size(); ++i) by_level[all[i].level].push_back(static_cast<int>(i));
+  std::vector<int> usable;
+  for (size_t l = 0; l < by_level.size(); ++l) {
+    if (!by_level[l].empty()) usable.push_back(static_cast<int>(l));
+  }
+  const auto wanted = static_cast<size_t>(std::lround(params.sample_ratio * params.top_k));
+  const size_t available = all.size() - taken.size();
+  const size_t samples = std::min(wanted, available);
+  if (samples == 0) return;
+  Rng rng = Rng::forStream(static_cast<uint64_t>(params.seed), frame);
+  for (size_t drawn = 0, attempts = 0; drawn < samples && attempts < 20 * samples + 100; ++attempts) {
+    const std::vector<int>& level = by_level[usable[rng.below(usable.size())]];
+    const Placement& p = all[level[rng.below(level.size())]];
+    const Box box = placements.boxOf(p);
+    if (box.area() <= 0 || !taken.insert(placementKey(p.level, p.filter, p.row, p.col)).second) continue;
+    out.push_back({box, p.score, p.filter, true});
+    ++drawn;
+  }
+}
+
 }  // namespace
 
 DenseWindowProposals::DenseWindowProposals(const DenseWindowParams& params, std::vector<features::GridFilter> filters)
@@ -174,84 +277,10 @@ std::vector<Proposal> DenseWindowProposals::propose(const ProposalInput& input) 
   if (map.kind != "fhog") {
     throw std::invalid_argument("dense windows: needs an fhog feature map, got '" + map.kind + "'");
   }
-  int max_rows = 0, max_cols = 0;
-  for (const auto& f : filters_) {
-    max_rows = std::max(max_rows, f.geometry.rows);
-    max_cols = std::max(max_cols, f.geometry.cols);
-  }
-  const int pad_rows = static_cast<int>(std::floor(params_.max_outside_fraction * max_rows));
-  const int pad_cols = static_cast<int>(std::floor(params_.max_outside_fraction * max_cols));
-  const double outside = params_.max_outside_fraction;
-
-  // Every allowed placement, in (level, filter, row, col) order.
-  std::vector<std::vector<features::DenseScores>> dense;
-  dense.reserve(map.levels.size());
-  std::vector<Placement> all;
-  for (size_t l = 0; l < map.levels.size(); ++l) {
-    const features::FeatureLevel& level = map.levels[l];
-    dense.push_back(features::scoreDense(level, filters_, pad_rows, pad_cols));
-    for (size_t f = 0; f < filters_.size(); ++f) {
-      const cv::Mat& s = dense.back()[f].scores;
-      const features::TemplateGeometry& g = filters_[f].geometry;
-      for (int r = 0; r < s.rows; ++r) {
-        if (cellsOutside(r - pad_rows, g.rows, level.rows) > outside * g.rows) continue;
-        const float* row = s.ptr<float>(r);
-        for (int c = 0; c < s.cols; ++c) {
-          if (cellsOutside(c - pad_cols, g.cols, level.cols) > outside * g.cols) continue;
-          all.push_back({row[c], static_cast<int>(l), static_cast<int>(f), r, c});
-        }
-      }
-    }
-  }
-  auto boxOf = [&](const Placement& p) {
-    return clip(dense[p.level][p.filter].placementBox(p.row, p.col), map.image_width, map.image_height);
-  };
-
-  // Greedy NMS in score order; ties keep enumeration order (a total order, so
-  // the result does not depend on the sort implementation). Only a prefix of
-  // the order is sorted at a time: NMS usually stops long before the end.
-  std::vector<int> order(all.size());
-  std::iota(order.begin(), order.end(), 0);
-  const auto better = [&](int a, int b) { return all[a].score != all[b].score ? all[a].score > all[b].score : a < b; };
-  BinnedSuppressor suppressor(params_.nms_iou);
-  std::vector<Proposal> out;
+  const Placements placements = allowedPlacements(map, filters_, params_.max_outside_fraction);
   std::unordered_set<uint64_t> taken;
-  const size_t chunk = std::max<size_t>(4096, 16 * static_cast<size_t>(params_.top_k));
-  for (size_t begin = 0; begin < order.size() && static_cast<int>(out.size()) < params_.top_k; begin += chunk) {
-    const auto first = order.begin() + static_cast<std::ptrdiff_t>(begin);
-    const auto last = order.begin() + static_cast<std::ptrdiff_t>(std::min(order.size(), begin + chunk));
-    std::nth_element(first, last - 1, order.end(), better);
-    std::sort(first, last, better);
-    for (auto it = first; it != last && static_cast<int>(out.size()) < params_.top_k; ++it) {
-      const Placement& p = all[*it];
-      const Box box = boxOf(p);
-      if (box.area() <= 0 || !suppressor.tryKeep(box)) continue;
-      taken.insert(placementKey(p.level, p.filter, p.row, p.col));
-      out.push_back({box, p.score, p.filter, false});
-    }
-  }
-
-  // Negatives: uniform over levels (scales) that hold a placement, then over
-  // the allowed placements of that level, any filter.
-  std::vector<std::vector<int>> by_level(map.levels.size());
-  for (size_t i = 0; i < all.size(); ++i) by_level[all[i].level].push_back(static_cast<int>(i));
-  std::vector<int> usable;
-  for (size_t l = 0; l < by_level.size(); ++l) {
-    if (!by_level[l].empty()) usable.push_back(static_cast<int>(l));
-  }
-  const auto wanted = static_cast<size_t>(std::lround(params_.sample_ratio * params_.top_k));
-  const size_t available = all.size() - taken.size();
-  const size_t samples = std::min(wanted, available);
-  if (samples == 0) return out;
-  Rng rng = Rng::forStream(static_cast<uint64_t>(params_.seed), input.frame);
-  for (size_t drawn = 0, attempts = 0; drawn < samples && attempts < 20 * samples + 100; ++attempts) {
-    const std::vector<int>& level = by_level[usable[rng.below(usable.size())]];
-    const Placement& p = all[level[rng.below(level.size())]];
-    const Box box = boxOf(p);
-    if (box.area() <= 0 || !taken.insert(placementKey(p.level, p.filter, p.row, p.col)).second) continue;
-    out.push_back({box, p.score, p.filter, true});
-    ++drawn;
-  }
+  std::vector<Proposal> out = bestPlacements(placements, params_, taken);
+  appendSampledPlacements(placements, params_, input.frame, taken, out);
   return out;
 }
 
