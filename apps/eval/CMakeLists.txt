@@ -6,6 +6,6 @@ target_include_directories(odamot_eval_logged_boxes PUBLIC ${CMAKE_CURRENT_SOURC
 target_link_libraries(odamot_eval_logged_boxes PUBLIC odamot::eval PRIVATE odamot::node_support)
 odamot_target_defaults(odamot_eval_logged_boxes)
 
-odamot_add_app(odamot-eval SOURCES main.cpp LIBS odamot_eval_logged_boxes odamot_plot_support)
+odamot_add_app(odamot-eval SOURCES main.cpp LIBS odamot_eval_logged_boxes odamot_tool_support)
 
 odamot_add_tests(eval_app SOURCES tests/logged_boxes_test.cpp LIBS odamot_eval_logged_boxes odamot::lcmtypes)

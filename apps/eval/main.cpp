@@ -14,7 +14,7 @@
 #include "logged_boxes.hpp"
 #include "odamot/common/error.hpp"
 #include "odamot/eval.hpp"
-#include "odamot/plot/plot_script.hpp"
+#include "odamot/tools/plot_script.hpp"
 
 namespace {
 
@@ -216,7 +216,7 @@ std::string fileName(const std::string& label) {
 void drawFigures(const std::string& dir, const std::vector<std::string>& json_files) {
   std::vector<std::string> args = {"eval", "--out", dir};
   args.insert(args.end(), json_files.begin(), json_files.end());
-  odamot::plot::runPlotScript(args);
+  odamot::tools::runPlotScript(args);
 }
 
 int run(const Options& o) {

@@ -1,2 +1,2 @@
 # odamot-log-results: a recorded run's TRACKS as a KITTI result file.
-odamot_add_app(odamot-log-results SOURCES main.cpp LIBS odamot::node_support odamot_plot_support)
+odamot_add_app(odamot-log-results SOURCES main.cpp LIBS odamot::node_support odamot_tool_support)

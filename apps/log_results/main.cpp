@@ -17,7 +17,7 @@
 #include "odamot/nodes/stage_timing.hpp"
 #include "odamot/nodes/track_log.hpp"
 #include "odamot/pipeline/results.hpp"
-#include "odamot/plot/plot_script.hpp"
+#include "odamot/tools/plot_script.hpp"
 #include "odamot/transport/channels.hpp"
 
 namespace {
@@ -85,7 +85,7 @@ int main(int argc, char** argv) {
         std::filesystem::create_directories(plot);
         const std::string json = (std::filesystem::path(plot) / "latency.json").string();
         writeLatencyJson(json, run);
-        odamot::plot::runPlotScript({"latency", "--out", plot, "--title",
+        odamot::tools::runPlotScript({"latency", "--out", plot, "--title",
                                      "per-stage latency, " + std::filesystem::path(log).filename().string(), json});
       }
       return 0;

@@ -1,26 +1,16 @@
-#include "odamot/plot/plot_script.hpp"
+#include "odamot/tools/plot_script.hpp"
 
 #include <chrono>
-#include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <stdexcept>
 
 #include "odamot/process/child_process.hpp"
+#include "odamot/tools/repository.hpp"
 
-namespace odamot::plot {
+namespace odamot::tools {
 
 namespace fs = std::filesystem;
-
-fs::path repositoryRoot() {
-  if (const char* root = std::getenv("ODAMOT_ROOT")) return root;
-  std::error_code ec;
-  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    const fs::path checkout = self.parent_path().parent_path().parent_path();  // <root>/build/bin/odamot-x
-    if (fs::exists(checkout / "scripts" / "plot_results.py")) return checkout;
-  }
-  return ODAMOT_SOURCE_DIR;
-}
 
 void runPlotScript(const std::vector<std::string>& args) {
   const fs::path root = repositoryRoot();
@@ -49,4 +39,4 @@ void runPlotScript(const std::vector<std::string>& args) {
   }
 }
 
-}  // namespace odamot::plot
+}  // namespace odamot::tools
