@@ -24,7 +24,7 @@ include(OdamotModule)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio video
-             ximgproc optflow saliency dpm dnn)
+             ximgproc optflow saliency dpm dnn highgui)
 find_package(yaml-cpp REQUIRED)
 find_package(Threads REQUIRED)
 find_package(ZLIB REQUIRED)

@@ -1,5 +1,6 @@
 // odamot-overlay: draws a recorded run's tracks on its input video (boxes with
-// ids, one colour per track) and writes a summary of the tracks.
+// ids, one colour per track) and writes a summary of the tracks. odamot-view
+// shows the same pictures in a window (with trails and the nodes' status).
 //
 //   odamot-overlay --log outputs.lcmlog --source VIDEO|SEQUENCE --out overlay.avi
 //                  [--prefix P] [--summary FILE] [--fps F]
@@ -14,6 +15,7 @@
 
 #include "odamot/common/command_line.hpp"
 #include "odamot/io/sequence_source.hpp"
+#include "odamot/nodes/track_drawing.hpp"
 #include "odamot/nodes/track_log.hpp"
 #include "odamot/transport/channels.hpp"
 
@@ -27,14 +29,6 @@ const char* const kUsage =
     "source's frames and writes them as an MJPG video; frames without a TRACKS message (dropped at\n"
     "real rate) are written without boxes and marked. --summary writes the track statistics.\n";
 
-// A bright colour of its own for every id (golden-angle hues), the same in every run.
-cv::Scalar trackColour(int id) {
-  cv::Mat hsv(1, 1, CV_8UC3, cv::Scalar((id * 137) % 180, 220, 255)), bgr;
-  cv::cvtColor(hsv, bgr, cv::COLOR_HSV2BGR);
-  const cv::Vec3b c = bgr.at<cv::Vec3b>(0, 0);
-  return cv::Scalar(c[0], c[1], c[2]);
-}
-
 // What the overlay drew: per track its first and last frame and frame count,
 // and per run the frames, those without TRACKS, and the boxes.
 struct OverlayStats {
@@ -45,8 +39,9 @@ struct OverlayStats {
   int frames = 0, without = 0, boxes = 0;
 };
 
-// Draws the tracked boxes of `tracks` (null: the frame has no TRACKS) and the
-// frame index on `image`, counting them in `stats`.
+// Draws the tracked boxes of `tracks` (null: the frame has no TRACKS) as
+// odamot-view draws them (nodes::drawTracks) and the frame index on `image`,
+// counting them in `stats`.
 void drawFrame(cv::Mat& image, int index, const pipeline::TrackFrame* tracks, OverlayStats& stats) {
   ++stats.frames;
   if (tracks == nullptr) {
@@ -55,18 +50,12 @@ void drawFrame(cv::Mat& image, int index, const pipeline::TrackFrame* tracks, Ov
   } else {
     for (const tracking::TrackedObject& t : tracks->tracks) {
       if (t.state != tracking::TrackState::kTracked) continue;
-      ++stats.boxes;
       OverlayStats::Track& s = stats.tracks[t.id];
       if (s.first < 0) s.first = index;
       s.last = index;
       ++s.frames;
-      const cv::Rect r(cvRound(t.box.x), cvRound(t.box.y), cvRound(t.box.w), cvRound(t.box.h));
-      const cv::Scalar colour = trackColour(t.id);
-      cv::rectangle(image, r, colour, 2);
-      char label[48];
-      std::snprintf(label, sizeof label, "%d %.2f", t.id, t.score);
-      cv::putText(image, label, {r.x, std::max(12, r.y - 4)}, cv::FONT_HERSHEY_SIMPLEX, 0.5, colour, 2);
     }
+    stats.boxes += nodes::drawTracks(image, tracks->tracks);
   }
   char text[64];
   std::snprintf(text, sizeof text, "frame %d", index);
