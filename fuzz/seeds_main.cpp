@@ -66,7 +66,7 @@ int main(int argc, char** argv) {
     pipeline::FlowStage flow(params.flow);
     pipeline::TrackerStage tracker(params);
     pipeline::LearnerStage learner(params);
-    pipeline::ModelFrame models = learner.initialModels("vtest");
+    pipeline::ModelFrame models = pipeline::initialModels(params, "vtest");
     for (int t = 0; t < 2; ++t) {
       const FrameHeader header{t * 100000, "vtest", t};
       image_t image;
