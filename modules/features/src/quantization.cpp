@@ -29,22 +29,44 @@ QuantizedLevel quantizeLevel(const FeatureLevel& level, const std::string& name)
   q.rows = level.rows;
   q.cols = level.cols;
   q.channels = level.channels;
-  std::vector<float> max_abs(level.channels, 0.0f);
-  for (size_t i = 0; i < level.data.size(); ++i) {
-    const float v = level.data[i];
-    if (!std::isfinite(v)) {
-      throw std::invalid_argument("quantize: " + name + ": value " + std::to_string(i) + " is not finite");
+  const size_t channels = static_cast<size_t>(level.channels);
+  const size_t cells = channels == 0 ? 0 : level.data.size() / channels;
+  const float* values = level.data.data();
+  // Cell by cell, channel by channel (no index modulo): loops the compiler
+  // vectorises. v - v is 0 unless v is NaN or infinite, which turns its
+  // channel's `nonfinite` into NaN; the value is located after.
+  std::vector<float> max_abs(channels, 0.0f), nonfinite(channels, 0.0f);
+  for (size_t cell = 0; cell < cells; ++cell) {
+    const float* v = values + cell * channels;
+    for (size_t k = 0; k < channels; ++k) {
+      const float a = std::fabs(v[k]);
+      nonfinite[k] += v[k] - v[k];
+      max_abs[k] = a > max_abs[k] ? a : max_abs[k];
     }
-    float& m = max_abs[i % level.channels];
-    m = std::max(m, std::abs(v));
   }
-  q.channel_scale.resize(level.channels);
-  for (int k = 0; k < level.channels; ++k) q.channel_scale[k] = max_abs[k] / kMaxQuantum;
+  if (std::any_of(nonfinite.begin(), nonfinite.end(), [](float x) { return std::isnan(x); })) {
+    const auto bad = std::find_if(level.data.begin(), level.data.end(), [](float v) { return !std::isfinite(v); });
+    throw std::invalid_argument("quantize: " + name + ": value " + std::to_string(bad - level.data.begin()) +
+                                " is not finite");
+  }
+  q.channel_scale.resize(channels);
+  for (size_t k = 0; k < channels; ++k) q.channel_scale[k] = max_abs[k] / kMaxQuantum;
   q.data.resize(level.data.size());
-  for (size_t i = 0; i < level.data.size(); ++i) {
-    const float s = q.channel_scale[i % level.channels];
-    const float quanta = s > 0 ? std::round(level.data[i] / s) : 0.0f;
-    q.data[i] = static_cast<int16_t>(std::clamp(quanta, -kMaxQuantum, kMaxQuantum));
+  int16_t* quanta = q.data.data();
+  const float* scale = q.channel_scale.data();
+  for (size_t cell = 0; cell < cells; ++cell) {
+    const float* v = values + cell * channels;
+    int16_t* out = quanta + cell * channels;
+    for (size_t k = 0; k < channels; ++k) {
+      // std::round(x) (half away from zero), written so that it vectorises:
+      // the channel's largest value maps to about 32767 (clamped against a
+      // denormal scale), so the truncation to int is exact and so is x - t.
+      const float x = std::clamp(scale[k] > 0 ? v[k] / scale[k] : 0.0f, -kMaxQuantum - 1, kMaxQuantum + 1);
+      const int t = static_cast<int>(x);
+      const float rest = x - static_cast<float>(t);
+      const int rounded = t + (rest >= 0.5f) - (rest <= -0.5f);
+      out[k] = static_cast<int16_t>(std::clamp(rounded, -32767, 32767));
+    }
   }
   return q;
 }
@@ -79,7 +101,14 @@ FeatureLevel dequantizeLevel(const QuantizedLevel& q, const std::string& name) {
   level.cols = q.cols;
   level.channels = q.channels;
   level.data.resize(q.data.size());
-  for (size_t i = 0; i < q.data.size(); ++i) level.data[i] = q.data[i] * q.channel_scale[i % q.channels];
+  const size_t channels = static_cast<size_t>(q.channels);
+  const size_t cells = channels == 0 ? 0 : q.data.size() / channels;
+  const float* scale = q.channel_scale.data();
+  for (size_t cell = 0; cell < cells; ++cell) {
+    const int16_t* in = q.data.data() + cell * channels;
+    float* out = level.data.data() + cell * channels;
+    for (size_t k = 0; k < channels; ++k) out[k] = in[k] * scale[k];
+  }
   return level;
 }
 

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 
@@ -5,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 
+#include "odamot/common/random.hpp"
 #include "odamot/features.hpp"
 #include "odamot_test/shared_data.hpp"
 
@@ -40,6 +42,35 @@ TEST(Quantization, PerChannelScaleMapsTheLargestMagnitudeToFullRange) {
   for (size_t i = 0; i < back.data.size(); ++i) {
     EXPECT_LE(std::abs(back.data[i] - smallLevel().data[i]), maxQuantizationError(q) * 1.0001f) << "value " << i;
   }
+}
+
+TEST(Quantization, QuantaAreTheValueOverTheScaleRoundedHalfAwayFromZero) {
+  // Channel 0 spans +-32767 (scale exactly 1): halves such as 2.5 and -2.5
+  // must round away from zero, as std::round does; channel 1 holds random
+  // values of another scale, channel 2 a denormal maximum.
+  FeatureLevel level;
+  level.rows = 1;
+  level.channels = 3;
+  std::vector<float> channel0{32767.0f, -32767.0f, 0.5f, -0.5f, 1.5f, -1.5f, 2.5f, -2.5f, 0.49999997f, -0.49999997f};
+  Rng rng(7);
+  for (int i = 0; i < 200; ++i) channel0.push_back(static_cast<float>(rng.uniform() * 65534.0 - 32767.0));
+  level.cols = static_cast<int>(channel0.size());
+  for (int c = 0; c < level.cols; ++c) {
+    level.data.push_back(channel0[c]);
+    level.data.push_back(static_cast<float>(rng.uniform() * 6.0 - 3.0));
+    level.data.push_back(c == 0 ? 1e-42f : 0.0f);
+  }
+  const QuantizedLevel q = quantize(level);
+  ASSERT_EQ(q.channel_scale[0], 1.0f);
+  for (std::size_t i = 0; i < level.data.size(); ++i) {
+    const float s = q.channel_scale[i % 3];
+    const float expected = s > 0 ? std::clamp(std::round(level.data[i] / s), -32767.0f, 32767.0f) : 0.0f;
+    EXPECT_EQ(q.data[i], static_cast<int16_t>(expected)) << "value " << i << " = " << level.data[i];
+  }
+  EXPECT_EQ(q.data[2 * 3], 1);   // 0.5
+  EXPECT_EQ(q.data[3 * 3], -1);  // -0.5
+  EXPECT_EQ(q.data[6 * 3], 3);   // 2.5
+  EXPECT_EQ(q.data[8 * 3], 0);   // 0.49999997
 }
 
 TEST(Quantization, RejectsNonFiniteValuesAndCorruptLevels) {
