@@ -152,6 +152,7 @@ std::optional<std::string> Launcher::pump(int timeout_ms) {
     if (p->state() == ProcessState::kStarting && p->restarts() > 0 && isUp(*p)) p->markUp();
   }
   printStatus(false);
+  sampleMemory();
   return failure;
 }
 
@@ -169,6 +170,25 @@ void Launcher::restartDue() {
                  live_status_ && ::isatty(STDERR_FILENO) ? "\n" : "", process.name().c_str(), process.restarts(),
                  process.spec().max_restarts);
   }
+}
+
+void Launcher::sampleMemory() {
+  const int64_t now = monotonicMicros();
+  if (now - last_memory_us_ < 1000000) return;
+  last_memory_us_ = now;
+  if (!memory_log_.is_open()) {
+    memory_log_.open(path("memory.tsv"));
+    memory_log_ << "elapsed_s\tprocess\trss_kb\tframes_processed\n";
+  }
+  char elapsed[32];
+  std::snprintf(elapsed, sizeof elapsed, "%.1f", (now - start_us_) / 1e6);
+  for (const auto& p : processes_) {
+    const std::optional<long> rss = p->residentKb();
+    if (!rss) continue;
+    const int64_t frames = p->spec().heartbeat.empty() ? 0 : board_->framesProcessed(p->spec().heartbeat);
+    memory_log_ << elapsed << '\t' << p->name() << '\t' << *rss << '\t' << frames << '\n';
+  }
+  memory_log_.flush();
 }
 
 bool Launcher::complete() const {

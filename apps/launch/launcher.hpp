@@ -1,5 +1,6 @@
 #pragma once
 
+#include <fstream>
 #include <memory>
 #include <optional>
 #include <string>
@@ -28,7 +29,11 @@ struct LaunchResult {
 // - when a required process dies (exits non-zero or is killed): exit code 1,
 //   naming it;
 // - on SIGINT or SIGTERM to the launcher: exit code 130.
-// On the way out it writes <run dir>/summary.txt: every module's last status.
+// On the way out it writes <run dir>/summary.txt: every module's last status,
+// and every process's CPU time and peak memory. While the run goes, it
+// samples each process's resident memory once a second into
+// <run dir>/memory.tsv (elapsed_s, process, rss_kb, frames_processed), so
+// that growth over a sequence shows.
 //
 // Each process is a ManagedProcess, a small state machine; what happens when
 // one ends is decided in one place, onExit().
@@ -57,6 +62,8 @@ class Launcher {
   void stopAll();
   void stop(const std::vector<ManagedProcess*>& processes);
   void printStatus(bool force);
+  // One line per live process into memory.tsv, once a second.
+  void sampleMemory();
   std::vector<const ManagedProcess*> processes() const;
   std::string resolveExecutable(const std::string& name) const;
   // <run dir>/`file`.
@@ -78,6 +85,8 @@ class Launcher {
   bool stopping_ = false;
   int64_t last_status_us_ = 0;
   int64_t start_us_ = 0;
+  std::ofstream memory_log_;
+  int64_t last_memory_us_ = 0;
 };
 
 }  // namespace odamot::launch

@@ -28,6 +28,7 @@ void ManagedProcess::start(std::vector<std::string> argv) {
     throw std::runtime_error("process '" + name() + "': " + e.what());
   }
   exit_status_.reset();
+  usage_.reset();
   state_ = ProcessState::kStarting;
   logLine("launch", child_->commandLine());
 }
@@ -69,6 +70,7 @@ std::optional<process::ExitStatus> ManagedProcess::reapIfExited() {
   if (!alive() || !child_->poll()) return std::nullopt;
   copyOutput();
   exit_status_ = child_->status();
+  usage_ = child_->usage();
   state_ = ProcessState::kExited;
   logLine("launch", "process '" + name() + "' " + exit_status_->describe());
   return exit_status_;

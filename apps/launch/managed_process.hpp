@@ -41,6 +41,10 @@ class ManagedProcess {
   }
   // How the last instance ended (kExited).
   const std::optional<process::ExitStatus>& exitStatus() const { return exit_status_; }
+  // The last instance's CPU time and peak memory, once it has ended.
+  const std::optional<process::ResourceUsage>& usage() const { return usage_; }
+  // Its resident set size now, while alive.
+  std::optional<long> residentKb() const { return alive() ? child_->residentKb() : std::nullopt; }
 
   // Spawns `argv` (the spec's command, argv[0] resolved to a path) in a
   // process group of its own, with the spec's environment. Throws
@@ -76,6 +80,7 @@ class ManagedProcess {
   int restarts_ = 0;
   ProcessState state_ = ProcessState::kNotStarted;
   std::optional<process::ExitStatus> exit_status_;
+  std::optional<process::ResourceUsage> usage_;
 };
 
 }  // namespace odamot::launch

@@ -28,6 +28,11 @@ bool StatusBoard::reportsRunning(const std::string& module) const {
   return it != modules_.end() && it->second.last.state >= module_status_t::STATE_RUNNING;
 }
 
+int64_t StatusBoard::framesProcessed(const std::string& module) const {
+  const auto it = modules_.find(module);
+  return it == modules_.end() ? 0 : it->second.last.frames_processed;
+}
+
 std::string StatusBoard::statusLine(int64_t elapsed_s, const std::vector<const ManagedProcess*>& processes) const {
   std::string line = "[" + std::to_string(elapsed_s) + " s]";
   for (const ManagedProcess* p : processes) {
@@ -65,6 +70,12 @@ void StatusBoard::writeSummary(const std::string& path, const std::string& resul
   for (const ManagedProcess* p : processes) {
     out << "process " << p->name() << ": " << (p->exitStatus() ? p->exitStatus()->describe() : "still running")
         << (p->restarts() > 0 ? " (restarted " + std::to_string(p->restarts()) + " times)" : std::string()) << "\n";
+  }
+  out << "resources process cpu_user_s cpu_system_s peak_rss_kb\n";
+  for (const ManagedProcess* p : processes) {
+    if (!p->usage()) continue;
+    const process::ResourceUsage& u = *p->usage();
+    out << "resources " << p->name() << ' ' << u.user_s << ' ' << u.system_s << ' ' << u.peak_rss_kb << "\n";
   }
 }
 

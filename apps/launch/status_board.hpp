@@ -20,13 +20,17 @@ class StatusBoard {
 
   // `module` has reported RUNNING (or a later state) on STATUS.
   bool reportsRunning(const std::string& module) const;
+  // The frames `module` last reported processed (0 before its first status).
+  int64_t framesProcessed(const std::string& module) const;
 
   // "[12 s] features f57 4.5/s lag 100ms drop 12 err 0 flow ..." for every
   // process with a heartbeat: last frame, frames/s since its first status,
   // input lag, frames dropped, errors.
   std::string statusLine(int64_t elapsed_s, const std::vector<const ManagedProcess*>& processes) const;
 
-  // summary.txt: the run's result, every module's last status, every process's exit.
+  // summary.txt: the run's result, every module's last status, every
+  // process's exit, and what each process used:
+  //   resources <process> <cpu user s> <cpu system s> <peak rss kB>
   void writeSummary(const std::string& path, const std::string& result,
                     const std::vector<const ManagedProcess*>& processes) const;
 

@@ -2,11 +2,13 @@
 
 #include <signal.h>
 #include <spawn.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
+#include <fstream>
 #include <optional>
 #include <stdexcept>
 #include <thread>
@@ -131,8 +133,22 @@ std::string ChildProcess::commandLine() const {
 
 const std::optional<ExitStatus>& ChildProcess::poll() {
   int status = 0;
-  if (running() && ::waitpid(pid_, &status, WNOHANG) == pid_) status_.emplace(status);
+  rusage used{};
+  if (running() && ::wait4(pid_, &status, WNOHANG, &used) == pid_) {
+    status_.emplace(status);
+    auto seconds = [](const timeval& t) { return t.tv_sec + t.tv_usec / 1e6; };
+    usage_ = ResourceUsage{seconds(used.ru_utime), seconds(used.ru_stime), used.ru_maxrss};  // ru_maxrss: kB
+  }
   return status_;
+}
+
+std::optional<long> ChildProcess::residentKb() const {
+  if (!running()) return std::nullopt;
+  // statm: total and resident size, in pages.
+  std::ifstream statm("/proc/" + std::to_string(pid_) + "/statm");
+  long total = 0, resident = 0;
+  if (!(statm >> total >> resident)) return std::nullopt;
+  return resident * (::sysconf(_SC_PAGESIZE) / 1024);
 }
 
 void ChildProcess::signal(int signal_number) const {

@@ -6,6 +6,7 @@
 #include <cerrno>
 #include <chrono>
 #include <fstream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -49,6 +50,22 @@ TEST(ChildProcess, ReportsTheExitCode) {
   EXPECT_FALSE(child.status()->succeeded());
   EXPECT_EQ(child.status()->describe(), "exited with code 3");
   EXPECT_FALSE(child.running());
+}
+
+TEST(ChildProcess, ReportsItsMemoryWhileRunningAndItsCpuTimeAndPeakMemoryAtTheEnd) {
+  // Some CPU time (a shell loop), then time to look at it.
+  ChildProcess child(shell("i=0; while [ $i -lt 50000 ]; do i=$((i+1)); done; sleep 0.5"));
+  std::optional<long> resident;
+  const auto deadline = std::chrono::steady_clock::now() + seconds(10);
+  while (!resident && std::chrono::steady_clock::now() < deadline) resident = child.residentKb();
+  ASSERT_TRUE(resident) << "no /proc/<pid>/statm for a running child";
+  EXPECT_GT(*resident, 0);
+  EXPECT_FALSE(child.usage());
+  ASSERT_EQ(child.waitExit(seconds(30)), 0);
+  ASSERT_TRUE(child.usage());
+  EXPECT_GT(child.usage()->user_s + child.usage()->system_s, 0.0);
+  EXPECT_GT(child.usage()->peak_rss_kb, 0);
+  EXPECT_FALSE(child.residentKb());
 }
 
 TEST(ChildProcess, ReportsTheSignalThatKilledIt) {

@@ -27,6 +27,15 @@ class ExitStatus {
   int wait_status_;
 };
 
+// What a child used over its life (getrusage of the reaped child, its own
+// waited-for children included).
+struct ResourceUsage {
+  double user_s = 0;
+  double system_s = 0;
+  // Its largest resident set size.
+  long peak_rss_kb = 0;
+};
+
 struct SpawnOptions {
   // "NAME=value" entries added to this process's environment.
   std::vector<std::string> env;
@@ -60,6 +69,11 @@ class ChildProcess {
   const std::optional<ExitStatus>& poll();
   // The exit status once poll() or waitExit() has seen the end.
   const std::optional<ExitStatus>& status() const { return status_; }
+  // Its CPU time and peak memory, from the same moment on.
+  const std::optional<ResourceUsage>& usage() const { return usage_; }
+  // Its resident set size now (/proc/<pid>/statm); nothing once reaped or if
+  // /proc cannot tell.
+  std::optional<long> residentKb() const;
   bool running() const { return !status_.has_value(); }
 
   // Sends `signal_number` to the child (to its group with own_process_group);
@@ -79,6 +93,7 @@ class ChildProcess {
   bool own_group_;
   pid_t pid_ = -1;
   std::optional<ExitStatus> status_;
+  std::optional<ResourceUsage> usage_;
   std::unique_ptr<OutputPipe> out_, err_;
 };
 
