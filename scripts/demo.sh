@@ -29,7 +29,7 @@ cat <<DONE
 demo: done. In $run_dir:
   overlay.avi         the video with the tracks (boxes with ids, one colour per track)
   tracks-summary.txt  the tracks: frames, boxes, every track's first and last frame
-  outputs.lcmlog      TRACKS, MODELS and STATUS as lcm-logger recorded them
+  outputs.lcmlog      TRACKS, STATUS and MODEL_SNAPSHOTS (the models every 100 frames)
                       (./odamot eval --log ..., lcm-logplayer, odamot-log-results)
   summary.txt         each process's frames, drops, errors and last status
   <process>.log       each process's output

@@ -56,10 +56,11 @@ struct ProcessSpec {
 struct LoggerSpec {
   // Record the output channels with lcm-logger into <run dir>/outputs.lcmlog.
   bool enabled = true;
-  // Channels recorded (before the prefix).
+  // Channels recorded (before the prefix): the tracks, the statuses and the
+  // low-rate model snapshots, not MODELS (every frame, nearly all the bytes).
   std::vector<std::string> channels{std::string(transport::channels::kTracks),
-                                    std::string(transport::channels::kModels),
-                                    std::string(transport::channels::kStatus)};
+                                    std::string(transport::channels::kStatus),
+                                    std::string(transport::channels::kModelSnapshots)};
 };
 
 struct LaunchConfig {

@@ -37,7 +37,8 @@ naming it), or on Ctrl-C (SIGINT to every process, SIGKILL after the grace perio
   --url URL          LCM URL of every process (overrides the profile's url)
   --prefix P         channel prefix of every process
   --log-channels L   channels lcm-logger records, comma-separated (default: the
-                     profile's logger.channels, e.g. TRACKS,MODELS,STATUS)
+                     profile's logger.channels: TRACKS,STATUS,MODEL_SNAPSHOTS;
+                     TRACKS,MODELS,STATUS for every frame's models)
   --no-status        no live status line
 )";
 

@@ -1,7 +1,8 @@
 // odamot-learner: FEATURES(t), SAMPLES(t) -> MODELS(t), the multi-task update
 // of the target models and the category adapter (pipeline::LearnerStage).
 // MODELS(t) is also the lockstep pacing signal: the player sends frame t+1
-// once it has arrived.
+// once it has arrived. Every recording.model_snapshot_every frames MODELS(t)
+// also goes out on MODEL_SNAPSHOTS, the low-rate copy that logs record.
 #include <optional>
 
 #include "odamot/nodes/conversions.hpp"
@@ -24,6 +25,10 @@ int main(int argc, char** argv) {
                                          nodes::requireCompatible(f, stage.extractor());
                                          last = nodes::toMessage(stage.process(f, nodes::toTrackFrame(*samples)));
                                          node.publish(channels::kModels, *last);
+                                         const int every = setup.recording.model_snapshot_every;
+                                         if (every > 0 && frame.frame % every == 0) {
+                                           node.publish(channels::kModelSnapshots, *last);
+                                         }
                                        });
                           frames.onRepeat([&](int frame) {
                             if (last && last->header.frame == frame) node.publish(channels::kModels, *last);

@@ -5,7 +5,7 @@
 //
 //   odamot-log-results --log FILE [--out DIR] [--channel TRACKS] [--prefix P]
 //                      [--class pedestrian|car]
-//   odamot-log-results --log FILE --timing [--prefix P] [--plot DIR]   (per-stage latency and drops)
+//   odamot-log-results --log FILE --timing [--prefix P] [--plot DIR] [--json FILE]   (latency and drops)
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -28,7 +28,9 @@ const char* const kUsage =
     "track_list_t messages of an LCM log. DIR defaults to the log's folder; --class sets the type\n"
     "column (default pedestrian), as the profile's detector.category does for odamot-run.\n"
     "With --timing, prints the per-stage latency and each module's last status (drops, errors)\n"
-    "instead; the log must hold every channel (IMAGE, FEATURES, FLOW, TRACKS, SAMPLES, MODELS, STATUS).\n"
+    "instead (and writes them as JSON to --json FILE). Per-stage figures need every channel in the log\n"
+    "(IMAGE, FEATURES, FLOW, TRACKS, SAMPLES, MODELS, STATUS); image-to-tracks needs only TRACKS and\n"
+    "STATUS (the player's status of each frame says when its image went out).\n"
     "With --timing --plot DIR, also writes DIR/latency.json (every frame's latency per stage) and\n"
     "DIR/latency.png (a histogram per stage, scripts/plot_results.py).\n";
 
@@ -54,10 +56,10 @@ void writeLatencyJson(const std::string& path, const odamot::nodes::RunTiming& r
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string log, out, channel, prefix, cls, plot;
+  std::string log, out, channel, prefix, cls, plot, json;
   bool timing = false;
   try {
-    const odamot::CommandLine cl(argc, argv, 1, {"log", "out", "channel", "prefix", "class", "plot"},
+    const odamot::CommandLine cl(argc, argv, 1, {"log", "out", "channel", "prefix", "class", "plot", "json"},
                                  {"timing", "help"});
     if (cl.flag("help")) {
       std::cout << kUsage;
@@ -71,6 +73,8 @@ int main(int argc, char** argv) {
     timing = cl.flag("timing");
     plot = cl.get("plot");
     if (!plot.empty() && !timing) throw std::invalid_argument("--plot needs --timing");
+    json = cl.get("json");
+    if (!json.empty() && !timing) throw std::invalid_argument("--json needs --timing");
     if (cls != "pedestrian" && cls != "car")
       throw std::invalid_argument("--class: expected pedestrian or car, got " + cls);
   } catch (const std::exception& e) {
@@ -81,12 +85,18 @@ int main(int argc, char** argv) {
     if (timing) {
       const odamot::nodes::RunTiming run = odamot::nodes::measureRunTiming(log, prefix);
       std::cout << odamot::nodes::formatRunTiming(run);
+      if (!json.empty()) {
+        std::ofstream file(json);
+        file << odamot::nodes::runTimingJson(run);
+        if (!file.flush()) throw std::runtime_error("cannot write " + json);
+      }
       if (!plot.empty()) {
         std::filesystem::create_directories(plot);
-        const std::string json = (std::filesystem::path(plot) / "latency.json").string();
-        writeLatencyJson(json, run);
+        const std::string latency_json = (std::filesystem::path(plot) / "latency.json").string();
+        writeLatencyJson(latency_json, run);
         odamot::tools::runPlotScript({"latency", "--out", plot, "--title",
-                                     "per-stage latency, " + std::filesystem::path(log).filename().string(), json});
+                                      "per-stage latency, " + std::filesystem::path(log).filename().string(),
+                                      latency_json});
       }
       return 0;
     }

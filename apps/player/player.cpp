@@ -134,6 +134,10 @@ void Player::publishFrame(const image_t& msg) {
   }
   last_header_ = msg.header;
   node_.frameDone(msg.header, (monotonicMicros() - start) / 1e3, 0);
+  // A status with every frame: its header and wall_utime say when IMAGE(t)
+  // went out, so a log of STATUS and TRACKS alone gives the image-to-tracks
+  // latency without recording the images (odamot-log-results --timing).
+  node_.publishStatus();
 }
 
 void Player::printProgress(bool force) {

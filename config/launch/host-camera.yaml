@@ -37,7 +37,7 @@ variables:
 logger:
   # The tracking host records the outputs.
   enabled: false
-  channels: [TRACKS, MODELS, STATUS]
+  channels: [TRACKS, STATUS, MODEL_SNAPSHOTS]
 
 # Processes are started in this order, each once its heartbeat is seen.
 start_order: [features, player]

@@ -20,17 +20,21 @@ grace_period_s: 5
 
 variables:
   # The variables of this profile.
-  names: [config, mode]
+  names: [config, mode, model_snapshot_every]
   # The pipeline profile every node reads: the same file as the camera host's.
   config: ${root}/config/fast.yaml
   # Tracker variant odamot, cit, cft or sort; "": the profile's own `mode`.
   mode: ""
+  # The learner publishes MODELS(t) also on MODEL_SNAPSHOTS every this many
+  # frames (0: never); that low-rate channel, not MODELS, is what is recorded.
+  model_snapshot_every: "100"
 
 logger:
   # Record the output channels into ${run_dir}/outputs.lcmlog.
   enabled: true
-  # Channels recorded (without the prefix).
-  channels: [TRACKS, MODELS, STATUS]
+  # Channels recorded (without the prefix): the tracks, the statuses and the
+  # models every model_snapshot_every frames (MODELS with --log-channels).
+  channels: [TRACKS, STATUS, MODEL_SNAPSHOTS]
 
 # Processes are started in this order, each once its heartbeat is seen.
 start_order: [flow, tracker, learner]
@@ -48,6 +52,7 @@ processes:
     heartbeat: tracker
     required: true
   learner:
-    command: [odamot-learner, --config, "${config}", --lcm-url, "${url}", --prefix, "${prefix}", --delivery, in_order, --mode, "${mode}"]
+    command: [odamot-learner, --config, "${config}", --lcm-url, "${url}", --prefix, "${prefix}", --delivery, in_order, --mode, "${mode}",
+              --set, "recording.model_snapshot_every=${model_snapshot_every}"]
     heartbeat: learner
     required: true

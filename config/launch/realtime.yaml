@@ -21,7 +21,7 @@ grace_period_s: 5
 
 variables:
   # The variables of this profile.
-  names: [config, mode, source, max_frames, speed, loop]
+  names: [config, mode, source, max_frames, speed, loop, encoding, model_snapshot_every]
   # The pipeline profile every node reads.
   config: ${root}/config/fast.yaml
   # Tracker variant odamot, cit, cft or sort; "": the profile's own `mode`.
@@ -35,12 +35,22 @@ variables:
   speed: "1"
   # Passes over the source (0: without end, frame numbers rising; the soak).
   loop: "1"
+  # How the player puts images on IMAGE: raw BGR (no codec time, the default
+  # on one host: ttl=0), png (lossless, about half the bytes: several hosts)
+  # or jpeg (lossy: results differ from odamot-run's).
+  encoding: raw
+  # The learner publishes MODELS(t) also on MODEL_SNAPSHOTS every this many
+  # frames (0: never); that low-rate channel, not MODELS, is what is recorded.
+  model_snapshot_every: "100"
 
 logger:
   # Record the output channels into ${run_dir}/outputs.lcmlog.
   enabled: true
-  # Channels recorded (without the prefix).
-  channels: [TRACKS, MODELS, STATUS]
+  # Channels recorded (without the prefix): what evaluation needs (TRACKS),
+  # the statuses (drops, latency), and the models every model_snapshot_every
+  # frames. MODELS (every frame) would be nearly all of the log: record it
+  # with --log-channels when needed.
+  channels: [TRACKS, STATUS, MODEL_SNAPSHOTS]
 
 # Processes are started in this order, each once its heartbeat is seen.
 start_order: [features, flow, tracker, learner, player]
@@ -74,14 +84,16 @@ processes:
     required: true
     restart: never
   learner:
-    command: [odamot-learner, --config, "${config}", --lcm-url, "${url}", --prefix, "${prefix}", --delivery, newest, --mode, "${mode}"]
+    command: [odamot-learner, --config, "${config}", --lcm-url, "${url}", --prefix, "${prefix}", --delivery, newest, --mode, "${mode}",
+              --set, "recording.model_snapshot_every=${model_snapshot_every}"]
     heartbeat: learner
     required: true
     restart: never
   player:
     # Starts once the four stages report RUNNING, ends when they report FINISHED.
     command: [odamot-player, --source, "${source}", --mode, realtime, --speed, "${speed}", --max-frames, "${max_frames}", --loop, "${loop}",
-              --url, "${url}", --prefix, "${prefix}", --wait-for, "features,flow,tracker,learner"]
+              --url, "${url}", --prefix, "${prefix}", --wait-for, "features,flow,tracker,learner",
+              --encoding, "${encoding}"]
     # Environment entries NAME=value added to the launcher's.
     env: []
     heartbeat: player

@@ -111,7 +111,7 @@ TEST(MultiHost, TwoNamespacesOverTtl1GiveTheSingleHostResultByteForByte) {
   const std::string prefix = uniqueChannelPrefix() + "mh_";
   const std::string url = "udpm://239.255.76.67:" + std::to_string(uniqueTestPort()) + "?ttl=1&recv_buf_size=8388608";
   auto launcher = [&](const std::string& profile, const std::string& ns, const std::string& run_id,
-                      std::vector<std::string> variables) {
+                      std::vector<std::string> variables, const std::vector<std::string>& extra = {}) {
     std::vector<std::string> argv{binPath("odamot-launch"),
                                   profile,
                                   "--logs",
@@ -128,10 +128,13 @@ TEST(MultiHost, TwoNamespacesOverTtl1GiveTheSingleHostResultByteForByte) {
       argv.push_back("--set");
       argv.push_back(v);
     }
+    argv.insert(argv.end(), extra.begin(), extra.end());
     return hosts.in(ns, argv);
   };
   const long long tx_before = hosts.cameraTxBytes();
-  process::ChildProcess tracking(launcher("host-tracking", hosts.tracking(), "tracking", {}));
+  // MODELS of every frame are compared, so both runs record them.
+  const std::vector<std::string> record_models{"--log-channels", "TRACKS,MODELS,STATUS"};
+  process::ChildProcess tracking(launcher("host-tracking", hosts.tracking(), "tracking", {}, record_models));
   process::ChildProcess camera(launcher("host-camera", hosts.camera(), "camera",
                                         {"source=" + in.sequence_dir, "max_frames=" + std::to_string(kFrames)}));
   const std::optional<int> camera_code = camera.waitExit(seconds(180));
@@ -144,9 +147,9 @@ TEST(MultiHost, TwoNamespacesOverTtl1GiveTheSingleHostResultByteForByte) {
   EXPECT_GT(sent, kFrames * 20000) << "the camera host sent " << sent << " bytes over the veth link";
   ::testing::Test::RecordProperty("camera_tx_bytes", std::to_string(sent));
 
-  const LaunchRun single =
-      launch("lockstep", "single",
-             {{"config", in.profile}, {"source", in.sequence_dir}, {"max_frames", std::to_string(kFrames)}});
+  const LaunchRun single = launch(
+      "lockstep", "single",
+      {{"config", in.profile}, {"source", in.sequence_dir}, {"max_frames", std::to_string(kFrames)}}, record_models);
   ASSERT_EQ(single.exit_code, 0) << single.summary();
   const std::string two_hosts = resultsOf(tracking_dir, prefix);
   EXPECT_FALSE(two_hosts.empty()) << "nothing tracked: the comparison would be vacuous";

@@ -28,9 +28,15 @@ std::map<int, uint64_t> modelDigests(const LaunchRun& run) {
   return digestsPerFrame<model_set_t>(run.log(), run.prefix + "MODELS");
 }
 
-// config/launch/lockstep.yaml; `pacing` is the player's mode (lockstep or window=K).
+// What these tests compare, every frame: TRACKS and MODELS (the launch
+// profiles record only MODEL_SNAPSHOTS of the models by default).
+const std::vector<std::string> kRecordTracksAndModels{"--log-channels", "TRACKS,MODELS,STATUS"};
+
+// config/launch/lockstep.yaml; `pacing` is the player's mode (lockstep or
+// window=K); `extra` options replace kRecordTracksAndModels.
 LaunchRun lockstep(const std::string& name, const std::string& profile, const std::string& source, int frames,
-                   const std::vector<std::string>& extra = {}, const std::string& pacing = "lockstep") {
+                   const std::vector<std::string>& extra = kRecordTracksAndModels,
+                   const std::string& pacing = "lockstep") {
   LaunchRun run = launch(
       "lockstep", name,
       {{"config", profile}, {"source", source}, {"max_frames", std::to_string(frames)}, {"pacing", pacing}}, extra);
@@ -73,7 +79,7 @@ TEST(Replay, SyntheticLockstepAndWindowedRunsGiveIdenticalTracksAndModels) {
   const SyntheticInputs& in = syntheticInputs();
   const LaunchRun a = lockstep("det_a", in.profile, in.sequence_dir, 10);
   // Three frames in flight: features and flow work ahead, the outputs must not change.
-  const LaunchRun b = lockstep("det_b", in.profile, in.sequence_dir, 10, {}, "window=3");
+  const LaunchRun b = lockstep("det_b", in.profile, in.sequence_dir, 10, kRecordTracksAndModels, "window=3");
   expectDeterministic(a, b, 10);
   // The run really tracked: the detector fired and the models moved.
   const auto recorded = nodes::readRecordedTracks(a.log(), a.prefix + "TRACKS");
@@ -141,11 +147,56 @@ TEST(Replay, LcmLogplayerReplaysARecordedRunIntoTheNodes) {
   // The same prefix: lcm-logplayer cannot rename channels. The second run's
   // logger records into its own folder.
   LaunchRun replay = launch(launch_file.string(), "replay", {{"config", in.profile}, {"log", recorded.log()}},
-                            {"--prefix", recorded.prefix});
+                            {"--prefix", recorded.prefix, "--log-channels", "TRACKS,MODELS,STATUS"});
   replay.prefix = recorded.prefix;
   ASSERT_EQ(replay.exit_code, 0) << replay.summary();
   EXPECT_EQ(trackDigests(replay), trackDigests(recorded));
   EXPECT_EQ(modelDigests(replay), modelDigests(recorded));
+}
+
+// Events per channel (full names) of a log.
+std::map<std::string, int> channelCounts(const std::string& log) {
+  std::map<std::string, int> counts;
+  lcm::LogFile file(log, "r");
+  while (const lcm::LogEvent* e = file.readNextEvent()) ++counts[e->channel];
+  return counts;
+}
+
+TEST(Recording, ModelSnapshotsAreTheModelsOfEveryNthFrame) {
+  const SyntheticInputs& in = syntheticInputs();
+  const LaunchRun run =
+      launch("lockstep", "snap",
+             {{"config", in.profile}, {"source", in.sequence_dir}, {"max_frames", "10"}, {"model_snapshot_every", "3"}},
+             {"--log-channels", "TRACKS,MODELS,MODEL_SNAPSHOTS,STATUS"});
+  ASSERT_EQ(run.exit_code, 0) << run.summary();
+  const auto models = modelDigests(run);
+  const auto snapshots = digestsPerFrame<model_set_t>(run.log(), run.prefix + "MODEL_SNAPSHOTS");
+  ASSERT_EQ(models.size(), 10u);
+  std::map<int, uint64_t> expected;
+  for (int frame : {0, 3, 6, 9}) expected[frame] = models.at(frame);
+  EXPECT_EQ(snapshots, expected);
+}
+
+TEST(Recording, ByDefaultTheLogHoldsTracksStatusAndSnapshotsButNoModels) {
+  const SyntheticInputs& in = syntheticInputs();
+  const LaunchRun run =
+      launch("lockstep", "default_rec", {{"config", in.profile}, {"source", in.sequence_dir}, {"max_frames", "10"}});
+  ASSERT_EQ(run.exit_code, 0) << run.summary();
+  const auto counts = channelCounts(run.log());
+  EXPECT_EQ(counts.count(run.prefix + "MODELS"), 0u);
+  EXPECT_EQ(counts.count(run.prefix + "IMAGE"), 0u);
+  EXPECT_EQ(trackDigests(run).size(), 10u);
+  // One snapshot in 10 frames at the default of every 100: frame 0.
+  EXPECT_EQ(digestsPerFrame<model_set_t>(run.log(), run.prefix + "MODEL_SNAPSHOTS").size(), 1u);
+  // The player's per-frame statuses time the images: image-to-tracks for every frame.
+  const nodes::RunTiming timing = nodes::measureRunTiming(run.log(), run.prefix);
+  const auto stage = std::find_if(timing.stages.begin(), timing.stages.end(),
+                                  [](const nodes::StageLatency& s) { return s.stage == "image-to-tracks"; });
+  ASSERT_NE(stage, timing.stages.end());
+  EXPECT_EQ(stage->frames, 10);
+  EXPECT_GT(stage->p50_ms, 0);
+  EXPECT_LE(stage->p50_ms, stage->p95_ms);
+  EXPECT_LE(stage->p95_ms, stage->max_ms);
 }
 
 TEST(RealRate, FastProfileAt10HzReportsDropsAndLatencyAndEqualsLockstepWhenItKeepsUp) {

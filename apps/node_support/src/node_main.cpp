@@ -8,6 +8,13 @@
 
 namespace odamot::nodes {
 
+RecordingParams RecordingParams::fromConfig(const ConfigSection& section) {
+  RecordingParams p;
+  section.read("model_snapshot_every", p.model_snapshot_every, Range<int>{0, 1000000000});
+  section.finish();
+  return p;
+}
+
 std::string nodeUsage(const std::string& exe, const std::string& what) {
   return "usage: " + exe +
          " --config PROFILE.yaml [--lcm-url URL] [--prefix P] [--delivery in_order|newest] [--mode M]\n"
@@ -16,7 +23,8 @@ std::string nodeUsage(const std::string& exe, const std::string& what) {
          what +
          "\n"
          "  --config FILE     the pipeline profile (config/fast.yaml, config/paper.yaml); optional sections\n"
-         "                    `transport` and `inputs` configure the node's bus and input buffer\n"
+         "                    `transport`, `inputs` and `recording` configure the node's bus, input buffer and\n"
+         "                    what it publishes for logs\n"
          "  --lcm-url URL     LCM URL (default: transport.url, else $LCM_DEFAULT_URL, else the ODAMOT default)\n"
          "  --prefix P        channel name prefix (transport.channel_prefix)\n"
          "  --delivery D      in_order (lockstep, windowed: every frame) or newest (real rate: skip to the\n"
@@ -61,6 +69,7 @@ NodeSetup loadNodeSetup(const std::vector<std::string>& args) {
   // loader checks the file for unknown keys.
   setup.transport = transport::TransportParams::fromConfig(root.section("transport", true));
   setup.inputs = transport::FrameBufferParams::fromConfig(root.section("inputs", true));
+  setup.recording = RecordingParams::fromConfig(root.section("recording", true));
   setup.pipeline = pipeline::PipelineParams::fromConfig(root);
   if (!mode.empty()) {
     try {

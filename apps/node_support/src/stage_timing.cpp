@@ -1,6 +1,7 @@
 #include "odamot/nodes/stage_timing.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <optional>
@@ -34,11 +35,28 @@ std::optional<int> frameOf(const lcm::LogEvent& e) {
   }
 }
 
+// Mean, nearest-rank percentiles and maximum of `ms` (in frame order).
+StageLatency summarize(const std::string& stage, std::vector<double> ms) {
+  StageLatency s;
+  s.stage = stage;
+  s.frames = static_cast<int>(ms.size());
+  s.samples_ms = ms;
+  if (ms.empty()) return s;
+  std::sort(ms.begin(), ms.end());
+  auto rank = [&](double p) { return ms[static_cast<std::size_t>(std::ceil(p * ms.size())) - 1]; };
+  for (double v : ms) s.mean_ms += v;
+  s.mean_ms /= ms.size();
+  s.p50_ms = rank(0.50);
+  s.p95_ms = rank(0.95);
+  s.max_ms = ms.back();
+  return s;
+}
+
 StageLatency latency(const std::string& stage, const Arrivals& a, std::string_view output,
                      const std::vector<std::pair<std::string_view, int>>& inputs) {
-  StageLatency s{stage, 0, 0, 0, {}};
+  std::vector<double> delays;
   const auto out = a.find(std::string(output));
-  if (out == a.end()) return s;
+  if (out == a.end()) return summarize(stage, delays);
   for (const auto& [frame, t_out] : out->second) {
     std::optional<int64_t> ready;
     bool all = true;
@@ -54,15 +72,13 @@ StageLatency latency(const std::string& stage, const Arrivals& a, std::string_vi
       ready = std::max(ready.value_or(t_in), t_in);
     }
     if (!all || !ready) continue;
-    const double ms = (t_out - *ready) / 1e3;
-    ++s.frames;
-    s.samples_ms.push_back(ms);
-    s.mean_ms += ms;
-    s.max_ms = std::max(s.max_ms, ms);
+    delays.push_back((t_out - *ready) / 1e3);
   }
-  if (s.frames > 0) s.mean_ms /= s.frames;
-  return s;
+  return summarize(stage, delays);
 }
+
+// Pseudo-channel of the player's per-frame statuses: frame -> when IMAGE(t) went out.
+constexpr const char* kImagePublished = "player STATUS";
 
 }  // namespace
 
@@ -96,6 +112,10 @@ RunTiming measureRunTiming(const std::string& log, const std::string& prefix) {
       try {
         const auto s = transport::decodeMessage<module_status_t>(e->data, static_cast<std::size_t>(e->datalen));
         timing.modules[s.module] = {s.frames_processed, s.frames_dropped, s.errors, s.last_error};
+        // The first status naming frame t is the one sent with it.
+        if (s.module == "player" && s.header.frame >= 0) {
+          arrivals[kImagePublished].emplace(s.header.frame, s.wall_utime);
+        }
       } catch (const std::exception&) {
       }
     }
@@ -115,6 +135,7 @@ RunTiming measureRunTiming(const std::string& log, const std::string& prefix) {
               {C{channels::kFeatures, 0}, C{channels::kFlow, 0}, C{channels::kModels, -1}}),
       latency("learner", arrivals, channels::kModels, {C{channels::kFeatures, 0}, C{channels::kSamples, 0}}),
       latency("end-to-end", arrivals, channels::kModels, {C{channels::kImage, 0}}),
+      latency("image-to-tracks", arrivals, channels::kTracks, {C{kImagePublished, 0}}),
   };
   return timing;
 }
@@ -127,9 +148,10 @@ std::string formatRunTiming(const RunTiming& timing) {
                   size.max_bytes);
     out += line;
   }
-  out += "stage        frames  mean ms   max ms   (output(t) - last input of t, receive times)\n";
+  out += "stage            frames  mean ms   p50 ms   p95 ms   max ms   (output(t) - last input of t, receive times)\n";
   for (const StageLatency& s : timing.stages) {
-    std::snprintf(line, sizeof line, "%-12s %6d %8.1f %8.1f\n", s.stage.c_str(), s.frames, s.mean_ms, s.max_ms);
+    std::snprintf(line, sizeof line, "%-16s %6d %8.1f %8.1f %8.1f %8.1f\n", s.stage.c_str(), s.frames, s.mean_ms,
+                  s.p50_ms, s.p95_ms, s.max_ms);
     out += line;
   }
   out += "module       processed  dropped  errors  last error\n";
@@ -139,6 +161,55 @@ std::string formatRunTiming(const RunTiming& timing) {
     out += line + c.last_error + "\n";
   }
   return out;
+}
+
+std::string runTimingJson(const RunTiming& timing) {
+  auto quoted = [](const std::string& text) {
+    std::string q = "\"";
+    for (char c : text) {
+      if (c == '"' || c == '\\') {
+        q += '\\';
+        q += c;
+      } else if (static_cast<unsigned char>(c) < 0x20) {
+        char esc[8];
+        std::snprintf(esc, sizeof esc, "\\u%04x", c);
+        q += esc;
+      } else {
+        q += c;
+      }
+    }
+    return q + "\"";
+  };
+  char number[64];
+  auto num = [&](double v) {
+    std::snprintf(number, sizeof number, "%.3f", v);
+    return std::string(number);
+  };
+  std::string out = "{\n  \"channels\": {";
+  const char* sep = "";
+  for (const auto& [channel, size] : timing.channels) {
+    out += sep + std::string("\n    ") + quoted(channel) + ": {\"frames\": " + std::to_string(size.frames) +
+           ", \"mean_bytes\": " + num(size.mean_bytes) + ", \"max_bytes\": " + std::to_string(size.max_bytes) + "}";
+    sep = ",";
+  }
+  out += "\n  },\n  \"stages\": {";
+  sep = "";
+  for (const StageLatency& s : timing.stages) {
+    out += sep + std::string("\n    ") + quoted(s.stage) + ": {\"frames\": " + std::to_string(s.frames) +
+           ", \"mean_ms\": " + num(s.mean_ms) + ", \"p50_ms\": " + num(s.p50_ms) + ", \"p95_ms\": " + num(s.p95_ms) +
+           ", \"max_ms\": " + num(s.max_ms) + "}";
+    sep = ",";
+  }
+  out += "\n  },\n  \"modules\": {";
+  sep = "";
+  for (const auto& [module, c] : timing.modules) {
+    out += sep + std::string("\n    ") + quoted(module) +
+           ": {\"frames_processed\": " + std::to_string(c.frames_processed) +
+           ", \"frames_dropped\": " + std::to_string(c.frames_dropped) + ", \"errors\": " + std::to_string(c.errors) +
+           ", \"last_error\": " + quoted(c.last_error) + "}";
+    sep = ",";
+  }
+  return out + "\n  }\n}\n";
 }
 
 }  // namespace odamot::nodes

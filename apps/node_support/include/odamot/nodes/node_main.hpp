@@ -7,8 +7,9 @@
 //                 [--delivery in_order|newest] [--mode M] [--set key=value ...]
 //
 // The profile is the same file odamot-run reads (pipeline::PipelineParams);
-// it may also hold the optional sections `transport` (TransportParams) and
-// `inputs` (FrameBufferParams), which the options override.
+// it may also hold the optional sections `transport` (TransportParams),
+// `inputs` (FrameBufferParams), which the options override, and `recording`
+// (RecordingParams).
 
 #include <functional>
 #include <string>
@@ -20,11 +21,24 @@
 
 namespace odamot::nodes {
 
+// YAML section `recording`: what the nodes publish for logs only.
+struct RecordingParams {
+  // The learner also publishes MODELS(t) on MODEL_SNAPSHOTS for every frame t
+  // that is a multiple of this (0: never). lcm-logger records that channel,
+  // not MODELS, by default: a fhog MODELS message is about 19 kB per live
+  // target, every frame, which would be nearly all of a log
+  // (docs/operations.md, "Recording").
+  int model_snapshot_every = 100;
+
+  static RecordingParams fromConfig(const ConfigSection& section);
+};
+
 struct NodeSetup {
   std::string config_file;
   pipeline::PipelineParams pipeline;
   transport::TransportParams transport;
   transport::FrameBufferParams inputs;
+  RecordingParams recording;
 };
 
 // Parses the options and loads the profile. Throws ConfigError (bad option,

@@ -5,6 +5,10 @@
 // each event with its receive time on one host clock, so the delay between a
 // stage's inputs of frame t and its output of frame t is the stage's latency
 // (processing plus queueing plus transport).
+//
+// Image to TRACKS needs no image in the log: the player publishes a status
+// with every frame, whose wall_utime is when IMAGE(t) went out (same host
+// clock), so a log of TRACKS and STATUS alone gives it.
 
 #include <map>
 #include <string>
@@ -13,9 +17,11 @@
 namespace odamot::nodes {
 
 struct StageLatency {
-  std::string stage;  // "features", "flow", "tracker", "learner", "end-to-end"
+  std::string stage;  // "features", "flow", "tracker", "learner", "end-to-end", "image-to-tracks"
   int frames = 0;     // frames with the output and all inputs in the log
   double mean_ms = 0;
+  double p50_ms = 0;  // nearest-rank percentiles over the frames
+  double p95_ms = 0;
   double max_ms = 0;
   std::vector<double> samples_ms;  // every frame's latency, in frame order (for histograms)
 };
@@ -45,5 +51,7 @@ RunTiming measureRunTiming(const std::string& log, const std::string& prefix);
 
 // A plain-text table of the figures.
 std::string formatRunTiming(const RunTiming& timing);
+// The same figures as one JSON object: {"channels": {...}, "stages": {...}, "modules": {...}}.
+std::string runTimingJson(const RunTiming& timing);
 
 }  // namespace odamot::nodes
