@@ -1,0 +1,343 @@
+#!/usr/bin/env python3
+"""./odamot bench-set: what the LCM process set costs against odamot-run, in one run.
+
+    ./odamot bench-set --config config/pedestrian-coco.yaml \
+        --source ../shared/data/kitti_tracking/training/image_02/0017 --json b.json
+
+On one sequence and profile it runs, one after the other:
+  1. odamot-run (the whole pipeline in one process): frames/s, CPU s and peak RSS;
+  2. the process set in lockstep (config/launch/lockstep.yaml): frames/s, CPU s per
+     frame and peak RSS of every process (the launcher's summary.txt, from rusage),
+     and whether its result file is byte-identical to odamot-run's;
+  3. the process set at real rate (config/launch/realtime.yaml, the source's own
+     frame rate): frames dropped per node, image -> TRACKS latency (from the
+     player's per-frame STATUS and the logged TRACKS: no image is recorded),
+     CPU s per frame, peak RSS and RSS growth over the sequence (memory.tsv).
+It prints a table, and writes the figures as JSON (--json). The load average is
+sampled before and during the run: timings mean little on a loaded machine.
+"""
+
+import argparse
+import datetime
+import json
+import os
+import platform
+import re
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+NODES = ["features", "flow", "tracker", "learner"]
+PROCESSES = NODES + ["player", "lcm-logger"]
+
+
+def log(message):
+    print(f"[bench-set] {message}", file=sys.stderr, flush=True)
+
+
+class LoadSampler(threading.Thread):
+    """The 1-minute load average every few seconds while the benchmark runs."""
+
+    def __init__(self, period_s=2.0):
+        super().__init__(daemon=True)
+        self.period_s = period_s
+        self.samples = []
+        self.stop = threading.Event()
+
+    def run(self):
+        while not self.stop.is_set():
+            self.samples.append(os.getloadavg()[0])
+            self.stop.wait(self.period_s)
+
+    def summary(self):
+        if not self.samples:
+            return {"mean": None, "max": None}
+        return {"mean": round(sum(self.samples) / len(self.samples), 2), "max": round(max(self.samples), 2)}
+
+
+def run_child(argv, label, cwd=None):
+    """Runs argv, its stderr passed through with a prefix; returns (exit code, stdout, rusage, wall s)."""
+    start = time.monotonic()
+    child = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=cwd)
+    out_lines = []
+
+    def copy_stderr():
+        for line in child.stderr:
+            print(f"  {label}| {line.rstrip()}", file=sys.stderr, flush=True)
+
+    def copy_stdout():
+        for line in child.stdout:
+            out_lines.append(line)
+
+    threads = [threading.Thread(target=copy_stderr, daemon=True), threading.Thread(target=copy_stdout, daemon=True)]
+    for t in threads:
+        t.start()
+    _, status, usage = os.wait4(child.pid, 0)
+    wall = time.monotonic() - start
+    for t in threads:
+        t.join()
+    child.returncode = os.waitstatus_to_exitcode(status)
+    return child.returncode, "".join(out_lines), usage, wall
+
+
+def read_summary(run_dir):
+    """summary.txt of odamot-launch: module statuses and process resources."""
+    modules, resources = {}, {}
+    text = (run_dir / "summary.txt").read_text()
+    section = None
+    for line in text.splitlines():
+        if line.startswith("module "):
+            section = "modules"
+            continue
+        if line.startswith("resources process "):
+            section = "resources"
+            continue
+        if line.startswith("resources "):
+            _, name, user, system, peak = line.split()
+            resources[name] = {"cpu_s": float(user) + float(system), "peak_rss_kb": int(peak)}
+        elif section == "modules" and not line.startswith("process "):
+            fields = line.split(" ", 7)
+            if len(fields) >= 7:
+                modules[fields[0]] = {"frames_processed": int(fields[1]), "frames_dropped": int(fields[2]),
+                                      "errors": int(fields[3]), "last_error": fields[7].strip('"') if len(fields) > 7 else ""}
+    return text, modules, resources
+
+
+def player_rate(run_dir):
+    """(frames, seconds, frames/s) from the player's 'done:' line."""
+    text = (run_dir / "player.log").read_text()
+    m = re.search(r"done: (\d+) frames in ([\d.]+) s \(([\d.]+) frames/s\)", text)
+    if not m:
+        raise RuntimeError(f"no 'done:' line in {run_dir / 'player.log'}")
+    frames, seconds = int(m.group(1)), float(m.group(2))
+    return frames, seconds, frames / seconds if seconds > 0 else 0.0
+
+
+def memory_growth(run_dir):
+    """Per process: RSS once 10 % of the frames are done, at the end, and the growth between (MB)."""
+    path = run_dir / "memory.tsv"
+    if not path.exists():
+        return {}
+    rows = {}
+    for line in path.read_text().splitlines()[1:]:
+        elapsed, name, rss_kb, frames = line.split("\t")
+        rows.setdefault(name, []).append((float(elapsed), int(rss_kb), int(frames)))
+    out = {}
+    for name, samples in rows.items():
+        last_frames = samples[-1][2]
+        if last_frames > 0:
+            # The first sample once a tenth of its frames are done: start-up allocations are behind.
+            early = next(s for s in samples if s[2] >= 0.1 * last_frames)
+        else:
+            early = samples[min(len(samples) - 1, max(0, len(samples) // 10))]
+        end = samples[-1]
+        out[name] = {"rss_early_mb": round(early[1] / 1024, 1), "rss_end_mb": round(end[1] / 1024, 1),
+                     "growth_mb": round((end[1] - early[1]) / 1024, 1)}
+    return out
+
+
+def launch(args, profile, run_id, variables, extra=()):
+    argv = [str(args.bin / "odamot-launch"), profile, "--logs", str(args.logs), "--run-id", run_id,
+            "--url", args.url, "--prefix", args.prefix]
+    for key, value in variables.items():
+        argv += ["--set", f"{key}={value}"]
+    argv += list(extra)
+    code, _, _, wall = run_child(argv, profile)
+    run_dir = args.logs / run_id
+    if code != 0:
+        raise RuntimeError(f"odamot-launch {profile} failed ({code}); see {run_dir}")
+    return run_dir, wall
+
+
+def per_frame(resources, frames):
+    return {name: round(r["cpu_s"] / frames, 4) for name, r in resources.items() if frames > 0}
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--bin", type=Path, required=True, help="build/bin")
+    parser.add_argument("--config", required=True, help="pipeline profile (config/<profile>.yaml)")
+    parser.add_argument("--source", required=True, help="sequence: KITTI image_02/SSSS, MOT folder or video")
+    parser.add_argument("--json", type=Path, required=True, help="where the figures go")
+    parser.add_argument("--max-frames", type=int, default=-1, help="first N frames only (-1: all)")
+    parser.add_argument("--speed", default="1", help="real-time speed factor of the real-rate run")
+    parser.add_argument("--logs", type=Path, default=None, help="run folders (default: <repo>/logs/bench-set-<time>)")
+    parser.add_argument("--skip", default="", help="comma-separated: run, lockstep, realtime")
+    parser.add_argument("--set", dest="launch_sets", action="append", default=[],
+                        help="extra NAME=VALUE for both launch profiles (e.g. encoding=png)")
+    args = parser.parse_args()
+
+    root = Path(__file__).resolve().parent.parent
+    stamp = datetime.datetime.now().strftime("%Y%m%d-%H%M%S")
+    args.logs = (args.logs or root / "logs" / f"bench-set-{stamp}").resolve()
+    args.logs.mkdir(parents=True, exist_ok=True)
+    # A bus of its own: other runs on this host (tests, demos) never see this one.
+    port = 20000 + os.getpid() % 20000
+    args.url = f"udpm://239.255.76.67:{port}?ttl=0&recv_buf_size=8388608"
+    args.prefix = "bench_"
+    config = str(Path(args.config).resolve())
+    source = str(Path(args.source).resolve())
+    skip = set(filter(None, args.skip.split(",")))
+    extra_vars = dict(s.split("=", 1) for s in args.launch_sets)
+
+    load_before = [round(x, 2) for x in os.getloadavg()]
+    log(f"{config} on {source}; load before {load_before}; runs in {args.logs}")
+    if load_before[0] >= 1:
+        log(f"the load is {load_before[0]}: timings will be low and noisy (the targets assume a load below 1)")
+    sampler = LoadSampler()
+    sampler.start()
+    result = {
+        "config": config, "source": source, "date": datetime.datetime.now().isoformat(timespec="seconds"),
+        "machine": {"cpus": os.cpu_count(), "processor": platform.processor() or platform.machine(),
+                    "kernel": platform.release()},
+        "load_before": load_before,
+    }
+    try:
+        result["commit"] = subprocess.run(["git", "-C", str(root), "rev-parse", "--short", "HEAD"],
+                                          capture_output=True, text=True).stdout.strip()
+    except OSError:
+        result["commit"] = ""
+    steps = [s for s in ("run", "lockstep", "realtime") if s not in skip]
+    step = 0
+    run_results = None
+
+    if "run" in steps:
+        step += 1
+        log(f"{step}/{len(steps)} odamot-run")
+        out_dir = args.logs / "run"
+        code, stdout, usage, wall = run_child(
+            [str(args.bin / "odamot-run"), "--config", config, "--source", source, "--out", str(out_dir),
+             "--max-frames", str(args.max_frames)], "run")
+        if code != 0:
+            raise SystemExit(f"bench-set: odamot-run failed ({code})")
+        m = re.search(r", (\d+) frames at ([\d.]+) frames/s; results in (\S+)", stdout)
+        if not m:
+            raise SystemExit(f"bench-set: no frame rate in odamot-run's output:\n{stdout}")
+        frames = int(m.group(1))
+        run_results = Path(m.group(3))
+        result["frames"] = frames
+        result["run_fps"] = round(float(m.group(2)), 2)
+        result["run"] = {"frames": frames, "fps": result["run_fps"], "wall_s": round(wall, 2),
+                         "cpu_s": round(usage.ru_utime + usage.ru_stime, 2),
+                         "cpu_s_per_frame": round((usage.ru_utime + usage.ru_stime) / max(frames, 1), 4),
+                         "peak_rss_mb": round(usage.ru_maxrss / 1024, 1)}
+
+    if "lockstep" in steps:
+        step += 1
+        log(f"{step}/{len(steps)} process set, lockstep")
+        run_dir, wall = launch(args, "lockstep", "lockstep",
+                               {"config": config, "source": source, "max_frames": args.max_frames, **extra_vars})
+        frames, seconds, fps = player_rate(run_dir)
+        _, modules, resources = read_summary(run_dir)
+        entry = {"frames": frames, "fps": round(fps, 2), "seconds": seconds, "run_dir": str(run_dir),
+                 "cpu_s_per_frame": per_frame(resources, frames),
+                 "cpu_s_per_frame_total": round(sum(r["cpu_s"] for r in resources.values()) / max(frames, 1), 4),
+                 "peak_rss_mb": {n: round(r["peak_rss_kb"] / 1024, 1) for n, r in resources.items()},
+                 "memory": memory_growth(run_dir)}
+        first_row = run_results.read_text().split("\n", 1)[0] if run_results is not None else ""
+        if run_results is not None and "," not in first_row:
+            # The recorded TRACKS as a KITTI result file (the type column of
+            # odamot-run's), compared with odamot-run's byte for byte.
+            fields = first_row.split()
+            category = "car" if len(fields) > 2 and fields[2] == "Car" else "pedestrian"
+            rows = run_dir / "results"
+            code, _, _, _ = run_child([str(args.bin / "odamot-log-results"), "--log", str(run_dir / "outputs.lcmlog"),
+                                       "--prefix", args.prefix, "--out", str(rows), "--class", category], "log-results")
+            produced = rows / run_results.name
+            entry["identical_to_run"] = code == 0 and produced.exists() and \
+                produced.read_bytes() == run_results.read_bytes()
+        result["lockstep"] = entry
+        result["lockstep_fps"] = entry["fps"]
+        if "run_fps" in result and result["run_fps"] > 0:
+            result["ratio"] = round(entry["fps"] / result["run_fps"], 3)
+
+    if "realtime" in steps:
+        step += 1
+        log(f"{step}/{len(steps)} process set, real rate (speed {args.speed})")
+        run_dir, wall = launch(args, "realtime", "realtime",
+                               {"config": config, "source": source, "max_frames": args.max_frames,
+                                "speed": args.speed, **extra_vars})
+        frames, seconds, fps = player_rate(run_dir)
+        _, modules, resources = read_summary(run_dir)
+        timing_json = run_dir / "timing.json"
+        code, _, _, _ = run_child([str(args.bin / "odamot-log-results"), "--log", str(run_dir / "outputs.lcmlog"),
+                                   "--prefix", args.prefix, "--timing", "--json", str(timing_json)], "timing")
+        timing = json.loads(timing_json.read_text()) if code == 0 else {}
+        latency = timing.get("stages", {}).get("image-to-tracks", {})
+        drops = {n: modules.get(n, {}).get("frames_dropped") for n in NODES}
+        entry = {"frames": frames, "played_fps": round(fps, 2), "run_dir": str(run_dir),
+                 "dropped": drops, "errors": {n: modules.get(n, {}).get("errors") for n in NODES},
+                 "processed": {n: modules.get(n, {}).get("frames_processed") for n in NODES},
+                 "latency_ms": latency,
+                 "cpu_s_per_frame": per_frame(resources, frames),
+                 "cpu_s_per_frame_total": round(sum(r["cpu_s"] for r in resources.values()) / max(frames, 1), 4),
+                 "peak_rss_mb": {n: round(r["peak_rss_kb"] / 1024, 1) for n, r in resources.items()},
+                 "memory": memory_growth(run_dir),
+                 "log_bytes": (run_dir / "outputs.lcmlog").stat().st_size}
+        result["realtime"] = entry
+        result["realtime_drops"] = sum(d for d in drops.values() if d is not None)
+        result["latency_p50_ms"] = latency.get("p50_ms")
+        result["latency_p95_ms"] = latency.get("p95_ms")
+        result["latency_max_ms"] = latency.get("max_ms")
+
+    sampler.stop.set()
+    sampler.join()
+    result["load"] = sampler.summary()
+    # Peak RSS per process: odamot-run's, and each process of the set at real rate (else lockstep).
+    rss = {}
+    if "run" in result:
+        rss["odamot-run"] = result["run"]["peak_rss_mb"]
+    for key in ("lockstep", "realtime"):
+        if key in result:
+            rss.update({n: v for n, v in result[key]["peak_rss_mb"].items()})
+    result["rss_mb"] = rss
+
+    args.json.parent.mkdir(parents=True, exist_ok=True)
+    args.json.write_text(json.dumps(result, indent=2) + "\n")
+    print_table(result)
+    log(f"figures in {args.json}")
+
+
+def print_table(r):
+    def fmt(v, spec="{:.2f}"):
+        return "-" if v is None else spec.format(v)
+
+    print(f"bench-set: {Path(r['config']).name} on {Path(r['source']).name}, {r.get('frames', '?')} frames, "
+          f"load before {r['load_before'][0]}, during {r['load']['mean']} (max {r['load']['max']}), {r['date']}")
+    print("| run | frames/s | CPU s/frame | note |")
+    print("|---|---:|---:|---|")
+    if "run" in r:
+        print(f"| odamot-run | {fmt(r['run_fps'])} | {fmt(r['run']['cpu_s_per_frame'], '{:.3f}')} | one process |")
+    if "lockstep" in r:
+        ls = r["lockstep"]
+        note = f"ratio {fmt(r.get('ratio'), '{:.2f}')}"
+        if "identical_to_run" in ls:
+            note += ", results " + ("byte-identical to odamot-run" if ls["identical_to_run"] else "DIFFER from odamot-run")
+        print(f"| process set, lockstep | {fmt(ls['fps'])} | {fmt(ls['cpu_s_per_frame_total'], '{:.3f}')} | {note} |")
+    if "realtime" in r:
+        rt = r["realtime"]
+        print(f"| process set, real rate | {fmt(rt['played_fps'])} played | "
+              f"{fmt(rt['cpu_s_per_frame_total'], '{:.3f}')} | dropped {r['realtime_drops']}, image -> TRACKS "
+              f"p50/p95/max {fmt(r['latency_p50_ms'], '{:.0f}')}/{fmt(r['latency_p95_ms'], '{:.0f}')}/"
+              f"{fmt(r['latency_max_ms'], '{:.0f}')} ms |")
+    print()
+    print("| process | " + " | ".join(["lockstep CPU s/frame", "real-rate CPU s/frame", "dropped", "peak RSS MB",
+                                         "RSS growth MB"]) + " |")
+    print("|---|---:|---:|---:|---:|---:|")
+    for name in PROCESSES:
+        ls = r.get("lockstep", {})
+        rt = r.get("realtime", {})
+        mem = (rt.get("memory") or ls.get("memory") or {}).get(name, {})
+        print(f"| {name} | {fmt(ls.get('cpu_s_per_frame', {}).get(name), '{:.4f}')} | "
+              f"{fmt(rt.get('cpu_s_per_frame', {}).get(name), '{:.4f}')} | "
+              f"{fmt(rt.get('dropped', {}).get(name), '{}')} | {fmt(r['rss_mb'].get(name), '{:.0f}')} | "
+              f"{fmt(mem.get('growth_mb'), '{:.1f}')} |")
+    if "run" in r:
+        print(f"| odamot-run | {fmt(r['run']['cpu_s_per_frame'], '{:.4f}')} | | | "
+              f"{fmt(r['run']['peak_rss_mb'], '{:.0f}')} | |")
+
+
+if __name__ == "__main__":
+    main()
