@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """./odamot bench-set: what the LCM process set costs against odamot-run, in one run.
 
+    ./odamot bench-set --json b.json           # pedestrian-coco on KITTI 0017, the issue-12 targets
     ./odamot bench-set --config config/pedestrian-coco.yaml \
-        --source ../shared/data/kitti_tracking/training/image_02/0017 --json b.json
+        --source ../shared/data/kitti_tracking/training/image_02/0017 --json b.json [--demo]
 
 On one sequence and profile it runs, one after the other:
   1. odamot-run (the whole pipeline in one process): frames/s, CPU s and peak RSS;
@@ -12,9 +13,12 @@ On one sequence and profile it runs, one after the other:
   3. the process set at real rate (config/launch/realtime.yaml, the source's own
      frame rate): frames dropped per node, image -> TRACKS latency (from the
      player's per-frame STATUS and the logged TRACKS: no image is recorded),
-     CPU s per frame, peak RSS and RSS growth over the sequence (memory.tsv).
-It prints a table, and writes the figures as JSON (--json). The load average is
-sampled before and during the run: timings mean little on a loaded machine.
+     CPU s per frame, peak RSS and RSS growth over the sequence (memory.tsv);
+  4. with --demo, the demo (./odamot demo: vtest.avi at its own rate, the demo's
+     profile): frames dropped per node, and the size of its default log.
+It prints a table and each target with its verdict, and writes the figures as
+JSON (--json). The load average is sampled before and during the run: timings
+mean little on a loaded machine, and the targets assume a load below 1 before it.
 """
 
 import argparse
@@ -155,16 +159,99 @@ def per_frame(resources, frames):
     return {name: round(r["cpu_s"] / frames, 4) for name, r in resources.items() if frames > 0}
 
 
+# Issue 12's targets on the 2-core machine (the pedestrian-coco profile, KITTI 0017 at 10 Hz).
+TARGETS = {
+    "ratio_min": 0.9,            # lockstep frames/s over odamot-run's, in the same run
+    "run_fps_min": 15.0,         # odamot-run
+    "realtime_drops_max": 0,     # every node, the whole sequence
+    "latency_p95_ms_max": 150.0,  # image -> TRACKS at real rate
+    "demo_drops_max": 0,         # the vtest demo at its own rate
+    "log_mb_per_1000_frames_max": 5.0,
+    "load_before_max": 1.0,      # the targets only mean something on a quiet machine
+}
+
+
+def realtime_run(args, run_id, config, source, speed, extra_vars):
+    """The set at real rate: drops, image -> TRACKS latency, CPU, memory and log size."""
+    run_dir, _ = launch(args, "realtime", run_id,
+                        {"config": config, "source": source, "max_frames": args.max_frames, "speed": speed,
+                         **extra_vars})
+    frames, _, fps = player_rate(run_dir)
+    _, modules, resources = read_summary(run_dir)
+    timing_json = run_dir / "timing.json"
+    code, _, _, _ = run_child([str(args.bin / "odamot-log-results"), "--log", str(run_dir / "outputs.lcmlog"),
+                               "--prefix", args.prefix, "--timing", "--json", str(timing_json)], "timing")
+    timing = json.loads(timing_json.read_text()) if code == 0 else {}
+    drops = {n: modules.get(n, {}).get("frames_dropped") for n in NODES}
+    log_bytes = (run_dir / "outputs.lcmlog").stat().st_size
+    return {"config": config, "source": source, "frames": frames, "played_fps": round(fps, 2),
+            "run_dir": str(run_dir), "dropped": drops, "dropped_total": sum(d for d in drops.values() if d is not None),
+            "errors": {n: modules.get(n, {}).get("errors") for n in NODES},
+            "processed": {n: modules.get(n, {}).get("frames_processed") for n in NODES},
+            "latency_ms": timing.get("stages", {}).get("image-to-tracks", {}),
+            "cpu_s_per_frame": per_frame(resources, frames),
+            "cpu_s_per_frame_total": round(sum(r["cpu_s"] for r in resources.values()) / max(frames, 1), 4),
+            "peak_rss_mb": {n: round(r["peak_rss_kb"] / 1024, 1) for n, r in resources.items()},
+            "memory": memory_growth(run_dir),
+            "log_bytes": log_bytes,
+            # The default channels' bytes grow with the frames (TRACKS, STATUS every
+            # frame; a model snapshot every recording.model_snapshot_every frames).
+            "log_mb_per_1000_frames": round(log_bytes / max(frames, 1) * 1000 / 1e6, 2)}
+
+
+def check_targets(r):
+    """Each target of issue 12 that this run measured: value, bound and whether it is met."""
+    checks = {}
+
+    def check(name, value, bound, at_least):
+        if value is None:
+            return
+        checks[name] = {"value": round(value, 3), "bound": bound, "at_least": at_least,
+                        "met": value >= bound if at_least else value <= bound}
+
+    check("load_before", r["load_before"][0], TARGETS["load_before_max"], False)
+    check("ratio", r.get("ratio"), TARGETS["ratio_min"], True)
+    check("run_fps", r.get("run_fps"), TARGETS["run_fps_min"], True)
+    if "lockstep" in r and "identical_to_run" in r["lockstep"]:
+        checks["lockstep_identical_to_run"] = {"value": r["lockstep"]["identical_to_run"], "bound": True,
+                                               "at_least": True, "met": r["lockstep"]["identical_to_run"]}
+    check("realtime_drops", r.get("realtime_drops"), TARGETS["realtime_drops_max"], False)
+    check("latency_p95_ms", r.get("latency_p95_ms"), TARGETS["latency_p95_ms_max"], False)
+    if "demo" in r:
+        check("demo_drops", r["demo"]["dropped_total"], TARGETS["demo_drops_max"], False)
+    longest = max((r[k] for k in ("realtime", "demo") if k in r), key=lambda e: e["frames"], default=None)
+    if longest is not None:
+        check("log_mb_per_1000_frames", longest["log_mb_per_1000_frames"], TARGETS["log_mb_per_1000_frames_max"],
+              False)
+    return checks
+
+
+def repository_default(root, relative, what, hint):
+    path = (root / relative).resolve()
+    if not path.exists():
+        raise SystemExit(f"bench-set: no {what} given and the default {root / relative} does not exist; {hint}")
+    return str(path)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--bin", type=Path, required=True, help="build/bin")
-    parser.add_argument("--config", required=True, help="pipeline profile (config/<profile>.yaml)")
-    parser.add_argument("--source", required=True, help="sequence: KITTI image_02/SSSS, MOT folder or video")
-    parser.add_argument("--json", type=Path, required=True, help="where the figures go")
+    parser.add_argument("--config", default=None,
+                        help="pipeline profile (default: config/pedestrian-coco.yaml, the profile of the targets)")
+    parser.add_argument("--source", default=None,
+                        help="sequence: KITTI image_02/SSSS, MOT folder or video "
+                             "(default: ../shared/data/kitti_tracking/training/image_02/0017)")
+    parser.add_argument("--json", type=Path, default=None, help="where the figures go (default: <logs>/bench-set.json)")
     parser.add_argument("--max-frames", type=int, default=-1, help="first N frames only (-1: all)")
     parser.add_argument("--speed", default="1", help="real-time speed factor of the real-rate run")
     parser.add_argument("--logs", type=Path, default=None, help="run folders (default: <repo>/logs/bench-set-<time>)")
     parser.add_argument("--skip", default="", help="comma-separated: run, lockstep, realtime")
+    parser.add_argument("--demo", action="store_true",
+                        help="also run the demo's set at real rate (vtest.avi, --demo-config): drops, log size")
+    parser.add_argument("--demo-source", default="/usr/share/doc/opencv-doc/examples/data/vtest.avi",
+                        help="the demo's video (Debian opencv-doc)")
+    parser.add_argument("--demo-config", default=None,
+                        help="the demo's profile (default: the one scripts/demo.sh uses)")
     parser.add_argument("--set", dest="launch_sets", action="append", default=[],
                         help="extra NAME=VALUE for both launch profiles (e.g. encoding=png)")
     args = parser.parse_args()
@@ -172,13 +259,22 @@ def main():
     root = Path(__file__).resolve().parent.parent
     stamp = datetime.datetime.now().strftime("%Y%m%d-%H%M%S")
     args.logs = (args.logs or root / "logs" / f"bench-set-{stamp}").resolve()
+    args.json = args.json or args.logs / "bench-set.json"
+    config = str(Path(args.config).resolve()) if args.config else repository_default(
+        root, "config/pedestrian-coco.yaml", "--config",
+        "the targets are for the ConvNet profile; give another with --config config/pedestrian-inria.yaml")
+    source = str(Path(args.source).resolve()) if args.source else repository_default(
+        root, "../shared/data/kitti_tracking/training/image_02/0017", "--source", "give a sequence with --source")
+    demo_config = None
+    if args.demo:
+        if not Path(args.demo_source).exists():
+            raise SystemExit(f"bench-set: --demo: {args.demo_source} not found (Debian package opencv-doc)")
+        demo_config = str(Path(args.demo_config).resolve()) if args.demo_config else demo_profile(root)
     args.logs.mkdir(parents=True, exist_ok=True)
     # A bus of its own: other runs on this host (tests, demos) never see this one.
     port = 20000 + os.getpid() % 20000
     args.url = f"udpm://239.255.76.67:{port}?ttl=0&recv_buf_size=8388608"
     args.prefix = "bench_"
-    config = str(Path(args.config).resolve())
-    source = str(Path(args.source).resolve())
     skip = set(filter(None, args.skip.split(",")))
     extra_vars = dict(s.split("=", 1) for s in args.launch_sets)
 
@@ -189,7 +285,7 @@ def main():
     sampler = LoadSampler()
     sampler.start()
     result = {
-        "config": config, "source": source, "date": datetime.datetime.now().isoformat(timespec="seconds"),
+        "config": config, "source": source, "date": datetime.datetime.now().astimezone().isoformat(timespec="seconds"),
         "machine": {"cpus": os.cpu_count(), "processor": platform.processor() or platform.machine(),
                     "kernel": platform.release()},
         "load_before": load_before,
@@ -199,7 +295,7 @@ def main():
                                           capture_output=True, text=True).stdout.strip()
     except OSError:
         result["commit"] = ""
-    steps = [s for s in ("run", "lockstep", "realtime") if s not in skip]
+    steps = [s for s in ("run", "lockstep", "realtime") if s not in skip] + (["demo"] if args.demo else [])
     step = 0
     run_results = None
 
@@ -256,31 +352,17 @@ def main():
     if "realtime" in steps:
         step += 1
         log(f"{step}/{len(steps)} process set, real rate (speed {args.speed})")
-        run_dir, wall = launch(args, "realtime", "realtime",
-                               {"config": config, "source": source, "max_frames": args.max_frames,
-                                "speed": args.speed, **extra_vars})
-        frames, seconds, fps = player_rate(run_dir)
-        _, modules, resources = read_summary(run_dir)
-        timing_json = run_dir / "timing.json"
-        code, _, _, _ = run_child([str(args.bin / "odamot-log-results"), "--log", str(run_dir / "outputs.lcmlog"),
-                                   "--prefix", args.prefix, "--timing", "--json", str(timing_json)], "timing")
-        timing = json.loads(timing_json.read_text()) if code == 0 else {}
-        latency = timing.get("stages", {}).get("image-to-tracks", {})
-        drops = {n: modules.get(n, {}).get("frames_dropped") for n in NODES}
-        entry = {"frames": frames, "played_fps": round(fps, 2), "run_dir": str(run_dir),
-                 "dropped": drops, "errors": {n: modules.get(n, {}).get("errors") for n in NODES},
-                 "processed": {n: modules.get(n, {}).get("frames_processed") for n in NODES},
-                 "latency_ms": latency,
-                 "cpu_s_per_frame": per_frame(resources, frames),
-                 "cpu_s_per_frame_total": round(sum(r["cpu_s"] for r in resources.values()) / max(frames, 1), 4),
-                 "peak_rss_mb": {n: round(r["peak_rss_kb"] / 1024, 1) for n, r in resources.items()},
-                 "memory": memory_growth(run_dir),
-                 "log_bytes": (run_dir / "outputs.lcmlog").stat().st_size}
+        entry = realtime_run(args, "realtime", config, source, args.speed, extra_vars)
         result["realtime"] = entry
-        result["realtime_drops"] = sum(d for d in drops.values() if d is not None)
-        result["latency_p50_ms"] = latency.get("p50_ms")
-        result["latency_p95_ms"] = latency.get("p95_ms")
-        result["latency_max_ms"] = latency.get("max_ms")
+        result["realtime_drops"] = entry["dropped_total"]
+        result["latency_p50_ms"] = entry["latency_ms"].get("p50_ms")
+        result["latency_p95_ms"] = entry["latency_ms"].get("p95_ms")
+        result["latency_max_ms"] = entry["latency_ms"].get("max_ms")
+
+    if "demo" in steps:
+        step += 1
+        log(f"{step}/{len(steps)} the demo: {Path(demo_config).name} on {Path(args.demo_source).name} at real rate")
+        result["demo"] = realtime_run(args, "demo", demo_config, args.demo_source, "1", extra_vars)
 
     sampler.stop.set()
     sampler.join()
@@ -293,6 +375,7 @@ def main():
         if key in result:
             rss.update({n: v for n, v in result[key]["peak_rss_mb"].items()})
     result["rss_mb"] = rss
+    result["targets"] = check_targets(result)
 
     args.json.parent.mkdir(parents=True, exist_ok=True)
     args.json.write_text(json.dumps(result, indent=2) + "\n")
@@ -300,12 +383,22 @@ def main():
     log(f"figures in {args.json}")
 
 
+def demo_profile(root):
+    """The profile scripts/demo.sh runs by default (its `config=` line), so --demo measures the demo."""
+    m = re.search(r'^config="\$root/([^"]+)"', (root / "scripts" / "demo.sh").read_text(), re.MULTILINE)
+    if not m:
+        raise SystemExit("bench-set: --demo: no default config= line in scripts/demo.sh; give --demo-config")
+    return str((root / m.group(1)).resolve())
+
+
 def print_table(r):
     def fmt(v, spec="{:.2f}"):
         return "-" if v is None else spec.format(v)
 
     print(f"bench-set: {Path(r['config']).name} on {Path(r['source']).name}, {r.get('frames', '?')} frames, "
-          f"load before {r['load_before'][0]}, during {r['load']['mean']} (max {r['load']['max']}), {r['date']}")
+          f"{r['machine']['cpus']} CPUs, load before {r['load_before'][0]}, during {r['load']['mean']} "
+          f"(max {r['load']['max']}), {r['date']}, commit {r['commit']}")
+    print()
     print("| run | frames/s | CPU s/frame | note |")
     print("|---|---:|---:|---|")
     if "run" in r:
@@ -316,12 +409,15 @@ def print_table(r):
         if "identical_to_run" in ls:
             note += ", results " + ("byte-identical to odamot-run" if ls["identical_to_run"] else "DIFFER from odamot-run")
         print(f"| process set, lockstep | {fmt(ls['fps'])} | {fmt(ls['cpu_s_per_frame_total'], '{:.3f}')} | {note} |")
-    if "realtime" in r:
-        rt = r["realtime"]
-        print(f"| process set, real rate | {fmt(rt['played_fps'])} played | "
-              f"{fmt(rt['cpu_s_per_frame_total'], '{:.3f}')} | dropped {r['realtime_drops']}, image -> TRACKS "
-              f"p50/p95/max {fmt(r['latency_p50_ms'], '{:.0f}')}/{fmt(r['latency_p95_ms'], '{:.0f}')}/"
-              f"{fmt(r['latency_max_ms'], '{:.0f}')} ms |")
+    for key, label in (("realtime", "process set, real rate"), ("demo", "demo, real rate")):
+        if key not in r:
+            continue
+        rt = r[key]
+        lat = rt["latency_ms"]
+        print(f"| {label} | {fmt(rt['played_fps'])} played | "
+              f"{fmt(rt['cpu_s_per_frame_total'], '{:.3f}')} | {rt['frames']} frames, dropped {rt['dropped_total']}, "
+              f"image -> TRACKS p50/p95/max {fmt(lat.get('p50_ms'), '{:.0f}')}/{fmt(lat.get('p95_ms'), '{:.0f}')}/"
+              f"{fmt(lat.get('max_ms'), '{:.0f}')} ms, log {rt['log_bytes'] / 1e6:.2f} MB |")
     print()
     print("| process | " + " | ".join(["lockstep CPU s/frame", "real-rate CPU s/frame", "dropped", "peak RSS MB",
                                          "RSS growth MB"]) + " |")
@@ -337,6 +433,15 @@ def print_table(r):
     if "run" in r:
         print(f"| odamot-run | {fmt(r['run']['cpu_s_per_frame'], '{:.4f}')} | | | "
               f"{fmt(r['run']['peak_rss_mb'], '{:.0f}')} | |")
+    print()
+    print("| target (issue 12) | measured | wanted | met |")
+    print("|---|---:|---:|---|")
+    for name, t in r["targets"].items():
+        wanted = ("yes" if t["bound"] is True else f"≥ {t['bound']}") if t["at_least"] else f"≤ {t['bound']}"
+        value = "yes" if t["value"] is True else "no" if t["value"] is False else fmt(t["value"], "{:g}")
+        print(f"| {name} | {value} | {wanted} | {'yes' if t['met'] else 'NO'} |")
+    if r["targets"].get("load_before", {}).get("met") is False:
+        print(f"(load before the run {r['load_before'][0]} >= 1: the timing targets are not judged fairly here)")
 
 
 if __name__ == "__main__":
