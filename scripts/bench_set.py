@@ -419,19 +419,25 @@ def print_table(r):
               f"image -> TRACKS p50/p95/max {fmt(lat.get('p50_ms'), '{:.0f}')}/{fmt(lat.get('p95_ms'), '{:.0f}')}/"
               f"{fmt(lat.get('max_ms'), '{:.0f}')} ms, log {rt['log_bytes'] / 1e6:.2f} MB |")
     print()
-    print("| process | " + " | ".join(["lockstep CPU s/frame", "real-rate CPU s/frame", "dropped", "peak RSS MB",
-                                         "RSS growth MB"]) + " |")
-    print("|---|---:|---:|---:|---:|---:|")
+    ls = r.get("lockstep", {})
+    rt = r.get("realtime", {})
+    demo = r.get("demo")
+    columns = ["lockstep CPU s/frame", "real-rate CPU s/frame", "real-rate dropped"]
+    columns += ["demo dropped"] if demo else []
+    columns += ["peak RSS MB", "RSS growth MB"]
+    print("| process | " + " | ".join(columns) + " |")
+    print("|---|" + "---:|" * len(columns))
     for name in PROCESSES:
-        ls = r.get("lockstep", {})
-        rt = r.get("realtime", {})
-        mem = (rt.get("memory") or ls.get("memory") or {}).get(name, {})
-        print(f"| {name} | {fmt(ls.get('cpu_s_per_frame', {}).get(name), '{:.4f}')} | "
-              f"{fmt(rt.get('cpu_s_per_frame', {}).get(name), '{:.4f}')} | "
-              f"{fmt(rt.get('dropped', {}).get(name), '{}')} | {fmt(r['rss_mb'].get(name), '{:.0f}')} | "
-              f"{fmt(mem.get('growth_mb'), '{:.1f}')} |")
+        mem = (rt.get("memory") or ls.get("memory") or (demo or {}).get("memory") or {}).get(name, {})
+        cells = [fmt(ls.get("cpu_s_per_frame", {}).get(name), "{:.4f}"),
+                 fmt(rt.get("cpu_s_per_frame", {}).get(name), "{:.4f}"),
+                 fmt(rt.get("dropped", {}).get(name), "{}")]
+        cells += [fmt(demo["dropped"].get(name), "{}")] if demo else []
+        peak = r["rss_mb"].get(name, (demo or {}).get("peak_rss_mb", {}).get(name))
+        cells += [fmt(peak, "{:.0f}"), fmt(mem.get("growth_mb"), "{:.1f}")]
+        print(f"| {name} | " + " | ".join(cells) + " |")
     if "run" in r:
-        print(f"| odamot-run | {fmt(r['run']['cpu_s_per_frame'], '{:.4f}')} | | | "
+        print(f"| odamot-run | {fmt(r['run']['cpu_s_per_frame'], '{:.4f}')} | | |{' |' if demo else ''} "
               f"{fmt(r['run']['peak_rss_mb'], '{:.0f}')} | |")
     print()
     print("| target (issue 12) | measured | wanted | met |")

@@ -148,6 +148,9 @@ std::optional<long> ChildProcess::residentKb() const {
   std::ifstream statm("/proc/" + std::to_string(pid_) + "/statm");
   long total = 0, resident = 0;
   if (!(statm >> total >> resident)) return std::nullopt;
+  // An exited child not yet reaped (a zombie) reads 0 pages: it has no memory
+  // left, and a 0 would read as a drop to nothing in memory.tsv.
+  if (resident == 0) return std::nullopt;
   return resident * (::sysconf(_SC_PAGESIZE) / 1024);
 }
 

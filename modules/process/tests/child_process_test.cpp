@@ -8,6 +8,7 @@
 #include <fstream>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <gmock/gmock.h>
@@ -66,6 +67,17 @@ TEST(ChildProcess, ReportsItsMemoryWhileRunningAndItsCpuTimeAndPeakMemoryAtTheEn
   EXPECT_GT(child.usage()->user_s + child.usage()->system_s, 0.0);
   EXPECT_GT(child.usage()->peak_rss_kb, 0);
   EXPECT_FALSE(child.residentKb());
+}
+
+TEST(ChildProcess, AnExitedChildNotYetReapedHasNoResidentMemory) {
+  ChildProcess child({"/bin/true"});
+  // /bin/true exits at once; without poll() it stays a zombie, whose statm reads 0 pages.
+  const auto deadline = std::chrono::steady_clock::now() + seconds(10);
+  while (child.residentKb() && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(milliseconds(5));
+  EXPECT_FALSE(child.residentKb());
+  EXPECT_TRUE(child.running()) << "not reaped yet";
+  ASSERT_EQ(child.waitExit(seconds(10)), 0);
 }
 
 TEST(ChildProcess, ReportsTheSignalThatKilledIt) {
