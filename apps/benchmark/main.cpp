@@ -1,0 +1,265 @@
+// odamot-benchmark (./odamot benchmark): every tracker mode on every real
+// sequence, for one or more profiles, each run scored by the evaluator.
+//
+//   odamot-benchmark [--config FILE]... [--sequences DIR]... [--modes odamot,cit,cft,sort]
+//                    [--out DIR] [--max-frames N] [--set key=value]...
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "benchmark.hpp"
+#include "odamot/common/command_line.hpp"
+#include "odamot/common/error.hpp"
+#include "odamot/io/kitti_labels.hpp"
+#include "odamot/io/mot_format.hpp"
+#include "odamot/pipeline/results.hpp"
+#include "odamot/pipeline/sequential_pipeline.hpp"
+#include "odamot/tools/repository.hpp"
+#include "run_evaluation.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace odamot;
+
+const char* const kUsage =
+    "usage: odamot-benchmark [--config FILE]... [--sequences DIR]... [--modes odamot,cit,cft,sort]\n"
+    "                        [--out DIR] [--max-frames N] [--set key=value]...\n"
+    "Runs every mode of --modes (default: all four) of every profile (--config, repeatable; default\n"
+    "config/fast.yaml) on every sequence, scores each run with the evaluator (KITTI devkit rules for\n"
+    "KITTI sequences, MOTChallenge rules for MOT sequences, as odamot-run and odamot-eval do), and writes\n"
+    "  <out>/benchmark.json  one record per profile, sequence and mode with the evaluator's JSON,\n"
+    "  <out>/benchmark.md    the table (MOTA, MOTP, IDF1, HOTA, recall, precision, IDS, FRG, frames/s),\n"
+    "  <out>/<profile>/<mode>/<sequence>.txt and .json  each run's results and evaluation.\n"
+    "The table is also printed. --out defaults to logs/benchmark.\n"
+    "--sequences (repeatable): a KITTI image_02/SSSS folder (with label_02/SSSS.txt), a KITTI split folder\n"
+    "(every sequence with images and labels), a MOTChallenge sequence folder (img1/, gt/gt.txt) or a folder\n"
+    "of them. Default: the real sequences under ../shared ($ODAMOT_SHARED): KITTI tracking training\n"
+    "(0017) and MOT15 (TUD-Campus).\n"
+    "--max-frames N runs and scores the first N frames of each sequence; --set overrides a config key\n"
+    "of every profile (as odamot-run --set).\n";
+
+struct Options {
+  std::vector<std::string> configs;
+  std::vector<std::string> sequences;
+  std::vector<pipeline::Mode> modes;
+  std::string out = "logs/benchmark";
+  int max_frames = -1;
+  std::vector<std::string> overrides;
+};
+
+std::vector<pipeline::Mode> parseModes(const std::string& list) {
+  std::vector<pipeline::Mode> modes;
+  std::stringstream in(list);
+  std::string name;
+  while (std::getline(in, name, ',')) {
+    try {
+      modes.push_back(pipeline::parseMode(name));
+    } catch (const std::exception&) {
+      throw std::invalid_argument("--modes: unknown mode '" + name + "' (expected odamot, cit, cft or sort)");
+    }
+  }
+  if (modes.empty()) throw std::invalid_argument("--modes: no mode given");
+  return modes;
+}
+
+Options parse(int argc, char** argv) {
+  const CommandLine cl(argc, argv, 1, {"config", "sequences", "modes", "out", "max-frames", "set"}, {"help"});
+  if (cl.flag("help")) {
+    std::cout << kUsage;
+    std::exit(0);
+  }
+  Options o;
+  o.configs = cl.all("config");
+  if (o.configs.empty()) o.configs = {(tools::repositoryRoot() / "config" / "fast.yaml").string()};
+  for (std::size_t i = 0; i < o.configs.size(); ++i) {
+    for (std::size_t k = 0; k < i; ++k) {
+      if (fs::path(o.configs[i]).stem() == fs::path(o.configs[k]).stem()) {
+        throw std::invalid_argument("--config: " + o.configs[k] + " and " + o.configs[i] +
+                                    " have the same name; a profile is named by its file's stem");
+      }
+    }
+  }
+  o.sequences = cl.all("sequences");
+  o.modes = parseModes(cl.get("modes", "odamot,cit,cft,sort"));
+  o.out = cl.get("out", o.out);
+  o.max_frames = cl.integer("max-frames", o.max_frames);
+  if (o.max_frames == 0 || o.max_frames < -1) {
+    throw std::invalid_argument("--max-frames: expected a positive number of frames, got " +
+                                std::to_string(o.max_frames));
+  }
+  o.overrides = cl.all("set");
+  return o;
+}
+
+std::string sharedFolder() {
+  if (const char* env = std::getenv("ODAMOT_SHARED")) return env;
+  return (tools::repositoryRoot().parent_path() / "shared").string();
+}
+
+std::string utcNow() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+std::string loadAverage() {
+  std::ifstream in("/proc/loadavg");
+  std::string a, b, c;
+  in >> a >> b >> c;
+  return in ? a + " " + b + " " + c : std::string("unknown");
+}
+
+// One progress line per run, rewritten in place on a terminal (every 10
+// frames otherwise), on stderr so that stdout stays the table.
+class Progress {
+ public:
+  Progress(std::string what, int total) : what_(std::move(what)), total_(total), tty_(isatty(STDERR_FILENO)) {}
+  void frame(int done, double seconds) const {
+    if (!tty_ && done % 10 != 0 && done != total_) return;
+    std::fprintf(stderr, "%s%s: frame %d/%d  %.2f frames/s%s", tty_ ? "\r" : "", what_.c_str(), done, total_,
+                 seconds > 0 ? done / seconds : 0.0, tty_ ? "   " : "\n");
+  }
+  void done(double mota) const {
+    std::fprintf(stderr, "%s%s: MOTA %.2f %%\n", tty_ ? "\r" : "", what_.c_str(), 100 * mota);
+  }
+
+ private:
+  std::string what_;
+  int total_;
+  bool tty_;
+};
+
+tools::BenchmarkRecord runOne(const std::string& config, const pipeline::PipelineParams& profile, pipeline::Mode mode,
+                              const tools::BenchmarkSequence& sequence, const Options& o, const std::string& label) {
+  pipeline::PipelineParams params = profile;
+  params.setMode(mode);
+  cv::setNumThreads(params.runtime.opencv_threads);
+  tools::BenchmarkRecord r;
+  r.profile = fs::path(config).stem().string();
+  r.config = config;
+  r.sequence = sequence;
+  r.mode = pipeline::modeName(mode);
+
+  io::SequenceSourceParams source_params;
+  source_params.max_frames = o.max_frames;
+  const auto source = io::openSequence(sequence.source, source_params);
+  const fs::path dir = fs::path(o.out) / r.profile / r.mode;
+  fs::create_directories(dir);
+  r.results = (dir / (source->name() + ".txt")).string();
+
+  pipeline::SequentialPipeline pipe(params);
+  const Progress progress(label, source->frameCount());
+  std::vector<io::KittiObject> kitti_rows;
+  std::vector<io::MotObject> mot_rows;
+  const std::string type = pipeline::kittiTypeName(params.detector.category);
+  const auto start = std::chrono::steady_clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  pipe.run(*source,
+           [&](const pipeline::FeatureFrame&, const pipeline::TrackFrame& tracks, const pipeline::ModelFrame&) {
+             if (sequence.kind == io::SourceKind::kMot) {
+               pipeline::appendMotResults(tracks, mot_rows);
+             } else {
+               pipeline::appendKittiResults(tracks, type, kitti_rows);
+             }
+             progress.frame(++r.frames, elapsed());
+           });
+  r.seconds = elapsed();
+  if (sequence.kind == io::SourceKind::kMot) {
+    io::writeMotResults(r.results, mot_rows);
+  } else {
+    io::writeKittiResults(r.results, kitti_rows);
+  }
+  const auto scored = tools::scoreRun(sequence.source, sequence.kind, r.results, params, o.max_frames);
+  if (!scored) throw InputError(sequence.source, 0, "its ground truth disappeared during the run");
+  for (const auto& w : scored->warnings) std::cerr << "odamot-benchmark: warning: " << w << "\n";
+  r.scores = scored->scores;
+  eval::writeJson((dir / (source->name() + ".json")).string(), r.scores);
+  progress.done(computeFigures(r.scores.combined).clear.mota);
+  return r;
+}
+
+int run(const Options& o) {
+  std::vector<tools::BenchmarkSequence> sequences;
+  if (o.sequences.empty()) {
+    sequences = tools::findSharedSequences(sharedFolder());
+  } else {
+    for (const auto& path : o.sequences) {
+      const auto found = tools::findSequences(path);
+      sequences.insert(sequences.end(), found.begin(), found.end());
+    }
+  }
+  // Every profile is read before the first run, so that a bad one fails at once.
+  std::vector<pipeline::PipelineParams> profiles;
+  for (const auto& config : o.configs) profiles.push_back(pipeline::PipelineParams::load(config, o.overrides));
+
+  tools::BenchmarkRun bench;
+  bench.date = utcNow();
+  bench.load_average = loadAverage();
+  bench.max_frames = o.max_frames;
+  bench.overrides = o.overrides;
+  const std::size_t total = o.configs.size() * sequences.size() * o.modes.size();
+  std::cerr << "odamot-benchmark: " << total << " runs (" << o.configs.size() << " profile(s), " << sequences.size()
+            << " sequence(s), " << o.modes.size() << " mode(s)), load average " << bench.load_average << "\n";
+  for (std::size_t p = 0; p < o.configs.size(); ++p) {
+    for (const auto& sequence : sequences) {
+      for (const pipeline::Mode mode : o.modes) {
+        const std::string label = "[" + std::to_string(bench.records.size() + 1) + "/" + std::to_string(total) + "] " +
+                                  fs::path(o.configs[p]).stem().string() + " " + sequence.name + " " +
+                                  pipeline::modeName(mode);
+        try {
+          bench.records.push_back(runOne(o.configs[p], profiles[p], mode, sequence, o, label));
+        } catch (const std::exception& e) {
+          throw std::runtime_error(label + ": " + e.what());
+        }
+      }
+    }
+  }
+  fs::create_directories(o.out);
+  const std::string json = (fs::path(o.out) / "benchmark.json").string();
+  const std::string markdown = (fs::path(o.out) / "benchmark.md").string();
+  const std::string table = tools::benchmarkTable(bench.records);
+  for (const auto& [path, text] : {std::pair{json, tools::benchmarkJson(bench)}, std::pair{markdown, table}}) {
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    out << text;
+    out.close();
+    if (!out) throw InputError(path, 0, "cannot write the file");
+  }
+  std::cout << table;
+  std::cerr << "odamot-benchmark: records in " << json << ", table in " << markdown << "\n";
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options options;
+  try {
+    options = parse(argc, argv);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "odamot-benchmark: " << e.what() << "\n\n" << kUsage;
+    return 2;
+  }
+  try {
+    return run(options);
+  } catch (const std::exception& e) {
+    std::cerr << "odamot-benchmark: " << e.what() << "\n";
+    return 1;
+  }
+}
