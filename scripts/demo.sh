@@ -34,3 +34,7 @@ demo: done. In $run_dir:
   summary.txt         each process's frames, drops, errors and last status
   <process>.log       each process's output
 DONE
+# The frames each node dropped to keep up with the video's rate (0 when the set keeps up).
+awk '$1 ~ /^(features|flow|tracker|learner)$/ { line = line sep $1 " " $3; sep = ", "; total += $3 }
+     END { printf "demo: dropped frames: %s (total %d; docs/operations.md, \"Measuring a run\")\n", line, total }' \
+  "$run_dir/summary.txt"
