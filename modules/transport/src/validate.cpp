@@ -51,11 +51,23 @@ void requireNonNegative(const std::string& field, int64_t value) {
   }
 }
 
+// The per-element checks below name an element only once it fails: building
+// "weights[i]" for every element cost about 1 us each, 30 ms for one ConvNet
+// MODELS message, which every receiver and the publisher validate.
 template <class Values>
 void requireAllFinite(const std::string& field, const Values& values) {
   for (std::size_t i = 0; i < values.size(); ++i) {
-    requireFinite(indexed(field, i), values[i]);
+    if (!std::isfinite(values[i])) requireFinite(indexed(field, i), values[i]);
   }
+}
+
+template <class Box>
+bool isValidBox(const Box& box, std::size_t length) {
+  if (length != 4) return false;
+  for (std::size_t k = 0; k < 4; ++k) {
+    if (!std::isfinite(box[k])) return false;
+  }
+  return box[2] >= 0 && box[3] >= 0;
 }
 
 // x, y, w, h: finite, with a non-negative size.
@@ -76,7 +88,7 @@ void requireBoxes(const std::string& field, const std::vector<std::vector<float>
                   const std::string& count_field) {
   requireCount(field, boxes.size(), count, count_field);
   for (std::size_t i = 0; i < boxes.size(); ++i) {
-    requireBox(indexed(field, i), boxes[i], boxes[i].size());
+    if (!isValidBox(boxes[i], boxes[i].size())) requireBox(indexed(field, i), boxes[i], boxes[i].size());
   }
 }
 
@@ -100,11 +112,10 @@ void validateLevel(const std::string& field, const feature_level_t& level) {
   // A channel that is zero everywhere (e.g. fhog's truncation channel inside
   // the image) quantises with scale 0.
   for (std::size_t c = 0; c < level.channel_scale.size(); ++c) {
+    if (std::isfinite(level.channel_scale[c]) && level.channel_scale[c] >= 0) continue;
     const std::string name = indexed(field + ".channel_scale", c);
     requireFinite(name, level.channel_scale[c]);
-    if (level.channel_scale[c] < 0) {
-      fail(name, "expected >= 0, got " + std::to_string(level.channel_scale[c]));
-    }
+    fail(name, "expected >= 0, got " + std::to_string(level.channel_scale[c]));
   }
   requireGridSize(field + ".size", level.rows, level.cols, level.channels, level.size);
   requireCount(field + ".data", level.data.size(), level.size, "size");

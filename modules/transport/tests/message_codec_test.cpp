@@ -165,6 +165,15 @@ TEST(Validate, FeaturesMustBeFiniteAndConsistent) {
   msg.levels[0].channel_scale[1] = std::numeric_limits<float>::infinity();
   EXPECT_THAT(validationError(msg), HasSubstr("levels[0].channel_scale[1]: expected a finite number"));
   msg = smallFeatures();
+  msg.levels[0].channel_scale[0] = -0.5f;
+  EXPECT_THAT(validationError(msg), HasSubstr("field levels[0].channel_scale[0]: expected >= 0, got -0.5"));
+  msg = smallFeatures();
+  msg.boxes[1].pop_back();
+  EXPECT_THAT(validationError(msg), HasSubstr("field boxes[1]: expected 4 values (x, y, w, h), got 3"));
+  msg = smallFeatures();
+  msg.objectness[1] = std::numeric_limits<float>::infinity();
+  EXPECT_THAT(validationError(msg), HasSubstr("field objectness[1]: expected a finite number, got inf"));
+  msg = smallFeatures();
   msg.levels[0].rows = 5;
   EXPECT_THAT(validationError(msg), HasSubstr("levels[0].size: is 64 but rows x cols x 2 = 5 x 8 x 2 = 80"));
 }
