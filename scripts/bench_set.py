@@ -183,7 +183,6 @@ def realtime_run(args, run_id, config, source, speed, extra_vars):
                                "--prefix", args.prefix, "--timing", "--json", str(timing_json)], "timing")
     timing = json.loads(timing_json.read_text()) if code == 0 else {}
     drops = {n: modules.get(n, {}).get("frames_dropped") for n in NODES}
-    log_bytes = (run_dir / "outputs.lcmlog").stat().st_size
     return {"config": config, "source": source, "frames": frames, "played_fps": round(fps, 2),
             "run_dir": str(run_dir), "dropped": drops, "dropped_total": sum(d for d in drops.values() if d is not None),
             "errors": {n: modules.get(n, {}).get("errors") for n in NODES},
@@ -192,11 +191,14 @@ def realtime_run(args, run_id, config, source, speed, extra_vars):
             "cpu_s_per_frame": per_frame(resources, frames),
             "cpu_s_per_frame_total": round(sum(r["cpu_s"] for r in resources.values()) / max(frames, 1), 4),
             "peak_rss_mb": {n: round(r["peak_rss_kb"] / 1024, 1) for n, r in resources.items()},
-            "memory": memory_growth(run_dir),
-            "log_bytes": log_bytes,
-            # The default channels' bytes grow with the frames (TRACKS, STATUS every
-            # frame; a model snapshot every recording.model_snapshot_every frames).
-            "log_mb_per_1000_frames": round(log_bytes / max(frames, 1) * 1000 / 1e6, 2)}
+            "memory": memory_growth(run_dir), **log_size(run_dir, frames)}
+
+
+def log_size(run_dir, frames):
+    """The default log's bytes, and per 1000 frames: they grow with the frames (TRACKS and
+    STATUS every frame, a model snapshot every recording.model_snapshot_every frames)."""
+    log_bytes = (run_dir / "outputs.lcmlog").stat().st_size
+    return {"log_bytes": log_bytes, "log_mb_per_1000_frames": round(log_bytes / max(frames, 1) * 1000 / 1e6, 2)}
 
 
 def check_targets(r):
@@ -219,10 +221,11 @@ def check_targets(r):
     check("latency_p95_ms", r.get("latency_p95_ms"), TARGETS["latency_p95_ms_max"], False)
     if "demo" in r:
         check("demo_drops", r["demo"]["dropped_total"], TARGETS["demo_drops_max"], False)
-    longest = max((r[k] for k in ("realtime", "demo") if k in r), key=lambda e: e["frames"], default=None)
-    if longest is not None:
-        check("log_mb_per_1000_frames", longest["log_mb_per_1000_frames"], TARGETS["log_mb_per_1000_frames_max"],
-              False)
+    # The largest of the runs: lockstep tracks every frame, as a real-rate run
+    # that keeps up does; a real-rate run that drops frames logs less.
+    sizes = [r[k]["log_mb_per_1000_frames"] for k in ("lockstep", "realtime", "demo") if k in r]
+    if sizes:
+        check("log_mb_per_1000_frames", max(sizes), TARGETS["log_mb_per_1000_frames_max"], False)
     return checks
 
 
@@ -332,6 +335,7 @@ def main():
                  "cpu_s_per_frame_total": round(sum(r["cpu_s"] for r in resources.values()) / max(frames, 1), 4),
                  "peak_rss_mb": {n: round(r["peak_rss_kb"] / 1024, 1) for n, r in resources.items()},
                  "memory": memory_growth(run_dir)}
+        entry.update(log_size(run_dir, frames))
         first_row = run_results.read_text().split("\n", 1)[0] if run_results is not None else ""
         if run_results is not None and "," not in first_row:
             # The recorded TRACKS as a KITTI result file (the type column of
@@ -408,6 +412,7 @@ def print_table(r):
         note = f"ratio {fmt(r.get('ratio'), '{:.2f}')}"
         if "identical_to_run" in ls:
             note += ", results " + ("byte-identical to odamot-run" if ls["identical_to_run"] else "DIFFER from odamot-run")
+        note += f", log {ls['log_bytes'] / 1e6:.2f} MB"
         print(f"| process set, lockstep | {fmt(ls['fps'])} | {fmt(ls['cpu_s_per_frame_total'], '{:.3f}')} | {note} |")
     for key, label in (("realtime", "process set, real rate"), ("demo", "demo, real rate")):
         if key not in r:

@@ -64,6 +64,8 @@ def main():
         check(lat.get("frames") == rt["processed"]["tracker"], "one latency per frame the tracker published")
         log_bytes = (pathlib.Path(rt["run_dir"]) / "outputs.lcmlog").stat().st_size
         check(rt["log_bytes"] == log_bytes, "log size as on disk")
+        sizes = [r[k]["log_mb_per_1000_frames"] for k in ("lockstep", "realtime", "demo") if k in r]
+        check(r["targets"]["log_mb_per_1000_frames"]["value"] == max(sizes), "the largest log per 1000 frames judged")
         for name, t in r["targets"].items():
             value, bound = t["value"], t["bound"]
             expected = (value >= bound) if t["at_least"] else (value <= bound)
