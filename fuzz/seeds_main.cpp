@@ -16,9 +16,9 @@
 
 #include "odamot/common/checkpoint.hpp"
 #include "odamot/control_t.hpp"
-#include "odamot/module_status_t.hpp"
 #include "odamot/detector/dpm_import.hpp"
 #include "odamot/detector/model_file.hpp"
+#include "odamot/module_status_t.hpp"
 #include "odamot/nodes/conversions.hpp"
 #include "odamot/pipeline/params.hpp"
 #include "odamot/pipeline/stages.hpp"
@@ -62,11 +62,12 @@ int main(int argc, char** argv) {
       cv::resize(full, f, cv::Size(160, 120), 0, 0, cv::INTER_AREA);
     }
 
-    pipeline::FeatureStage features(params.features, params.detector);
+    const auto extractor = pipeline::createExtractor(params.features);
+    pipeline::FeatureStage features(params, extractor);
     pipeline::FlowStage flow(params.flow);
-    pipeline::TrackerStage tracker(params);
-    pipeline::LearnerStage learner(params);
-    pipeline::ModelFrame models = pipeline::initialModels(params, "vtest");
+    pipeline::TrackerStage tracker(params, extractor);
+    pipeline::LearnerStage learner(params, extractor);
+    pipeline::ModelFrame models = pipeline::initialModels(params, *extractor, "vtest");
     for (int t = 0; t < 2; ++t) {
       const FrameHeader header{t * 100000, "vtest", t};
       image_t image;

@@ -1,14 +1,15 @@
 #!/usr/bin/env bash
 # ./odamot demo: the full process set at real rate on Debian opencv-doc's
-# pedestrian video with the INRIA person model; records the outputs, draws
-# the tracks on the video, and prints where everything is.
+# pedestrian video with the CNN profile (config/pedestrian-coco.yaml: the
+# COCO-trained Yolo-Fastest shipped in config/models); records the outputs,
+# draws the tracks on the video, and prints where everything is.
 #   scripts/demo.sh <build-dir> [--source VIDEO] [--config PROFILE] [odamot-launch options...]
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${1:?usage: scripts/demo.sh <build-dir> [--source VIDEO] [--config PROFILE] [launch options]}"
 shift
 source_video=/usr/share/doc/opencv-doc/examples/data/vtest.avi
-config="$root/config/demo-vtest.yaml"
+config="$root/config/pedestrian-coco.yaml"
 launch_args=()
 while [ $# -gt 0 ]; do
   case "$1" in

@@ -3,7 +3,8 @@
 # then the evaluation of the recorded log, as the paper's table.
 #   scripts/kitti.sh <build-dir> --root <KITTI training dir> [--seq 0017] [--class pedestrian|car]
 #                    [--mode odamot|cit|cft|sort] [--config PROFILE] [--max-frames N] [launch options...]
-# The profile defaults to config/pedestrian-inria.yaml, or config/car-voc2007.yaml for --class car.
+# The profile defaults to the COCO profile of the class: config/pedestrian-coco.yaml, or
+# config/car-coco.yaml for --class car.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${1:?usage: scripts/kitti.sh <build-dir> --root <KITTI training dir> [--seq 0017] [--class C] [--mode M]}"
@@ -23,7 +24,7 @@ while [ $# -gt 0 ]; do
 done
 # The class's generic detector profile unless --config says otherwise.
 if [ -z "$config" ]; then
-  if [ "$cls" = car ]; then config="$root/config/car-voc2007.yaml"; else config="$root/config/pedestrian-inria.yaml"; fi
+  if [ "$cls" = car ]; then config="$root/config/car-coco.yaml"; else config="$root/config/pedestrian-coco.yaml"; fi
 fi
 [ -n "$kitti" ] || { echo "kitti: --root <KITTI tracking training dir> is required" >&2; exit 2; }
 [ -d "$kitti/image_02/$seq" ] || { echo "kitti: no sequence $kitti/image_02/$seq" >&2; exit 1; }

@@ -101,12 +101,13 @@ MessageSizes measureMessages(const pipeline::PipelineParams& params, const Frame
   image.data.resize(static_cast<std::size_t>(image.size));
   s.image = image.getEncodedSize();
   const FrameHeader h0{0, "doctor", 0}, h1{100000, "doctor", 1};
-  const pipeline::FeatureStage features(params.features, params.detector);
+  const auto extractor = pipeline::createExtractor(params.features);
+  const pipeline::FeatureStage features(params, extractor);
   s.features = nodes::toMessage(features.process(h1, frames.second)).getEncodedSize();
   pipeline::FlowStage flow(params.flow);
   flow.process(h0, frames.first);
   s.flow = nodes::toMessage(flow.process(h1, frames.second), frames.second.size()).getEncodedSize();
-  s.models = nodes::toMessage(pipeline::initialModels(params, "doctor")).getEncodedSize();
+  s.models = nodes::toMessage(pipeline::initialModels(params, *extractor, "doctor")).getEncodedSize();
   track_list_t tracks;  // 20 tracked objects
   tracks.num_tracks = 20;
   tracks.tracks.resize(20);

@@ -15,14 +15,14 @@ int main(int argc, char** argv) {
   namespace channels = transport::channels;
   return nodes::runNode(argc, argv, "learner", "FEATURES(t), SAMPLES(t) -> MODELS(t): multi-task learner",
                         [](transport::Node& node, const nodes::NodeSetup& setup) {
-                          pipeline::LearnerStage stage(setup.pipeline);
+                          pipeline::LearnerStage stage(setup.pipeline, pipeline::createPooler(setup.pipeline.features));
                           std::optional<model_set_t> last;
                           using Stage = transport::FrameStage<features_t, sample_set_t>;
                           Stage frames(node, {{{channels::kFeatures, 0, {}}, {channels::kSamples, 0, {}}}},
                                        setup.inputs, [&](const Stage::Frame& frame) {
                                          const auto& [features, samples] = frame.inputs;
                                          const pipeline::FeatureFrame f = nodes::toFeatureFrame(*features);
-                                         nodes::requireCompatible(f, stage.extractor());
+                                         nodes::requireCompatible(f, stage.pooler());
                                          last = nodes::toMessage(stage.process(f, nodes::toTrackFrame(*samples)));
                                          node.publish(channels::kModels, *last);
                                          const int every = setup.recording.model_snapshot_every;

@@ -6,5 +6,6 @@ target_include_directories(odamot_pretrain_core PUBLIC ${CMAKE_CURRENT_SOURCE_DI
 target_link_libraries(odamot_pretrain_core PUBLIC odamot::detector odamot::features odamot::io opencv_imgcodecs
                       opencv_imgproc)
 odamot_target_defaults(odamot_pretrain_core)
-odamot_add_app(odamot-pretrain SOURCES main.cpp LIBS odamot_pretrain_core)
+odamot_add_app(odamot-pretrain SOURCES main.cpp profile_commands.cpp LIBS odamot_pretrain_core odamot::pipeline
+               opencv_videoio)
 odamot_add_tests(pretrain SOURCES tests/training_test.cpp LIBS odamot_pretrain_core TIMEOUT 120)

@@ -21,6 +21,8 @@
 //     --outside is how far (share of the filter) windows may hang outside.
 //     minifv models (calibrate, ap) need --minifv-model; --window-aspect
 //     overrides the aspect from the model's source text.
+//   odamot-pretrain ap --config <profile.yaml> ... and distill --config ...:
+//     a whole profile's detector (the cnn profiles'); see profile_commands.hpp.
 //
 // Source specs: see datasets.hpp (uiuc-test:, uiuc-scale:, kitti:, mot:).
 // Deterministic: the only randomness is odamot::Rng with a fixed seed (training.cpp).
@@ -40,6 +42,7 @@
 #include "odamot/common/command_line.hpp"
 #include "odamot/detector.hpp"
 #include "odamot/features.hpp"
+#include "profile_commands.hpp"
 #include "training.hpp"
 
 namespace odamot::pretrain {
@@ -53,11 +56,12 @@ using features::FeatureMap;
 using Options = CommandLine;
 
 Options parse(int argc, char** argv) {
-  if (argc < 2) throw std::invalid_argument("expected a command: train, calibrate or ap");
-  return CommandLine(argc, argv, 2,
-                     {"uiuc", "out", "rows", "cols", "rounds", "lambda", "features", "model", "category", "source",
-                      "every", "levels-per-octave", "outside", "minifv-model", "minifv-step", "window-aspect"},
-                     {"eval"});
+  if (argc < 2) throw std::invalid_argument("expected a command: train, calibrate, ap or distill");
+  return CommandLine(
+      argc, argv, 2,
+      {"uiuc", "out", "rows", "cols", "rounds", "lambda", "features", "model", "category", "source", "every",
+       "levels-per-octave", "outside", "minifv-model", "minifv-step", "window-aspect", "config", "set", "max-frames"},
+      {"eval"});
 }
 
 features::FhogParams fhogParams(const Options& o) {
@@ -280,8 +284,9 @@ int main(int argc, char** argv) {
     const std::string command = argv[1];
     if (command == "train") return commandTrain(o);
     if (command == "calibrate") return commandCalibrate(o);
-    if (command == "ap") return commandAp(o);
-    throw std::invalid_argument("unknown command '" + command + "': expected train, calibrate or ap");
+    if (command == "ap") return o.has("config") ? commandProfileAp(o) : commandAp(o);
+    if (command == "distill") return commandDistill(o);
+    throw std::invalid_argument("unknown command '" + command + "': expected train, calibrate, ap or distill");
   } catch (const std::exception& e) {
     std::cerr << "odamot-pretrain: " << e.what() << "\n";
     return 1;

@@ -2,12 +2,15 @@
 // (IoU 0.5 and 0.7 against the number of proposals) on the real frames in
 // ../shared/data, per method; prints the docs/results.md table. Dense windows
 // use the category's DPM root filters: INRIA person (opencv-doc) for the
-// pedestrian sets, the VOC 2007 car model (../shared/models) for cars.
+// pedestrian sets, the VOC 2007 car model (../shared/models) for cars. Head
+// proposals (yolo_heads) use the Yolo-Fastest model of config/models with the
+// COCO class of the set (person, car), its frames padded as the cnn extractor does.
 //
-//   odamot proposal-recall [--shared DIR] [--config FILE] [--methods edge_boxes,bing,dense_windows]
+//   odamot proposal-recall [--shared DIR] [--config FILE] [--methods edge_boxes,bing,dense_windows,yolo_heads]
 //                          [--datasets kitti17,tud,cars]
 //                          [--counts 100,500,1000,2000,4000] [--frame-step N (default 1: every frame)]
 //                          [--dense-upsampled 0|1]   (fhog pyramid with the upsampled octave; default 1)
+//                          [--cnn-model DIR]         (cfg, weights, coco.names, SHA256SUMS)
 
 #include <algorithm>
 #include <cstdio>
@@ -27,6 +30,7 @@
 
 #include "odamot/common/config.hpp"
 #include "odamot/detector/dpm_import.hpp"
+#include "odamot/features/cnn.hpp"
 #include "odamot/features/fhog.hpp"
 #include "odamot/io/kitti_labels.hpp"
 #include "odamot/io/mot_format.hpp"
@@ -48,7 +52,8 @@ struct Dataset {
   std::string name;
   std::string objects;
   std::vector<Frame> frames;
-  fs::path dpm_model;  // the category's DPM, whose root filters drive dense windows
+  fs::path dpm_model;      // the category's DPM, whose root filters drive dense windows
+  std::string coco_class;  // the class head proposals score
 };
 
 // The root filters of a DPM as dense-window filters, and its pyramid interval.
@@ -95,12 +100,12 @@ std::vector<Dataset> loadDatasets(const fs::path& shared, int step) {
     std::vector<std::pair<int, fs::path>> images;
     for (int f = 0; f < 145; f += step) images.push_back({f, kitti / "image_02/0017" / frameName(f, ".jpg")});
     sets.push_back({"kitti17", "KITTI 0017", "Pedestrian",
-                    kittiFrames(kitti / "label_02/0017.txt", "Pedestrian", images), kInriaPerson});
+                    kittiFrames(kitti / "label_02/0017.txt", "Pedestrian", images), kInriaPerson, "person"});
   }
   {
     const fs::path seq = shared / "data/mot15/TUD-Campus";
     const auto rows = odamot::io::readMotFile((seq / "gt/gt.txt").string());
-    Dataset d{"tud", "TUD-Campus", "pedestrian", {}, kInriaPerson};
+    Dataset d{"tud", "TUD-Campus", "pedestrian", {}, kInriaPerson, "person"};
     for (int f = 1; f <= 71; f += step) {
       Frame fr{(seq / "img1" / frameName(f, ".jpg")).string(), {}};
       for (const auto& r : rows) {
@@ -112,7 +117,7 @@ std::vector<Dataset> loadDatasets(const fs::path& shared, int step) {
     sets.push_back(d);
   }
   {
-    Dataset d{"cars", "KITTI car frames", "Car", {}, shared / "models/dpm-voc2007/car.xml"};
+    Dataset d{"cars", "KITTI car frames", "Car", {}, shared / "models/dpm-voc2007/car.xml", "car"};
     for (const auto& [seq, frames] :
          std::vector<std::pair<std::string, std::vector<int>>>{{"0001", {10, 15, 20}}, {"0016", {2, 7, 12}}}) {
       std::vector<std::pair<int, fs::path>> images;
@@ -151,11 +156,13 @@ struct RecallOptions {
   std::vector<std::string> only;
   int step = 1;
   bool dense_upsampled = true;
+  fs::path cnn_model = fs::path(ODAMOT_SOURCE_DIR) / "config/models/yolo-fastest-1.1";
 };
 
 const char* const kUsage =
-    "usage: odamot-proposal-recall [--shared DIR] [--config FILE] [--methods edge_boxes,bing,dense_windows] "
-    "[--datasets kitti17,tud,cars] [--counts 100,500,...] [--frame-step N] [--dense-upsampled 0|1]\n";
+    "usage: odamot-proposal-recall [--shared DIR] [--config FILE] "
+    "[--methods edge_boxes,bing,dense_windows,yolo_heads] [--datasets kitti17,tud,cars] [--counts 100,500,...] "
+    "[--frame-step N] [--dense-upsampled 0|1] [--cnn-model DIR]\n";
 
 // The options, or nothing for an unknown argument. Throws
 // std::invalid_argument for an option without its value.
@@ -182,6 +189,8 @@ std::optional<RecallOptions> parseOptions(int argc, char** argv) {
       o.step = std::stoi(value());
     else if (arg == "--dense-upsampled")
       o.dense_upsampled = std::stoi(value()) != 0;
+    else if (arg == "--cnn-model")
+      o.cnn_model = value();
     else
       return std::nullopt;
   }
@@ -192,7 +201,7 @@ std::optional<RecallOptions> parseOptions(int argc, char** argv) {
 struct MethodRun {
   std::map<double, std::vector<size_t>> hits{{0.5, {}}, {0.7, {}}};  // IoU -> first hit per truth box
   double seconds = 0;                                                // proposal CPU time, all frames
-  double map_seconds = 0;                                            // fhog map CPU time (dense windows), all frames
+  double map_seconds = 0;                                            // map CPU time (fhog or cnn), all frames
   size_t boxes = 0;                                                  // proposals, all frames
   bool timed_map = false;
 };
@@ -201,35 +210,46 @@ MethodRun runMethod(const ProposalParams& params, const std::string& method, con
   ProposalParams p = params;
   p.method = method;
   // Dense windows score the category's DPM root filters on an fhog
-  // pyramid with the model's interval; the map is timed separately.
+  // pyramid with the model's interval, head proposals decode the cnn map;
+  // the map is timed separately.
   std::unique_ptr<ProposalGenerator> generator;
-  std::unique_ptr<odamot::features::FhogExtractor> fhog;
+  std::unique_ptr<odamot::features::FeatureExtractor> extractor;
   if (method == "dense_windows") {
     const DenseModel model = loadDenseModel(d.dpm_model, d.objects);
     odamot::features::FhogParams fp;
     fp.levels_per_octave = model.interval;
     fp.upsampled_octave = o.dense_upsampled;
-    fhog = std::make_unique<odamot::features::FhogExtractor>(fp);
+    extractor = std::make_unique<odamot::features::FhogExtractor>(fp);
     p.dense_windows.top_k = *std::max_element(o.counts.begin(), o.counts.end());
-    generator = createProposalGenerator(p, model.filters);
+    generator = createProposalGenerator(p, {model.filters, {}, -1});
+  } else if (method == "yolo_heads") {
+    odamot::features::CnnParams cp;
+    cp.cfg = (o.cnn_model / "yolo-fastest-1.1.cfg").string();
+    cp.weights = (o.cnn_model / "yolo-fastest-1.1.weights").string();
+    cp.names = (o.cnn_model / "coco.names").string();
+    auto cnn = std::make_unique<odamot::features::CnnExtractor>(cp);
+    const odamot::features::DarknetModel& model = cnn->pooler().model();
+    p.yolo_heads.top_k = *std::max_element(o.counts.begin(), o.counts.end());
+    generator = createProposalGenerator(p, {{}, model.heads, model.classIndex(d.coco_class)});
+    extractor = std::move(cnn);
   } else {
     generator = createProposalGenerator(p);
   }
   MethodRun run;
-  run.timed_map = fhog != nullptr;
+  run.timed_map = extractor != nullptr;
   for (const auto& f : d.frames) {
     const cv::Mat image = cv::imread(f.image_path, cv::IMREAD_COLOR);
     if (image.empty()) throw odamot::InputError(f.image_path, 0, "cannot read image");
     odamot::features::FeatureMap map;
-    if (fhog) {
+    if (extractor) {
       const std::clock_t m0 = std::clock();
-      map = fhog->computeMap(image);
+      map = extractor->computeMap(image);
       run.map_seconds += static_cast<double>(std::clock() - m0) / CLOCKS_PER_SEC;
     }
     // Process CPU time: one OpenCV thread, so it is the single-core cost
     // whatever else the machine runs.
     const std::clock_t t0 = std::clock();
-    const auto proposals = generator->propose({image, fhog ? &map : nullptr, 0});
+    const auto proposals = generator->propose({image, extractor ? &map : nullptr, 0});
     run.seconds += static_cast<double>(std::clock() - t0) / CLOCKS_PER_SEC;
     run.boxes += proposals.size();
     for (double t : {0.5, 0.7}) {
@@ -293,7 +313,7 @@ int run(const RecallOptions& o) {
       table += tableRows(d, method, r, o.counts);
       std::cerr << d.name << " " << method << ": " << r.boxes / std::max<size_t>(1, d.frames.size())
                 << " proposals/frame";
-      if (r.timed_map) std::cerr << ", fhog map " << r.map_seconds / d.frames.size() << " s CPU/frame";
+      if (r.timed_map) std::cerr << ", map " << r.map_seconds / d.frames.size() << " s CPU/frame";
       std::cerr << "\n";
     }
   }

@@ -1,7 +1,7 @@
 // odamot-run: the whole process graph in one process, in memory (debugging,
 // experiments, and the equivalence test against the multi-process run).
 //
-//   odamot-run --config config/fast.yaml --source <KITTI seq dir | MOT seq dir | video>
+//   odamot-run [--config config/pedestrian-coco.yaml] --source <KITTI seq dir | MOT seq dir | video>
 //              [--mode odamot|cit|cft|sort] [--out DIR] [--max-frames N] [--set key=value ...]
 
 #include <unistd.h>
@@ -27,7 +27,7 @@
 namespace {
 
 struct Options {
-  std::string config = "config/fast.yaml";
+  std::string config = "config/pedestrian-coco.yaml";
   std::string source;
   std::string mode;
   std::string out = "logs/run";

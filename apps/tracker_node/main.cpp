@@ -28,16 +28,18 @@ namespace channels = transport::channels;
 class TrackerNode {
  public:
   TrackerNode(transport::Node& node, const nodes::NodeSetup& setup)
-      : node_(node), stage_(setup.pipeline), initial_(pipeline::initialModels(setup.pipeline)) {}
+      : node_(node),
+        stage_(setup.pipeline, pipeline::createPooler(setup.pipeline.features)),
+        initial_(pipeline::initialModels(setup.pipeline, stage_.pooler())) {}
 
   // FEATURES(t), FLOW(t) and the models of t-1 (null: the initial models).
   void process(const features_t& features, const flow_t& flow, const model_set_t* models) {
     const pipeline::FeatureFrame f = nodes::toFeatureFrame(features);
-    nodes::requireCompatible(f, stage_.extractor());
+    nodes::requireCompatible(f, stage_.pooler());
     std::optional<pipeline::ModelFrame> received;
     if (models != nullptr) {
       received = nodes::toModelFrame(*models);
-      nodes::requireCompatible(*received, stage_.extractor());
+      nodes::requireCompatible(*received, stage_.pooler());
     }
     const pipeline::TrackFrame out = stage_.process(f, nodes::toFlowFrame(flow), received ? *received : initial_);
     last_ = {nodes::toTrackList(out), nodes::toSampleSet(out)};

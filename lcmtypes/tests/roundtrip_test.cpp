@@ -71,6 +71,7 @@ TEST(LcmTypes, FeaturesRoundTrip) {
   m.num_proposals = 2;
   m.boxes = {{1, 2, 30, 40}, {5.5f, 6.25f, 70, 80}};
   m.objectness = {0.5f, -1.25f};
+  m.component = {-1, 3};
   m.feature_kind = "fhog";
   m.feature_params_hash = 0x1234567890LL;
   odamot::feature_level_t level;
@@ -86,6 +87,7 @@ TEST(LcmTypes, FeaturesRoundTrip) {
   m.levels = {level};
   const auto d = roundTrip(m);
   EXPECT_EQ(d.boxes[1][1], 6.25f);
+  EXPECT_EQ(d.component[1], 3);
   EXPECT_EQ(d.levels[0].data[10], 32767);
   EXPECT_EQ(d.levels[0].channel_scale[1], 0.5f);
 }
@@ -151,6 +153,7 @@ TEST(LcmTypes, ModelSetRoundTrips) {
   w.id = 0;
   w.template_rows = 1;
   w.template_cols = 1;
+  w.template_level = 1;
   w.dim = 3;
   w.weights = {0.1, -0.2, 1e-9};
   w.bias = -1.5;
@@ -163,6 +166,7 @@ TEST(LcmTypes, ModelSetRoundTrips) {
   const auto d = roundTrip(m);
   EXPECT_EQ(d.targets[0].id, 42);
   EXPECT_EQ(d.category[0].weights[2], 1e-9);
+  EXPECT_EQ(d.category[0].template_level, 1);
   EXPECT_EQ(d.category_count, 12);
 }
 

@@ -63,6 +63,7 @@ features_t validFeatures(const std::string& sequence, int frame) {
   f.num_proposals = 1;
   f.boxes = {{10, 20, 30, 40}};
   f.objectness = {0.5f};
+  f.component = {-1};
   f.feature_kind = "fhog";
   f.num_levels = 0;
   return f;

@@ -51,7 +51,7 @@ std::string singleProcessResults(const std::string& name, const std::string& pro
   ChildProcess run({binPath("odamot-run"), "--config", profile, "--source", source, "--out", out.string(),
                     "--max-frames", std::to_string(frames)});
   EXPECT_EQ(run.waitExit(std::chrono::minutes(5)), 0);
-  const fs::path file = out / (fs::path(source).filename().string() + ".txt");
+  const fs::path file = out / (fs::path(source).stem().string() + ".txt");
   EXPECT_TRUE(fs::exists(file)) << file;
   return readFile(file);
 }
@@ -125,6 +125,25 @@ TEST(Replay, KittiLockstepIsDeterministicAndEqualsSingleProcess) {
   const std::string single = singleProcessResults("kitti_single", profile, source, kFrames);
   EXPECT_FALSE(single.empty()) << "odamot-run tracked nothing in " << kFrames << " frames of 0017";
   EXPECT_EQ(multiProcessResults(a, "pedestrian"), single);
+}
+
+// The CNN profile as shipped (config/pedestrian-coco.yaml: the Yolo-Fastest
+// of config/models, head proposals, DIS) on opencv-doc's pedestrian video:
+// FEATURES carry the int16 cnn map and every proposal's component, MODELS the
+// template levels; the tracker and the learner pool from the decoded map what
+// odamot-run pools in memory.
+TEST(Replay, CnnProfileLockstepEqualsSingleProcessByteForByte) {
+  const std::string video = "/usr/share/doc/opencv-doc/examples/data/vtest.avi";
+  ASSERT_TRUE(fs::exists(video)) << video << " (Debian package opencv-doc)";
+  const std::string profile = std::string(ODAMOT_SOURCE_DIR) + "/config/pedestrian-coco.yaml";
+  constexpr int kFrames = 6;
+  const LaunchRun run = lockstep("cnn", profile, video, kFrames);
+  const auto models = modelDigests(run);
+  EXPECT_EQ(static_cast<int>(models.size()), kFrames);
+  EXPECT_NE(models.begin()->second, models.rbegin()->second) << "the learner never changed the models";
+  const std::string single = singleProcessResults("cnn_single", profile, video, kFrames);
+  EXPECT_FALSE(single.empty()) << "odamot-run tracked nobody in " << kFrames << " frames of vtest.avi";
+  EXPECT_EQ(multiProcessResults(run, "pedestrian"), single);
 }
 
 TEST(Replay, LcmLogplayerReplaysARecordedRunIntoTheNodes) {

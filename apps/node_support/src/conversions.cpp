@@ -1,6 +1,7 @@
 #include "odamot/nodes/conversions.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <set>
 #include <stdexcept>
 
@@ -51,6 +52,7 @@ linear_model_t toMessage(int id, const detector::LinearModel& model) {
   m.id = id;
   m.template_rows = model.geometry.rows;
   m.template_cols = model.geometry.cols;
+  m.template_level = model.geometry.level;
   m.dim = static_cast<int32_t>(model.weights.size());
   m.weights.assign(model.weights.data(), model.weights.data() + model.weights.size());
   m.bias = model.bias;
@@ -60,7 +62,7 @@ linear_model_t toMessage(int id, const detector::LinearModel& model) {
 detector::LinearModel toLinearModel(const linear_model_t& m, const std::string& feature_kind) {
   detector::LinearModel model;
   model.feature_kind = feature_kind;
-  model.geometry = {m.template_rows, m.template_cols};
+  model.geometry = {m.template_rows, m.template_cols, m.template_level};
   model.weights = Eigen::Map<const Eigen::VectorXd>(m.weights.data(), static_cast<Eigen::Index>(m.weights.size()));
   model.bias = m.bias;
   return model;
@@ -93,9 +95,14 @@ features_t toMessage(const pipeline::FeatureFrame& frame) {
   msg.num_proposals = static_cast<int32_t>(frame.proposals.size());
   msg.boxes.reserve(frame.proposals.size());
   msg.objectness.reserve(frame.proposals.size());
+  msg.component.reserve(frame.proposals.size());
   for (const proposals::Proposal& p : frame.proposals) {
     msg.boxes.push_back(toFloats(p.box));
     msg.objectness.push_back(static_cast<float>(p.objectness));
+    if (p.component < -1 || p.component > INT16_MAX) {
+      throw std::invalid_argument("proposal component " + std::to_string(p.component) + " cannot travel as int16");
+    }
+    msg.component.push_back(static_cast<int16_t>(p.component));
   }
   msg.feature_kind = map.kind;
   msg.feature_params_hash = static_cast<int64_t>(map.params_hash);
@@ -125,6 +132,7 @@ pipeline::FeatureFrame toFeatureFrame(const features_t& msg) {
     proposals::Proposal p;
     p.box = toBox(msg.boxes[i]);
     p.objectness = msg.objectness[i];
+    p.component = msg.component[i];
     frame.proposals.push_back(p);
   }
   features::QuantizedMap& map = frame.quantized;
@@ -322,23 +330,23 @@ pipeline::ModelFrame toModelFrame(const model_set_t& msg) {
   return frame;
 }
 
-void requireCompatible(const pipeline::FeatureFrame& frame, const features::FeatureExtractor& extractor) {
-  if (frame.map.kind != extractor.kind() || frame.map.params_hash != extractor.paramsHash()) {
+void requireCompatible(const pipeline::FeatureFrame& frame, const features::FeaturePooler& pooler) {
+  if (frame.map.kind != pooler.kind() || frame.map.params_hash != pooler.paramsHash()) {
     throw MessageError("FEATURES of frame " + std::to_string(frame.header.frame) + " hold a '" + frame.map.kind +
                        "' map with parameters " + transport::detail::hex(static_cast<int64_t>(frame.map.params_hash)) +
-                       ", but this node's profile pools '" + extractor.kind() + "' with " +
-                       transport::detail::hex(static_cast<int64_t>(extractor.paramsHash())) +
+                       ", but this node's profile pools '" + pooler.kind() + "' with " +
+                       transport::detail::hex(static_cast<int64_t>(pooler.paramsHash())) +
                        " (the features process runs another profile)");
   }
 }
 
-void requireCompatible(const pipeline::ModelFrame& frame, const features::FeatureExtractor& extractor) {
+void requireCompatible(const pipeline::ModelFrame& frame, const features::FeaturePooler& pooler) {
   auto check = [&](const detector::LinearModel& m, const std::string& which) {
-    if (m.feature_kind != extractor.kind()) {
+    if (m.feature_kind != pooler.kind()) {
       throw MessageError("MODELS of frame " + std::to_string(frame.header.frame) + ": " + which + " is a '" +
-                         m.feature_kind + "' model, this node pools '" + extractor.kind() + "'");
+                         m.feature_kind + "' model, this node pools '" + pooler.kind() + "'");
     }
-    const int dim = extractor.dimension(m.geometry);
+    const int dim = pooler.dimension(m.geometry);
     if (m.weights.size() != dim) {
       throw MessageError("MODELS of frame " + std::to_string(frame.header.frame) + ": " + which + " has " +
                          std::to_string(m.weights.size()) + " weights, its " + std::to_string(m.geometry.rows) + " x " +

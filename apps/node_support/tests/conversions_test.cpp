@@ -4,8 +4,11 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
 
 #include "odamot/features/fhog.hpp"
 #include "odamot/nodes/conversions.hpp"
@@ -58,9 +61,9 @@ void expectSameMap(const features::FeatureMap& a, const features::FeatureMap& b)
 TEST(Conversions, HeaderRoundTrips) { EXPECT_EQ(toFrameHeader(overTheWire(toMessage(kHeader))), kHeader); }
 
 TEST(Conversions, FeatureFrameOfTheRealStageRoundTrips) {
-  pipeline::FeatureStageParams params;
-  params.proposals.method = "edge_boxes";
-  const pipeline::FeatureStage stage(params, pipeline::DetectorParams{});
+  pipeline::PipelineParams params;
+  params.features.proposals.method = "edge_boxes";
+  const pipeline::FeatureStage stage(params, pipeline::createExtractor(params.features));
   const pipeline::FeatureFrame frame = stage.process(kHeader, texturedImage(0));
   ASSERT_FALSE(frame.proposals.empty());
   ASSERT_FALSE(frame.quantized.levels.empty());
@@ -81,6 +84,41 @@ TEST(Conversions, FeatureFrameOfTheRealStageRoundTrips) {
   }
   // What the tracker and the learner pool from is bit for bit the in-memory map.
   expectSameMap(back.map, frame.map);
+}
+
+// The CNN profile's stage on a real frame: the decoded FEATURES give the
+// tracker's and the learner's pooler (the model files, no network) the
+// descriptors and the proposals' components that odamot-run has in memory.
+TEST(Conversions, CnnFeaturesPoolFromTheDecodedMessageAsFromTheInMemoryMap) {
+  const std::string profile = std::string(ODAMOT_SOURCE_DIR) + "/config/pedestrian-coco.yaml";
+  const pipeline::PipelineParams params = pipeline::PipelineParams::load(profile);
+  cv::VideoCapture video("/usr/share/doc/opencv-doc/examples/data/vtest.avi");
+  cv::Mat image;
+  ASSERT_TRUE(video.read(image)) << "vtest.avi of the Debian package opencv-doc";
+  const auto extractor = pipeline::createExtractor(params.features);
+  const pipeline::FeatureStage stage(params, extractor);
+  const pipeline::FeatureFrame frame = stage.process(kHeader, image);
+  ASSERT_GE(frame.proposals.size(), 10u);
+  ASSERT_EQ(frame.map.kind, "cnn");
+
+  const pipeline::FeatureFrame back = toFeatureFrame(overTheWire(toMessage(frame)));
+  expectSameMap(back.map, frame.map);
+  EXPECT_EQ(back.proposalBoxes(), frame.proposalBoxes());
+  EXPECT_EQ(back.proposalComponents(), frame.proposalComponents());
+  const auto components = frame.proposalComponents();
+  EXPECT_TRUE(std::all_of(components.begin(), components.end(), [](int c) { return c >= 0 && c < 6; }));
+
+  const auto pooler = pipeline::createPooler(params.features);
+  requireCompatible(back, *pooler);
+  const pipeline::ModelFrame models = pipeline::initialModels(params, *pooler, "vtest");
+  const std::vector<Box> boxes = frame.proposalBoxes();
+  for (const detector::LinearModel& m : models.models.category) {
+    const features::DescriptorMatrix memory = extractor->pool(frame.map, boxes, m.geometry);
+    const features::DescriptorMatrix received = pooler->pool(back.map, boxes, m.geometry);
+    ASSERT_EQ(memory.rows(), received.rows());
+    ASSERT_EQ(memory.cols(), received.cols());
+    EXPECT_TRUE(memory == received) << "level " << m.geometry.level;
+  }
 }
 
 TEST(Conversions, FlowFramesRoundTripIncludingTheFirst) {
@@ -165,7 +203,7 @@ TEST(Conversions, MismatchedTracksAndSamplesAreRefused) {
 
 TEST(Conversions, ModelFrameOfTheRealLearnerRoundTrips) {
   pipeline::PipelineParams params;  // the INRIA person model of opencv-doc
-  pipeline::ModelFrame frame = pipeline::initialModels(params, "0042");
+  pipeline::ModelFrame frame = pipeline::initialModels(params, *pipeline::createPooler(params.features), "0042");
   ASSERT_GE(frame.models.category.size(), 2u);
   // Two target models, as after a few frames, with weights no float could hold.
   for (int id : {4, 9}) {
@@ -199,11 +237,13 @@ TEST(Conversions, ModelFrameOfTheRealLearnerRoundTrips) {
 }
 
 TEST(Conversions, ModelsThatCannotTravelAreRefused) {
-  pipeline::ModelFrame frame = pipeline::initialModels(pipeline::PipelineParams{}, "0042");
+  const pipeline::PipelineParams defaults;
+  const auto pooler = pipeline::createPooler(defaults.features);
+  pipeline::ModelFrame frame = pipeline::initialModels(defaults, *pooler, "0042");
   frame.header = kHeader;
   frame.models.category[0].calibration = detector::Calibration{2, 1};
   EXPECT_THAT([&] { toMessage(frame); }, ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("calibration")));
-  model_set_t msg = toMessage(pipeline::initialModels(pipeline::PipelineParams{}, "0042"));
+  model_set_t msg = toMessage(pipeline::initialModels(defaults, *pooler, "0042"));
   msg.category[0].id = 1;
   EXPECT_THAT([&] { toModelFrame(msg); },
               ::testing::ThrowsMessage<transport::MessageError>(HasSubstr("expected the component index 0")));

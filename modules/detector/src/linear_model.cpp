@@ -24,16 +24,16 @@ double LinearModel::score(const Eigen::Ref<const Eigen::RowVectorXf>& descriptor
 
 double LinearModel::probability(double s) const { return calibration ? calibration->probability(s) : sigmoid(s); }
 
-void CategoryModel::validate(const features::FeatureExtractor& extractor) const {
+void CategoryModel::validate(const features::FeaturePooler& pooler) const {
   const std::string name = "model '" + category + "'";
   if (components.empty()) throw std::invalid_argument(name + " has no components");
-  if (feature_kind != extractor.kind()) {
+  if (feature_kind != pooler.kind()) {
     throw std::invalid_argument(name + " is for features '" + feature_kind + "', the extractor computes '" +
-                                extractor.kind() + "'");
+                                pooler.kind() + "'");
   }
-  if (feature_params_hash != 0 && feature_params_hash != extractor.paramsHash()) {
+  if (feature_params_hash != 0 && feature_params_hash != pooler.paramsHash()) {
     throw std::invalid_argument(name + " needs feature parameters with hash " + std::to_string(feature_params_hash) +
-                                ", the extractor has " + std::to_string(extractor.paramsHash()));
+                                ", the extractor has " + std::to_string(pooler.paramsHash()));
   }
   for (size_t c = 0; c < components.size(); ++c) {
     const LinearModel& m = components[c];
@@ -41,7 +41,7 @@ void CategoryModel::validate(const features::FeatureExtractor& extractor) const 
     if (m.feature_kind != feature_kind) {
       throw std::invalid_argument(where + " is for features '" + m.feature_kind + "', not '" + feature_kind + "'");
     }
-    const int dim = extractor.dimension(m.geometry);
+    const int dim = pooler.dimension(m.geometry);
     if (m.weights.size() != dim) {
       throw std::invalid_argument(where + " (" + std::to_string(m.geometry.rows) + "x" +
                                   std::to_string(m.geometry.cols) + " cells) has " + std::to_string(m.weights.size()) +

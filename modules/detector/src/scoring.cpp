@@ -53,7 +53,7 @@ ScoreMatrix ModelStack::score(const features::DescriptorMatrix& descriptors) con
   return scores;
 }
 
-ScoreMatrix scoreWindows(const features::FeatureExtractor& extractor, const features::FeatureMap& map,
+ScoreMatrix scoreWindows(const features::FeaturePooler& pooler, const features::FeatureMap& map,
                          const std::vector<Box>& boxes, const std::vector<const LinearModel*>& models) {
   // Group models by geometry, in order of first appearance (deterministic).
   std::vector<features::TemplateGeometry> geometries;
@@ -69,9 +69,9 @@ ScoreMatrix scoreWindows(const features::FeatureExtractor& extractor, const feat
   }
   ScoreMatrix scores(static_cast<Eigen::Index>(boxes.size()), static_cast<Eigen::Index>(models.size()));
   for (size_t g = 0; g < geometries.size(); ++g) {
-    ModelStack stack(models[members[g].front()]->feature_kind, geometries[g], extractor.dimension(geometries[g]));
+    ModelStack stack(models[members[g].front()]->feature_kind, geometries[g], pooler.dimension(geometries[g]));
     for (const int m : members[g]) stack.add(*models[m]);
-    const ScoreMatrix part = stack.score(extractor.pool(map, boxes, geometries[g]));
+    const ScoreMatrix part = stack.score(pooler.pool(map, boxes, geometries[g]));
     for (size_t k = 0; k < members[g].size(); ++k) scores.col(members[g][k]) = part.col(static_cast<Eigen::Index>(k));
   }
   return scores;

@@ -17,6 +17,13 @@ std::vector<Box> FeatureFrame::proposalBoxes() const {
   return boxes;
 }
 
+std::vector<int> FeatureFrame::proposalComponents() const {
+  std::vector<int> components;
+  components.reserve(proposals.size());
+  for (const auto& p : proposals) components.push_back(p.component);
+  return components;
+}
+
 void FlowFrame::decode() { field = previous_frame >= 0 ? flow::dequantize(quantized) : flow::FlowField{}; }
 
 }  // namespace odamot::pipeline

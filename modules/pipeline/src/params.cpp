@@ -29,26 +29,33 @@ std::string modeName(Mode mode) {
 DetectorParams DetectorParams::fromConfig(const ConfigSection& s) {
   DetectorParams p;
   s.read("model", p.model);
-  p.model = s.resolvePath(p.model);
+  if (p.model != "heads") p.model = s.resolvePath(p.model);
   s.read("category", p.category, {"pedestrian", "car"});
   s.read("calibration", p.calibration);
   if (p.calibration.size() < 2 || p.calibration.size() % 2 != 0) {
     throw ConfigError(s.where("calibration") + ": expected pairs of numbers [a, b, ...], got " +
                       std::to_string(p.calibration.size()) + " numbers");
   }
+  p.heads = detector::HeadImportParams::fromConfig(s.section("heads", true));
   s.finish();
   return p;
 }
 
 FeatureStageParams FeatureStageParams::fromConfig(const ConfigSection& s) {
   FeatureStageParams p;
-  s.read("extractor", p.extractor, {"fhog", "minifv"});
+  s.read("extractor", p.extractor, {"fhog", "minifv", "cnn"});
   p.fhog = features::FhogParams::fromConfig(s.section("fhog", true));
-  // minifv needs its model file; its section is read only when it is used.
+  // minifv and cnn need their model files; their sections are read only
+  // when they are used.
   if (p.extractor == "minifv") {
     p.minifv = features::MiniFvParams::fromConfig(s.section("minifv"));
   } else if (s.has("minifv")) {
     s.section("minifv");
+  }
+  if (p.extractor == "cnn") {
+    p.cnn = features::CnnParams::fromConfig(s.section("cnn"));
+  } else if (s.has("cnn")) {
+    s.section("cnn");
   }
   p.proposals = proposals::ProposalParams::fromConfig(s.section("proposals", true));
   s.finish();
@@ -87,6 +94,17 @@ PipelineParams PipelineParams::fromConfig(const ConfigSection& root) {
   p.tracker = TrackerStageParams::fromConfig(root.section("tracker", true));
   p.learner = learning::LearnerParams::fromConfig(root.section("learner", true));
   root.finish();
+  // The heads and their proposals exist only with the network that has them.
+  if (p.features.extractor != "cnn") {
+    if (p.detector.model == "heads") {
+      throw ConfigError(root.section("detector").where("model") +
+                        ": 'heads' are the cnn network's; features.extractor is '" + p.features.extractor + "'");
+    }
+    if (p.features.proposals.method == "yolo_heads") {
+      throw ConfigError(root.section("features").section("proposals").where("method") +
+                        ": yolo_heads needs features.extractor cnn, not '" + p.features.extractor + "'");
+    }
+  }
   p.setMode(parseMode(mode));
   return p;
 }

@@ -4,13 +4,14 @@ namespace odamot::pipeline {
 
 SequentialPipeline::SequentialPipeline(const PipelineParams& params)
     : params_(params),
-      features_(params.features, params.detector),
+      extractor_(createExtractor(params.features)),
+      features_(params, extractor_),
       flow_(params.flow),
-      tracker_(params),
-      learner_(params) {}
+      tracker_(params, extractor_),
+      learner_(params, extractor_) {}
 
 int SequentialPipeline::run(io::SequenceSource& source, const FrameCallback& on_frame) {
-  ModelFrame models = initialModels(params_, source.name());
+  ModelFrame models = initialModels(params_, *extractor_, source.name());
   io::Frame frame;
   int count = 0;
   while (source.next(frame)) {

@@ -4,7 +4,9 @@
 
 #include "odamot/common/error.hpp"
 #include "odamot/detector/dpm_import.hpp"
+#include "odamot/detector/head_import.hpp"
 #include "odamot/detector/model_file.hpp"
+#include "odamot/features/cnn.hpp"
 #include "odamot/features/fhog.hpp"
 #include "odamot/features/minifv.hpp"
 #include "odamot/proposals/factory.hpp"
@@ -17,10 +19,17 @@ bool endsWith(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-features::DescriptorMatrix poolOrEmpty(const features::FeatureExtractor& extractor, const features::FeatureMap& map,
+features::DescriptorMatrix poolOrEmpty(const features::FeaturePooler& pooler, const features::FeatureMap& map,
                                        const std::vector<Box>& boxes, const features::TemplateGeometry& geometry) {
-  if (boxes.empty()) return features::DescriptorMatrix(0, extractor.dimension(geometry));
-  return extractor.pool(map, boxes, geometry);
+  if (boxes.empty()) return features::DescriptorMatrix(0, pooler.dimension(geometry));
+  return pooler.pool(map, boxes, geometry);
+}
+
+// The model files behind a cnn pooler or extractor, or null for other features.
+const features::CnnPooler* cnnPoolerOf(const features::FeaturePooler& pooler) {
+  if (const auto* p = dynamic_cast<const features::CnnPooler*>(&pooler)) return p;
+  if (const auto* e = dynamic_cast<const features::CnnExtractor*>(&pooler)) return &e->pooler();
+  return nullptr;
 }
 
 // TRACKS and SAMPLES as they travel: the tracker's own state keeps full precision.
@@ -49,9 +58,15 @@ ModelFrame modelFrameOf(const learning::MultiTaskLearner& learner, const FrameHe
 
 }  // namespace
 
-detector::CategoryModel loadGenericDetector(const DetectorParams& params, const features::FeatureExtractor& extractor) {
+detector::CategoryModel loadGenericDetector(const DetectorParams& params, const features::FeaturePooler& pooler) {
   detector::CategoryModel model;
-  if (endsWith(params.model, ".xml")) {
+  if (params.model == "heads") {
+    const features::CnnPooler* cnn = cnnPoolerOf(pooler);
+    if (cnn == nullptr) {
+      throw InputError("detector.model: 'heads' needs the cnn features, the profile's are '" + pooler.kind() + "'");
+    }
+    model = detector::importYoloHeads(cnn->model(), cnn->paramsHash(), params.category, params.heads);
+  } else if (endsWith(params.model, ".xml")) {
     model = detector::importDpmModel(params.model, params.category).model;
     const std::size_t pairs = params.calibration.size() / 2;
     if (pairs != 1 && pairs != model.components.size()) {
@@ -67,24 +82,37 @@ detector::CategoryModel loadGenericDetector(const DetectorParams& params, const 
     model = detector::loadModelFile(params.model);
   }
   try {
-    model.validate(extractor);
+    model.validate(pooler);
   } catch (const std::invalid_argument& e) {
     throw InputError(params.model, 0, e.what());
   }
   return model;
 }
 
-std::unique_ptr<features::FeatureExtractor> createExtractor(const FeatureStageParams& params) {
-  if (params.extractor == "minifv") return std::make_unique<features::MiniFvExtractor>(params.minifv);
-  return std::make_unique<features::FhogExtractor>(params.fhog);
+std::shared_ptr<const features::FeatureExtractor> createExtractor(const FeatureStageParams& params) {
+  if (params.extractor == "minifv") return std::make_shared<features::MiniFvExtractor>(params.minifv);
+  if (params.extractor == "cnn") return std::make_shared<features::CnnExtractor>(params.cnn);
+  return std::make_shared<features::FhogExtractor>(params.fhog);
 }
 
-FeatureStage::FeatureStage(const FeatureStageParams& params, const DetectorParams& detector)
-    : extractor_(createExtractor(params)) {
-  std::vector<features::GridFilter> filters;
-  if (params.proposals.method == "dense_windows")
-    filters = detector::gridFilters(loadGenericDetector(detector, *extractor_));
-  proposer_ = proposals::createProposalGenerator(params.proposals, std::move(filters));
+std::shared_ptr<const features::FeaturePooler> createPooler(const FeatureStageParams& params) {
+  if (params.extractor == "cnn") return std::make_shared<features::CnnPooler>(params.cnn);
+  return createExtractor(params);
+}
+
+FeatureStage::FeatureStage(const PipelineParams& params, std::shared_ptr<const features::FeatureExtractor> extractor)
+    : extractor_(std::move(extractor)) {
+  proposals::CategoryProposalModel category;
+  const std::string& method = params.features.proposals.method;
+  if (method == "dense_windows") {
+    category.filters = detector::gridFilters(loadGenericDetector(params.detector, *extractor_));
+  } else if (method == "yolo_heads") {
+    const features::CnnPooler* cnn = cnnPoolerOf(*extractor_);
+    if (cnn == nullptr) throw InputError("proposals.method: yolo_heads needs the cnn features");
+    category.heads = cnn->model().heads;
+    category.class_index = cnn->model().classIndex(params.detector.heads.coco_class);
+  }
+  proposer_ = proposals::createProposalGenerator(params.features.proposals, std::move(category));
 }
 
 FeatureFrame FeatureStage::process(const FrameHeader& header, const cv::Mat& image) const {
@@ -119,27 +147,33 @@ FlowFrame FlowStage::process(const FrameHeader& header, const cv::Mat& image) {
   return out;
 }
 
-TrackerStage::TrackerStage(const PipelineParams& params)
+TrackerStage::TrackerStage(const PipelineParams& params, std::shared_ptr<const features::FeaturePooler> pooler)
     : mode_(params.mode),
       params_(params.tracker),
-      extractor_(createExtractor(params.features)),
+      pooler_(std::move(pooler)),
       tracker_(params.tracker.odamot),
       sort_(params.tracker.sort) {}
 
 TrackFrame TrackerStage::process(const FeatureFrame& features, const FlowFrame& flow, const ModelFrame& models) {
   TrackFrame out;
   out.header = features.header;
-  const tracking::LinearAppearanceScorer scorer(*extractor_, features.map, models.models);
+  const tracking::LinearAppearanceScorer scorer(*pooler_, features.map, models.models);
   const std::vector<Box> boxes = features.proposalBoxes();
+  const std::vector<int> components = features.proposalComponents();
   if (mode_ == Mode::kSort) {
-    const std::vector<tracking::Detection> detections = tracking::detectionsAbove(
-        boxes, scorer.scoreCategory(boxes), params_.sort_detection_threshold, params_.sort_detection_nms_iou);
+    const std::vector<tracking::Detection> detections =
+        tracking::detectionsAbove(boxes, scorer.scoreCategory(boxes, components), params_.sort_detection_threshold,
+                                  params_.sort_detection_nms_iou);
     out.tracks = sort_.update(detections);
     roundToWirePrecision(out);
     return out;
   }
-  const tracking::FrameInput input{features.header.frame, features.image_width, features.image_height, boxes,
-                                   flow.previous_frame >= 0 ? &flow.field : nullptr};
+  const tracking::FrameInput input{features.header.frame,
+                                   features.image_width,
+                                   features.image_height,
+                                   boxes,
+                                   flow.previous_frame >= 0 ? &flow.field : nullptr,
+                                   components};
   tracking::FrameOutput result = tracker_.update(input, scorer);
   out.tracks = std::move(result.tracks);
   out.samples = std::move(result.samples);
@@ -147,14 +181,13 @@ TrackFrame TrackerStage::process(const FeatureFrame& features, const FlowFrame& 
   return out;
 }
 
-LearnerStage::LearnerStage(const PipelineParams& params)
-    : extractor_(createExtractor(params.features)),
-      learner_(params.learner, loadGenericDetector(params.detector, *extractor_).components) {}
+LearnerStage::LearnerStage(const PipelineParams& params, std::shared_ptr<const features::FeaturePooler> pooler)
+    : pooler_(std::move(pooler)), learner_(params.learner, loadGenericDetector(params.detector, *pooler_).components) {}
 
-ModelFrame initialModels(const PipelineParams& params, const std::string& sequence) {
-  const std::unique_ptr<features::FeatureExtractor> extractor = createExtractor(params.features);
+ModelFrame initialModels(const PipelineParams& params, const features::FeaturePooler& pooler,
+                         const std::string& sequence) {
   // The learner's constructor is where an imported calibration is folded.
-  const learning::MultiTaskLearner learner(params.learner, loadGenericDetector(params.detector, *extractor).components);
+  const learning::MultiTaskLearner learner(params.learner, loadGenericDetector(params.detector, pooler).components);
   return modelFrameOf(learner, {0, sequence, -1});
 }
 
@@ -171,8 +204,8 @@ ModelFrame LearnerStage::process(const FeatureFrame& features, const TrackFrame&
     t.is_new = s.is_new;
     t.has_ended = s.has_ended;
     t.component = s.component;
-    t.positives = poolOrEmpty(*extractor_, features.map, s.positives, g);
-    t.negatives = poolOrEmpty(*extractor_, features.map, s.negatives, g);
+    t.positives = poolOrEmpty(*pooler_, features.map, s.positives, g);
+    t.negatives = poolOrEmpty(*pooler_, features.map, s.negatives, g);
     samples.push_back(std::move(t));
   }
   learner_.update(samples);

@@ -132,8 +132,8 @@ TEST(PipelineParams, ModeAloneChoosesTheVariant) {
 TEST(PipelineParams, ProfilesInConfigLoad) {
   // Every profile parses; loading its models is the runs' business (car-voc2007
   // needs ../shared, car-uiuc a model trained first).
-  for (const char* profile :
-       {"fast.yaml", "paper.yaml", "pedestrian-inria.yaml", "car-voc2007.yaml", "car-uiuc.yaml", "demo-vtest.yaml"}) {
+  for (const char* profile : {"fast.yaml", "paper.yaml", "pedestrian-inria.yaml", "car-voc2007.yaml", "car-uiuc.yaml",
+                              "demo-vtest.yaml", "pedestrian-coco.yaml", "car-coco.yaml"}) {
     const std::string path = std::string(ODAMOT_SOURCE_DIR) + "/config/" + profile;
     EXPECT_NO_THROW(PipelineParams::load(path)) << path;
   }

@@ -230,7 +230,7 @@ std::vector<Proposal> bestPlacements(const Placements& placements, const DenseWi
       const Box box = placements.boxOf(p);
       if (box.area() <= 0 || !suppressor.tryKeep(box)) continue;
       taken.insert(placementKey(p.level, p.filter, p.row, p.col));
-      out.push_back({box, p.score, p.filter, false});
+      out.push_back({box, p.score, -1, p.filter, false});
     }
   }
   return out;
@@ -258,7 +258,7 @@ void appendSampledPlacements(const Placements& placements, const DenseWindowPara
     const Placement& p = all[level[rng.below(level.size())]];
     const Box box = placements.boxOf(p);
     if (box.area() <= 0 || !taken.insert(placementKey(p.level, p.filter, p.row, p.col)).second) continue;
-    out.push_back({box, p.score, p.filter, true});
+    out.push_back({box, p.score, -1, p.filter, true});
     ++drawn;
   }
 }

@@ -95,7 +95,7 @@ std::vector<Proposal> HeadProposals::propose(const ProposalInput& input) const {
   }
   std::vector<Proposal> proposals;
   for (const int i : nonMaximumSuppression(boxes, scores, params_.nms_iou, params_.top_k)) {
-    proposals.push_back({boxes[i], scores[i], components[i], false});
+    proposals.push_back({boxes[i], scores[i], components[i], -1, false});
   }
   return proposals;
 }

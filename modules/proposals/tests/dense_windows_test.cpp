@@ -81,7 +81,8 @@ TEST(DenseWindows, RecoversThePlantedLocationAndScale) {
   const auto proposals = generator.propose({cv::Mat(), &map, 0});
   ASSERT_EQ(proposals.size(), 20u);
   const Proposal& best = proposals.front();
-  EXPECT_EQ(best.component, 1);
+  EXPECT_EQ(best.filter, 1);
+  EXPECT_EQ(best.component, -1);
   EXPECT_FALSE(best.sampled);
   const Box expected{12 * 11.3, 7 * 11.3, 5 * 11.3, 3 * 11.3};
   EXPECT_NEAR(best.box.x, expected.x, 1e-3);

@@ -7,21 +7,36 @@
 
 namespace odamot::tracking {
 
-LinearAppearanceScorer::LinearAppearanceScorer(const features::FeatureExtractor& extractor,
-                                               const features::FeatureMap& map, const AppearanceModels& models)
-    : extractor_(extractor), map_(map), models_(models) {
+LinearAppearanceScorer::LinearAppearanceScorer(const features::FeaturePooler& pooler, const features::FeatureMap& map,
+                                               const AppearanceModels& models)
+    : pooler_(pooler), map_(map), models_(models) {
   if (models_.category.empty()) throw std::invalid_argument("LinearAppearanceScorer: no category model");
 }
 
-std::vector<CategoryScore> LinearAppearanceScorer::scoreCategory(const std::vector<Box>& boxes) const {
+std::vector<CategoryScore> LinearAppearanceScorer::scoreCategory(const std::vector<Box>& boxes,
+                                                                 const std::vector<int>& own) const {
+  if (!own.empty() && own.size() != boxes.size()) {
+    throw std::invalid_argument("LinearAppearanceScorer: " + std::to_string(own.size()) + " components for " +
+                                std::to_string(boxes.size()) + " boxes");
+  }
   std::vector<const detector::LinearModel*> components;
   for (const auto& c : models_.category) components.push_back(&c);
-  const detector::ScoreMatrix scores = detector::scoreWindows(extractor_, map_, boxes, components);
+  const detector::ScoreMatrix scores = detector::scoreWindows(pooler_, map_, boxes, components);
   std::vector<CategoryScore> out(boxes.size());
   for (std::size_t b = 0; b < boxes.size(); ++b) {
-    for (std::size_t c = 0; c < components.size(); ++c) {
-      const double p = components[c]->probability(scores(static_cast<Eigen::Index>(b), static_cast<Eigen::Index>(c)));
-      if (c == 0 || p > out[b].probability) out[b] = {p, static_cast<int>(c)};
+    const auto row = static_cast<Eigen::Index>(b);
+    const int c = own.empty() ? -1 : own[b];
+    if (c >= static_cast<int>(components.size())) {
+      throw std::invalid_argument("LinearAppearanceScorer: box " + std::to_string(b) + " has component " +
+                                  std::to_string(c) + " of " + std::to_string(components.size()));
+    }
+    if (c >= 0) {
+      out[b] = {components[c]->probability(scores(row, c)), c};
+      continue;
+    }
+    for (std::size_t k = 0; k < components.size(); ++k) {
+      const double p = components[k]->probability(scores(row, static_cast<Eigen::Index>(k)));
+      if (k == 0 || p > out[b].probability) out[b] = {p, static_cast<int>(k)};
     }
   }
   return out;
@@ -54,7 +69,7 @@ std::vector<TargetScores> LinearAppearanceScorer::scoreTargets(const std::vector
       boxes.insert(boxes.end(), requests[r].boxes.begin(), requests[r].boxes.end());
     }
     if (members.empty()) continue;
-    const detector::ScoreMatrix scores = detector::scoreWindows(extractor_, map_, boxes, models);
+    const detector::ScoreMatrix scores = detector::scoreWindows(pooler_, map_, boxes, models);
     Eigen::Index row = 0;
     for (std::size_t k = 0; k < members.size(); ++k) {
       const ScoringRequest& r = requests[members[k]];

@@ -65,7 +65,7 @@ FrameOutput Tracker::update(const FrameInput& in, const AppearanceScorer& scorer
   for (auto& t : targets_) t->is_new = false;
   moveTargets(in, scorer);
   reacquireLost(in, scorer);
-  const std::vector<CategoryScore> proposal_scores = scorer.scoreCategory(in.proposals);
+  const std::vector<CategoryScore> proposal_scores = scorer.scoreCategory(in.proposals, in.proposal_components);
   detectNewTargets(in, proposal_scores);
   mergeOverlapping();
   verifyWithOwnModels(scorer);

@@ -45,7 +45,7 @@ TEST(LinearAppearanceScorer, MatchesDirectScoringAndPrefersTheObject) {
   const LinearAppearanceScorer scorer(fhog, map, models);
 
   const std::vector<Box> boxes{object, {220, 60, 48, 64}, {10, 90, 48, 64}};
-  const auto category = scorer.scoreCategory(boxes);
+  const auto category = scorer.scoreCategory(boxes, {});
   ASSERT_EQ(category.size(), 3u);
   EXPECT_GT(category[0].probability, category[1].probability);
   EXPECT_GT(category[0].probability, category[2].probability);
@@ -62,6 +62,26 @@ TEST(LinearAppearanceScorer, MatchesDirectScoringAndPrefersTheObject) {
   const int c = category[0].component;
   const auto alone = detector::scoreWindows(fhog, map, {object}, {&models.category[c]});
   EXPECT_NEAR(category[0].probability, models.category[c].probability(alone(0, 0)), 1e-6);
+}
+
+TEST(LinearAppearanceScorer, ABoxGivenItsComponentIsScoredByItAlone) {
+  const Box object{100, 40, 48, 64};
+  const features::FhogExtractor fhog;
+  const features::FeatureMap map = fhog.computeMap(frameWithObject(object));
+  AppearanceModels models;
+  models.category.push_back(templateOf(fhog, map, object, {8, 6}, 5.0));
+  models.category.push_back(templateOf(fhog, map, object, {6, 6}, -2.0));
+  const LinearAppearanceScorer scorer(fhog, map, models);
+  const std::vector<Box> boxes{object, object};
+  const auto best = scorer.scoreCategory(boxes, {});
+  const auto own = scorer.scoreCategory(boxes, {1, -1});
+  EXPECT_EQ(best[0].component, 0);
+  EXPECT_EQ(own[0].component, 1);
+  EXPECT_LT(own[0].probability, best[0].probability);
+  EXPECT_EQ(own[1].component, best[1].component);
+  EXPECT_EQ(own[1].probability, best[1].probability);
+  EXPECT_THROW(scorer.scoreCategory(boxes, {2, 0}), std::invalid_argument);
+  EXPECT_THROW(scorer.scoreCategory(boxes, {0}), std::invalid_argument);
 }
 
 TEST(LinearAppearanceScorer, RejectsUnknownTargetsAndComponents) {

@@ -22,7 +22,7 @@ class OverlapScorer : public AppearanceScorer {
     for (const Box& o : objects) best = std::max(best, iou(o, b));
     return 1.0 / (1.0 + std::exp(-20.0 * (best - 0.5)));
   }
-  std::vector<CategoryScore> scoreCategory(const std::vector<Box>& boxes) const override {
+  std::vector<CategoryScore> scoreCategory(const std::vector<Box>& boxes, const std::vector<int>&) const override {
     std::vector<CategoryScore> out;
     for (const Box& b : boxes) out.push_back({probability(visible, b), 0});
     return out;
@@ -94,7 +94,7 @@ ScriptRun runScript(TrackerParams params, std::vector<Box> objects, int frames, 
     for (std::size_t i = 0; i < objects.size(); ++i) {
       if (!hidden(f, static_cast<int>(i))) scorer.visible.push_back(objects[i]);
     }
-    FrameInput in{f, 640, 240, proposalsFor(scorer.visible, f), f > 0 ? &flow : nullptr};
+    FrameInput in{f, 640, 240, proposalsFor(scorer.visible, f), f > 0 ? &flow : nullptr, {}};
     run.frames.push_back(tracker.update(in, scorer));
   }
   return run;
@@ -148,7 +148,7 @@ TEST(Tracker, MergesTracksThatOverlapForMoreThanTFrames) {
     // Two detections of one object in frame 0 only.
     std::vector<Box> proposals;
     if (f == 0) proposals = {{100, 40, 40, 80}, {104, 40, 40, 80}};
-    FrameInput in{f, 640, 240, proposals, f > 0 ? &flow : nullptr};
+    FrameInput in{f, 640, 240, proposals, f > 0 ? &flow : nullptr, {}};
     const FrameOutput out = tracker.update(in, scorer);
     tracked_count.push_back(static_cast<int>(std::count_if(
         out.tracks.begin(), out.tracks.end(), [](const auto& t) { return t.state == TrackState::kTracked; })));
@@ -210,8 +210,9 @@ TEST(Tracker, NearNegativesStayInTheirWindow) {
 // objects: the tracker's hard negatives are then the rightmost clutter.
 class RightwardScorer : public OverlapScorer {
  public:
-  std::vector<CategoryScore> scoreCategory(const std::vector<Box>& boxes) const override {
-    std::vector<CategoryScore> out = OverlapScorer::scoreCategory(boxes);
+  std::vector<CategoryScore> scoreCategory(const std::vector<Box>& boxes,
+                                           const std::vector<int>& components) const override {
+    std::vector<CategoryScore> out = OverlapScorer::scoreCategory(boxes, components);
     for (std::size_t i = 0; i < boxes.size(); ++i) {
       if (out[i].probability < 0.01) out[i].probability = boxes[i].cx() / 10000;
     }
@@ -229,7 +230,7 @@ TEST(Tracker, HardNegativesAreTheCategoryModelsBestWindowsAwayFromTargets) {
   scorer.visible = {{100, 60, 40, 80}};
   std::vector<Box> proposals = scorer.visible;
   for (int k = 0; k < 10; ++k) proposals.push_back({200.0 + 30 * k, 100, 30, 60});
-  const FrameOutput out = tracker.update({0, 640, 240, proposals, nullptr}, scorer);
+  const FrameOutput out = tracker.update({0, 640, 240, proposals, nullptr, {}}, scorer);
   ASSERT_EQ(out.samples.size(), 1u);
   EXPECT_EQ(out.samples[0].negatives, (std::vector<Box>{proposals[10], proposals[9], proposals[8]}));
 }

@@ -72,7 +72,7 @@ void featureLevel(Cursor& c) {
 }
 
 void linearModel(Cursor& c) {
-  c.skip(12, "model id and template");
+  c.skip(16, "model id and template");
   c.skip(8ull * static_cast<std::size_t>(c.count("model dim", 8)), "model weights");
   c.skip(8, "model bias");
 }
@@ -95,8 +95,8 @@ void checkArrayCounts(const char* type_name, const void* data, std::size_t size)
   } else if (type == "features_t") {
     header(c);
     c.skip(8, "image size");
-    const std::size_t proposals = static_cast<std::size_t>(c.count("num_proposals", 20));
-    c.skip(20 * proposals, "boxes, objectness");
+    const std::size_t proposals = static_cast<std::size_t>(c.count("num_proposals", 22));
+    c.skip(22 * proposals, "boxes, objectness, component");
     c.string("feature_kind");
     c.skip(8, "feature_params_hash");
     const int32_t levels = c.count("num_levels", 24);

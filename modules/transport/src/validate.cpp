@@ -130,6 +130,9 @@ void validateModel(const std::string& field, const linear_model_t& model) {
   requireFinite(field + ".bias", model.bias);
   requireNonNegative(field + ".template_rows", model.template_rows);
   requireNonNegative(field + ".template_cols", model.template_cols);
+  if (model.template_level < -1) {
+    fail(field + ".template_level", "expected >= -1, got " + std::to_string(model.template_level));
+  }
   const int64_t cells = int64_t{model.template_rows} * model.template_cols;
   if (cells > 0 && model.dim % cells != 0) {
     fail(field + ".dim", std::to_string(model.dim) + " is not a multiple of the template's " +
@@ -199,6 +202,10 @@ void validate(const features_t& msg) {
   requireBoxes("boxes", msg.boxes, msg.num_proposals, "num_proposals");
   requireCount("objectness", msg.objectness.size(), msg.num_proposals, "num_proposals");
   requireAllFinite("objectness", msg.objectness);
+  requireCount("component", msg.component.size(), msg.num_proposals, "num_proposals");
+  for (std::size_t i = 0; i < msg.component.size(); ++i) {
+    if (msg.component[i] < -1) fail(indexed("component", i), "expected >= -1, got " + std::to_string(msg.component[i]));
+  }
   if (msg.feature_kind.empty()) {
     fail("feature_kind", "is empty");
   }

@@ -46,6 +46,7 @@ features_t smallFeatures() {
   msg.num_proposals = 2;
   msg.boxes = {{1, 2, 10, 20}, {5, 5, 8, 8}};
   msg.objectness = {0.5f, -1.0f};
+  msg.component = {-1, 2};
   msg.feature_kind = "fhog";
   msg.num_levels = 1;
   feature_level_t level;
@@ -114,6 +115,7 @@ TEST(MessageCodec, ACountBeyondThePayloadIsRefusedBeforeAnythingIsAllocated) {
   f.num_proposals = 0;
   f.boxes.clear();
   f.objectness.clear();
+  f.component.clear();
   std::vector<uint8_t> bytes = encodeMessage(f);
   // num_proposals follows the fingerprint, the header and the image size.
   const std::size_t at = 8 + 8 + 4 + f.header.sequence.size() + 1 + 4 + 8;
@@ -218,6 +220,7 @@ TEST(Validate, FlowTracksAndModels) {
   w.id = 0;
   w.template_rows = 2;
   w.template_cols = 2;
+  w.template_level = -1;
   w.dim = 8;
   w.weights.assign(8, 0.5);
   w.bias = 0;

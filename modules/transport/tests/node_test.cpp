@@ -43,6 +43,7 @@ features_t features(const std::string& sequence, int frame) {
   msg.num_proposals = 1;
   msg.boxes = {{1, 1, 4, 4}};
   msg.objectness = {0.5f};
+  msg.component = {-1};
   msg.feature_kind = "fhog";
   msg.num_levels = 0;
   return msg;

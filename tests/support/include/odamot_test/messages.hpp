@@ -45,6 +45,7 @@ inline features_t proposalFeatures(const header_t& header, int width = 32, int h
   msg.num_proposals = 1;
   msg.boxes = {{1, 1, 4, 4}};
   msg.objectness = {0.5f};
+  msg.component = {-1};
   msg.feature_kind = "fhog";
   msg.num_levels = 0;
   return msg;

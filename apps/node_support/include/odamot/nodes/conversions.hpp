@@ -7,8 +7,8 @@
 // and flow (int16, as the in-memory path quantises them), the boxes and scores
 // (float32, which the stages round to; pipeline::toWirePrecision), the models
 // (double). What does not travel:
-// - proposals::Proposal::component and ::sampled (the proposer's diagnostics;
-//   no consumer uses them): decoded proposals have -1 and false;
+// - proposals::Proposal::filter and ::sampled (the dense windows'
+//   diagnostics; no consumer uses them): decoded proposals have -1 and false;
 // - ModelFrame::category_counts: model_set_t has one category_count, N_bar
 //   summed over the components; decoded frames have no per-component counts
 //   (only the learner, which keeps its own, uses them).
@@ -61,12 +61,12 @@ pipeline::TrackFrame toTrackFrame(const track_list_t& tracks, const sample_set_t
 model_set_t toMessage(const pipeline::ModelFrame& frame);
 pipeline::ModelFrame toModelFrame(const model_set_t& msg);
 
-// Throw MessageError unless `extractor` (the node's own, from its profile) can
+// Throw MessageError unless `pooler` (the node's own, from its profile) can
 // pool this map (same feature kind and parameters), or score with these models
 // (same kind, every model's dimension that of its template geometry): a
 // producer started with another profile.
-void requireCompatible(const pipeline::FeatureFrame& frame, const features::FeatureExtractor& extractor);
-void requireCompatible(const pipeline::ModelFrame& frame, const features::FeatureExtractor& extractor);
+void requireCompatible(const pipeline::FeatureFrame& frame, const features::FeaturePooler& pooler);
+void requireCompatible(const pipeline::ModelFrame& frame, const features::FeaturePooler& pooler);
 
 // IMAGE(t) as 8-bit BGR (grey and BGR raw, PNG, JPEG). Throws MessageError for
 // bytes that do not decode, or whose PNG/JPEG header gives another size than

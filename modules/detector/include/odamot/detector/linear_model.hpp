@@ -59,7 +59,7 @@ struct CategoryModel {
   // Throws std::invalid_argument naming the component for an empty model, a
   // component of another feature kind, a weight count that does not match
   // `dimension(geometry)`, or a non-finite weight.
-  void validate(const features::FeatureExtractor& extractor) const;
+  void validate(const features::FeaturePooler& pooler) const;
 };
 
 // The components as dense-scoring filters (features::scoreDense), in order.

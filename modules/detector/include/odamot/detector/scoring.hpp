@@ -49,7 +49,7 @@ class ModelStack {
 
 // Scores of `boxes` under every model: pools once per distinct geometry and
 // scores each geometry's models in one product. Column m is models[m].
-ScoreMatrix scoreWindows(const features::FeatureExtractor& extractor, const features::FeatureMap& map,
+ScoreMatrix scoreWindows(const features::FeaturePooler& pooler, const features::FeatureMap& map,
                          const std::vector<Box>& boxes, const std::vector<const LinearModel*>& models);
 
 }  // namespace odamot::detector

@@ -37,6 +37,8 @@ struct FeatureFrame {
   // Fills `map` from `quantized` (after receiving a message).
   void decode();
   std::vector<Box> proposalBoxes() const;
+  // Per proposal, the category component that alone scores it (-1: all).
+  std::vector<int> proposalComponents() const;
 };
 
 // FLOW(t): the flow from frame t-1 to t.

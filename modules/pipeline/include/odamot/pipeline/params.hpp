@@ -3,6 +3,8 @@
 #include <string>
 
 #include "odamot/common/config.hpp"
+#include "odamot/detector/head_import.hpp"
+#include "odamot/features/cnn.hpp"
 #include "odamot/features/fhog.hpp"
 #include "odamot/features/minifv.hpp"
 #include "odamot/flow/optical_flow.hpp"
@@ -20,8 +22,9 @@ std::string modeName(Mode mode);
 
 // Section `detector`: the generic pre-trained category detector w(t0).
 struct DetectorParams {
-  // A DPM model in OpenCV's cv::dpm XML format (root filters are used), or a
-  // model file of odamot-pretrain (.yaml). Relative to the config file.
+  // A DPM model in OpenCV's cv::dpm XML format (root filters are used), a
+  // model file of odamot-pretrain (.yaml), both relative to the config file,
+  // or "heads": the detection heads of the cnn features' network (`heads`).
   std::string model = "/usr/share/doc/opencv-doc/examples/dpm/data/inriaperson.xml";
   // The category the model detects (KITTI class name: "pedestrian", "car").
   std::string category = "pedestrian";
@@ -29,16 +32,20 @@ struct DetectorParams {
   // [a, b] for every component, or [a0, b0, a1, b1, ...] one per component
   // (fitted by `odamot-pretrain calibrate`). Model files carry their own.
   std::vector<double> calibration{1.0, 0.0};
+  // model "heads": the COCO class, the score and the template of the import.
+  detector::HeadImportParams heads;
 
   static DetectorParams fromConfig(const ConfigSection& section);
 };
 
 // Section `features`: the proposals+features process.
 struct FeatureStageParams {
-  // "fhog" (DPM-compatible HOG) or "minifv" (the paper's mini Fisher vector).
+  // "fhog" (DPM-compatible HOG), "minifv" (the paper's mini Fisher vector) or
+  // "cnn" (the maps of a COCO-trained YOLO's detection heads).
   std::string extractor = "fhog";
   features::FhogParams fhog;
   features::MiniFvParams minifv;
+  features::CnnParams cnn;
   proposals::ProposalParams proposals;
 
   static FeatureStageParams fromConfig(const ConfigSection& section);

@@ -10,7 +10,8 @@ namespace odamot::pipeline {
 // Every stage of the process graph, run in memory, frame by frame, in the
 // order the multi-process lockstep run uses: features and flow of frame t,
 // the tracker with MODELS(t-1), then the learner. Its output equals the
-// multi-process output on the same input and config.
+// multi-process output on the same input and config. The stages share one
+// feature extractor (for cnn: one network).
 class SequentialPipeline {
  public:
   explicit SequentialPipeline(const PipelineParams& params);
@@ -22,6 +23,7 @@ class SequentialPipeline {
 
  private:
   PipelineParams params_;
+  std::shared_ptr<const features::FeatureExtractor> extractor_;
   FeatureStage features_;
   FlowStage flow_;
   TrackerStage tracker_;

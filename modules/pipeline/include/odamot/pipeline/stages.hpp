@@ -17,27 +17,35 @@
 
 namespace odamot::pipeline {
 
-// The generic detector of `params`, validated against the extractor; DPM
-// models get the configured calibration.
-detector::CategoryModel loadGenericDetector(const DetectorParams& params, const features::FeatureExtractor& extractor);
-std::unique_ptr<features::FeatureExtractor> createExtractor(const FeatureStageParams& params);
+// The generic detector of `params`, validated against the pooler; DPM models
+// get the configured calibration, "heads" are imported from the cnn pooler's
+// network files (features::CnnPooler or CnnExtractor; InputError otherwise).
+detector::CategoryModel loadGenericDetector(const DetectorParams& params, const features::FeaturePooler& pooler);
+
+// The profile's feature extractor, for the features stage (cnn: with the
+// network). Load it once per process and share it.
+std::shared_ptr<const features::FeatureExtractor> createExtractor(const FeatureStageParams& params);
+// What the tracker and the learner pool with: the extractor itself for fhog
+// and minifv, the model files without the network for cnn (features::CnnPooler).
+std::shared_ptr<const features::FeaturePooler> createPooler(const FeatureStageParams& params);
 
 // MODELS(-1): the generic detector's models before any frame (header frame
 // -1), exactly as the learner starts from them (a DPM calibration folded into
 // the weights, counts N_bar(t0) = learner.category_prior_count), so the
 // tracker can compute them from its profile instead of waiting for a message.
-// Loads the detector and checks it against the profile's extractor.
-ModelFrame initialModels(const PipelineParams& params, const std::string& sequence = "");
+// Loads the detector and checks it against `pooler`.
+ModelFrame initialModels(const PipelineParams& params, const features::FeaturePooler& pooler,
+                         const std::string& sequence = "");
 
 // Proposals and the dense feature map of a frame (process `features`).
 class FeatureStage {
  public:
-  FeatureStage(const FeatureStageParams& params, const DetectorParams& detector);
+  FeatureStage(const PipelineParams& params, std::shared_ptr<const features::FeatureExtractor> extractor);
   FeatureFrame process(const FrameHeader& header, const cv::Mat& image) const;
   const features::FeatureExtractor& extractor() const { return *extractor_; }
 
  private:
-  std::unique_ptr<features::FeatureExtractor> extractor_;
+  std::shared_ptr<const features::FeatureExtractor> extractor_;
   std::unique_ptr<proposals::ProposalGenerator> proposer_;
 };
 
@@ -57,15 +65,15 @@ class FlowStage {
 // The tracker (process `tracker`): FEATURES(t), FLOW(t), MODELS(t-1) -> TRACKS(t), SAMPLES(t).
 class TrackerStage {
  public:
-  explicit TrackerStage(const PipelineParams& params);
+  TrackerStage(const PipelineParams& params, std::shared_ptr<const features::FeaturePooler> pooler);
   TrackFrame process(const FeatureFrame& features, const FlowFrame& flow, const ModelFrame& models);
-  // The extractor the tracker pools windows with.
-  const features::FeatureExtractor& extractor() const { return *extractor_; }
+  // What the tracker pools windows with.
+  const features::FeaturePooler& pooler() const { return *pooler_; }
 
  private:
   Mode mode_;
   TrackerStageParams params_;
-  std::unique_ptr<features::FeatureExtractor> extractor_;
+  std::shared_ptr<const features::FeaturePooler> pooler_;
   tracking::Tracker tracker_;
   tracking::SortTracker sort_;
 };
@@ -73,12 +81,12 @@ class TrackerStage {
 // The learner and category adapter (process `learner`): FEATURES(t), SAMPLES(t) -> MODELS(t).
 class LearnerStage {
  public:
-  explicit LearnerStage(const PipelineParams& params);
+  LearnerStage(const PipelineParams& params, std::shared_ptr<const features::FeaturePooler> pooler);
   ModelFrame process(const FeatureFrame& features, const TrackFrame& tracks);
-  const features::FeatureExtractor& extractor() const { return *extractor_; }
+  const features::FeaturePooler& pooler() const { return *pooler_; }
 
  private:
-  std::unique_ptr<features::FeatureExtractor> extractor_;
+  std::shared_ptr<const features::FeaturePooler> pooler_;
   learning::MultiTaskLearner learner_;
 };
 

@@ -47,7 +47,8 @@ class DenseWindowProposals : public ProposalGenerator {
 
   std::string method() const override { return "dense_windows"; }
   // Needs input.feature_map, an fhog map (std::invalid_argument otherwise);
-  // the image is not read. Proposal::component is the filter index.
+  // the image is not read. Proposal::filter is the filter index; every
+  // component scores every window (Proposal::component -1).
   std::vector<Proposal> propose(const ProposalInput& input) const override;
 
   const std::vector<features::GridFilter>& filters() const { return filters_; }

@@ -11,13 +11,17 @@
 
 namespace odamot::proposals {
 
-// A candidate object window (paper §3.1: category-agnostic proposals that the
-// category model and every target model then score).
+// A candidate object window (paper §3.1: proposals that the category model
+// and every target model then score).
 struct Proposal {
   Box box;                // image pixels
   double objectness = 0;  // the method's own score; higher is more object-like
-  int component = -1;     // dense windows: index of the filter that scored it; -1 otherwise
-  bool sampled = false;   // dense windows: drawn at random for negatives, not for its score
+  // The category component that scores this box: head proposals are decoded
+  // for one (level, anchor), whose head alone was trained for such boxes.
+  // -1 (the other methods): every component scores it and the best counts.
+  int component = -1;
+  int filter = -1;       // dense windows: index of the filter that scored it (a diagnostic)
+  bool sampled = false;  // dense windows: drawn at random for negatives, not for its score
 };
 
 // What a generator may look at for one frame.
@@ -32,7 +36,7 @@ struct ProposalInput {
 class ProposalGenerator {
  public:
   virtual ~ProposalGenerator() = default;
-  // "edge_boxes", "bing" or "dense_windows".
+  // "edge_boxes", "bing", "dense_windows" or "yolo_heads".
   virtual std::string method() const = 0;
   // Proposals in the method's rank order, best first (dense windows: the top
   // windows best first, then the sampled ones).

@@ -33,7 +33,10 @@ struct TargetScores {
 class AppearanceScorer {
  public:
   virtual ~AppearanceScorer() = default;
-  virtual std::vector<CategoryScore> scoreCategory(const std::vector<Box>& boxes) const = 0;
+  // `components` is empty or has one entry per box: the category component
+  // that alone scores the box (head proposals), or -1 for the best of all.
+  virtual std::vector<CategoryScore> scoreCategory(const std::vector<Box>& boxes,
+                                                   const std::vector<int>& components) const = 0;
   // One TargetScores per request, in order. Throws for an unknown target.
   virtual std::vector<TargetScores> scoreTargets(const std::vector<ScoringRequest>& requests) const = 0;
 };

@@ -19,18 +19,22 @@ struct AppearanceModels {
 // AppearanceScorer over one frame's feature map: windows are pooled once per
 // component geometry, and each geometry's windows are scored under its
 // category component and all requested target models in one matrix product
-// (detector::ModelStack).
+// (detector::ModelStack). A box given its own component (a head proposal) is
+// scored by that component alone; the others by the best component.
 class LinearAppearanceScorer : public AppearanceScorer {
  public:
-  // Keeps references: the extractor, map and models must outlive the scorer.
-  LinearAppearanceScorer(const features::FeatureExtractor& extractor, const features::FeatureMap& map,
+  // Keeps references: the pooler, map and models must outlive the scorer.
+  LinearAppearanceScorer(const features::FeaturePooler& pooler, const features::FeatureMap& map,
                          const AppearanceModels& models);
 
-  std::vector<CategoryScore> scoreCategory(const std::vector<Box>& boxes) const override;
+  // Throws std::invalid_argument for a component list of another length or
+  // a component the category model does not have.
+  std::vector<CategoryScore> scoreCategory(const std::vector<Box>& boxes,
+                                           const std::vector<int>& components) const override;
   std::vector<TargetScores> scoreTargets(const std::vector<ScoringRequest>& requests) const override;
 
  private:
-  const features::FeatureExtractor& extractor_;
+  const features::FeaturePooler& pooler_;
   const features::FeatureMap& map_;
   const AppearanceModels& models_;
 };

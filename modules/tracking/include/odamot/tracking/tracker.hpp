@@ -81,6 +81,9 @@ struct FrameInput {
   int image_height = 0;
   std::vector<Box> proposals;
   const flow::FlowField* flow = nullptr;  // flow from frame - 1; null on the first frame
+  // Empty, or per proposal the category component that alone scores it
+  // (proposals::Proposal::component; -1: every component).
+  std::vector<int> proposal_components;
 };
 
 // The particle likelihood of paper §4.1: P(z_t | x_t) is proportional to
