@@ -1,0 +1,106 @@
+// The ConvNet profile's features stage (config/pedestrian-coco.yaml), per frame:
+//   odamot-bench-cnn [--benchmark_filter=...]
+// BM_CnnMap is the network alone (features::CnnExtractor::computeMap: the
+// forward pass up to the heads' input maps); BM_CnnFeatureStage the whole
+// stage as the features process runs it (map, head proposals, int16
+// quantisation and the decoded map, pipeline::FeatureStage::process). Frame
+// 0 of KITTI 0017 (1224x370, input 1248x384) and frame 1 of TUD-Campus
+// (640x480, unchanged), from ODAMOT_SHARED_DIR (or $ODAMOT_SHARED); without
+// them the benchmark says so and exits 0. Argument `threads` is
+// cv::setNumThreads. CPU time is the process's (every OpenCV thread), wall
+// time is per frame. Counters: the encoded FEATURES and MODELS sizes.
+
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include <benchmark/benchmark.h>
+#include <opencv2/core/utility.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "odamot/nodes/conversions.hpp"
+#include "odamot/pipeline/params.hpp"
+#include "odamot/pipeline/stages.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace odamot;
+
+fs::path sharedDir() {
+  if (const char* env = std::getenv("ODAMOT_SHARED")) return env;
+  return ODAMOT_SHARED_DIR;
+}
+
+const fs::path kKittiFrame = "data/kitti_tracking/training/image_02/0017/000000.jpg";
+const fs::path kMotFrame = "data/mot15/TUD-Campus/img1/000001.jpg";
+
+// Arg 0: 0 = KITTI 0017 frame, 1 = TUD-Campus frame.
+const cv::Mat& frame(int which) {
+  static const cv::Mat kitti = cv::imread((sharedDir() / kKittiFrame).string());
+  static const cv::Mat mot = cv::imread((sharedDir() / kMotFrame).string());
+  return which == 0 ? kitti : mot;
+}
+
+const pipeline::PipelineParams& profile() {
+  static const pipeline::PipelineParams params =
+      pipeline::PipelineParams::load(std::string(ODAMOT_SOURCE_DIR) + "/config/pedestrian-coco.yaml");
+  return params;
+}
+
+const std::shared_ptr<const features::FeatureExtractor>& extractor() {
+  static const auto e = pipeline::createExtractor(profile().features);
+  return e;
+}
+
+void BM_CnnMap(benchmark::State& state) {
+  const cv::Mat& image = frame(static_cast<int>(state.range(0)));
+  cv::setNumThreads(static_cast<int>(state.range(1)));
+  for (auto _ : state) benchmark::DoNotOptimize(extractor()->computeMap(image));
+  cv::setNumThreads(1);
+}
+
+void BM_CnnFeatureStage(benchmark::State& state) {
+  const cv::Mat& image = frame(static_cast<int>(state.range(0)));
+  const pipeline::FeatureStage stage(profile(), extractor());
+  cv::setNumThreads(static_cast<int>(state.range(1)));
+  pipeline::FeatureFrame out;
+  for (auto _ : state) {
+    out = stage.process({0, "bench", 0}, image);
+    benchmark::DoNotOptimize(out);
+  }
+  cv::setNumThreads(1);
+  state.counters["proposals"] = static_cast<double>(out.proposals.size());
+  state.counters["FEATURES_bytes"] = static_cast<double>(nodes::toMessage(out).getEncodedSize());
+  const pipeline::ModelFrame models = pipeline::initialModels(profile(), *extractor(), "bench");
+  state.counters["MODELS_bytes"] = static_cast<double>(nodes::toMessage(models).getEncodedSize());
+}
+
+void sizesAndThreads(benchmark::internal::Benchmark* b) {
+  b->ArgNames({"frame", "threads"});
+  for (const int f : {0, 1}) {
+    for (const int t : {1, 2}) b->Args({f, t});
+  }
+  b->MeasureProcessCPUTime()->UseRealTime()->MinTime(3.0)->Unit(benchmark::kMillisecond);
+}
+
+BENCHMARK(BM_CnnMap)->Apply(sizesAndThreads);
+BENCHMARK(BM_CnnFeatureStage)->Apply(sizesAndThreads);
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (!fs::exists(sharedDir() / kKittiFrame) || !fs::exists(sharedDir() / kMotFrame)) {
+    std::cout << "odamot-bench-cnn: skipped, no " << (sharedDir() / kKittiFrame) << " or " << (sharedDir() / kMotFrame)
+              << " (set ODAMOT_SHARED)\n";
+    return 0;
+  }
+  cv::setNumThreads(1);
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
