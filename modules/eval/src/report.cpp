@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <sstream>
@@ -255,6 +256,10 @@ std::string toJson(const MethodScores& scores) {
 }
 
 void writeJson(const std::string& path, const MethodScores& scores) {
+  const std::filesystem::path folder = std::filesystem::path(path).parent_path();
+  std::error_code error;
+  if (!folder.empty()) std::filesystem::create_directories(folder, error);
+  if (error) throw InputError(path, 0, "cannot create the folder " + folder.string() + ": " + error.message());
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   out << toJson(scores);
   out.close();

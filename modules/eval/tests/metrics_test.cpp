@@ -131,6 +131,24 @@ TEST(Report, JsonIsDeterministicAndReadsBack) {
   EXPECT_NE(table.find("| toy    |"), std::string::npos) << table;
 }
 
+TEST(Report, WriteJsonCreatesItsFolderOrSaysWhyNot) {
+  MethodScores m;
+  m.method = "toy";
+  m.combined = combineScores(m.sequences, "combined");
+  const auto dir = testing::freshDir();
+  const auto nested = (dir / "new" / "deeper" / "toy.json").string();
+  writeJson(nested, m);
+  EXPECT_EQ(readSummaryRow(nested).label, "toy");
+  const auto blocked = testing::writeText(dir / "a_file", "x");
+  try {
+    writeJson((std::filesystem::path(blocked) / "toy.json").string(), m);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot create the folder"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("a_file"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Report, MissingKeyIsAnErrorNamingIt) {
   const auto file = testing::writeText(testing::freshDir() / "bad.json", "{\"method\": \"x\", \"combined\": {}}");
   try {

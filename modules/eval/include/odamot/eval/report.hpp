@@ -42,7 +42,8 @@ std::string formatTable(const std::vector<SummaryRow>& rows, TableStyle style);
 // (FrameCounts of every frame, numbered as the evaluator numbers them: KITTI's
 // own frames, MOTChallenge's minus 1), which scripts/plot_results.py plots.
 std::string toJson(const MethodScores& scores);
-// Writes toJson(scores); InputError when the file cannot be written.
+// Writes toJson(scores), creating the file's folder; InputError when the
+// folder or the file cannot be written.
 void writeJson(const std::string& path, const MethodScores& scores);
 
 // The combined row of a file written by writeJson, labelled with its method.
