@@ -129,21 +129,26 @@ Finding checkMulticast(const MulticastFacts& f) {
 Finding checkDisk(const DiskFacts& f) {
   const double hour_recorded = static_cast<double>(f.recorded_per_frame) * f.rate_hz * 3600;
   const double hour_all = static_cast<double>(f.all_per_frame) * f.rate_hz * 3600;
-  char rate[32];
+  const double free = static_cast<double>(f.free_bytes);
+  char rate[32], all_fits[64];
   std::snprintf(rate, sizeof rate, "%g Hz", f.rate_hz);
+  // Recording every channel is asked for (--log-channels with IMAGE and
+  // FEATURES) for a short run; how long one fits is said, not judged.
+  if (hour_all > 0 && free < hour_all) {
+    std::snprintf(all_fits, sizeof all_fits, "%.0f min of every channel fit", 60 * free / hour_all);
+  } else {
+    std::snprintf(all_fits, sizeof all_fits, "an hour of every channel fits");
+  }
   Finding out{"disk",
               Verdict::kOk,
-              megabytes(static_cast<double>(f.free_bytes)) + " free for " + f.folder + "; an hour at " + rate +
-                  " records " + megabytes(hour_recorded) + " (TRACKS, MODELS, STATUS) or " + megabytes(hour_all) +
-                  " (every channel)",
+              megabytes(free) + " free for " + f.folder + "; an hour at " + rate + " records " +
+                  megabytes(hour_recorded) + " (TRACKS, MODELS, STATUS) or " + megabytes(hour_all) +
+                  " (every channel): " + all_fits,
               {}};
-  if (static_cast<double>(f.free_bytes) < hour_recorded) {
+  if (free < hour_recorded) {
     out.verdict = Verdict::kFail;
-    out.detail += ": not even an hour of the default recording fits";
+    out.detail += "; not even an hour of the default recording fits";
     out.fix = {"odamot-launch ... --logs <folder on a larger disk>"};
-  } else if (static_cast<double>(f.free_bytes) < hour_all) {
-    out.verdict = Verdict::kWarn;
-    out.detail += ": an hour of every channel (--log-channels with IMAGE, FEATURES) does not fit";
   }
   return out;
 }

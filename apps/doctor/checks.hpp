@@ -67,8 +67,8 @@ struct DiskFacts {
   double rate_hz = 10;
 };
 
-// Fails below one hour of the default recording at `rate_hz`, warns below one
-// hour of every channel.
+// Fails below one hour of the default recording at `rate_hz`; says how long a
+// recording of every channel fits.
 Finding checkDisk(const DiskFacts& facts);
 
 // The four stage processes run in parallel at real rate, each with the

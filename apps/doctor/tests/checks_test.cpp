@@ -94,10 +94,12 @@ TEST(Doctor, DiskCoresAndDigests) {
   DiskFacts d{"logs", 0, 40000, 2700000, 10};  // 1.4 GB an hour recorded, 97 GB an hour of everything
   d.free_bytes = 1000000000;
   EXPECT_EQ(checkDisk(d).verdict, Verdict::kFail);
-  d.free_bytes = 50000000000;
-  EXPECT_EQ(checkDisk(d).verdict, Verdict::kWarn);
+  d.free_bytes = 48600000000;  // half an hour of every channel
+  EXPECT_EQ(checkDisk(d).verdict, Verdict::kOk);
+  EXPECT_THAT(checkDisk(d).detail, HasSubstr("30 min of every channel fit"));
   d.free_bytes = 100000000000;
   EXPECT_EQ(checkDisk(d).verdict, Verdict::kOk);
+  EXPECT_THAT(checkDisk(d).detail, HasSubstr("an hour of every channel fits"));
 
   EXPECT_EQ(checkCores(2, 1).verdict, Verdict::kWarn);  // 4 stage processes on 2 cores
   EXPECT_EQ(checkCores(4, 1).verdict, Verdict::kOk);
