@@ -65,6 +65,8 @@ void BM_ScoreKitti(benchmark::State& state, const std::string& tracker) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 2;
   try {
     kittiGroundTruth();
   } catch (const std::exception& e) {
@@ -77,7 +79,6 @@ int main(int argc, char** argv) {
     benchmark::RegisterBenchmark(("ScoreKitti/" + tracker).c_str(), BM_ScoreKitti, tracker)
         ->Unit(benchmark::kMillisecond);
   }
-  benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

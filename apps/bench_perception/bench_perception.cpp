@@ -302,6 +302,8 @@ BENCHMARK(BM_FastProfileFrame)
 }  // namespace
 
 int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 2;
   for (const char* needed : {"data/kitti_car_frames/0001/000010.png", "data/kitti_tracking/training/image_02/0017",
                              "data/uiuc_cars/TrainImages"}) {
     if (!fs::exists(sharedDir() / needed)) {
@@ -310,8 +312,6 @@ int main(int argc, char** argv) {
     }
   }
   cv::setNumThreads(1);
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;
