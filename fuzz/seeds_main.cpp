@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "odamot/common/checkpoint.hpp"
+#include "odamot/common/command_line.hpp"
 #include "odamot/control_t.hpp"
 #include "odamot/detector/dpm_import.hpp"
 #include "odamot/detector/model_file.hpp"
@@ -47,18 +49,32 @@ void message(const fs::path& dir, const std::string& name, uint8_t selector, con
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 4) {
-    std::fprintf(stderr, "usage: odamot-fuzz-seeds OUT PROFILE VIDEO\n");
-    return 2;
+  CommandLineSpec spec(
+      "odamot-fuzz-seeds", "odamot-fuzz-seeds OUT PROFILE VIDEO",
+      "Writes the seed inputs of the fuzz targets whose inputs are not plain files into OUT/<target>/, "
+      "from the first two frames of VIDEO through the stages of PROFILE.");
+  spec.positionals("OUT PROFILE VIDEO", "the seed folder, a pipeline profile, a video");
+  std::vector<std::string> args;
+  try {
+    const CommandLine cl(spec, argc, argv);
+    if (cl.help()) {
+      std::cout << spec.usage();
+      return 0;
+    }
+    args = cl.positional();
+    if (args.size() != 3)
+      throw UsageError("expected OUT PROFILE VIDEO, got " + std::to_string(args.size()) + " arguments");
+  } catch (const UsageError& e) {
+    return reportUsageError(spec, e);
   }
   try {
-    const fs::path out = argv[1];
-    const pipeline::PipelineParams params = pipeline::PipelineParams::load(argv[2]);
-    cv::VideoCapture video(argv[3]);
+    const fs::path out = args[0];
+    const pipeline::PipelineParams params = pipeline::PipelineParams::load(args[1]);
+    cv::VideoCapture video(args[2]);
     std::vector<cv::Mat> frames(2);
     for (cv::Mat& f : frames) {
       cv::Mat full;
-      if (!video.read(full)) throw std::runtime_error(std::string("cannot read two frames of ") + argv[3]);
+      if (!video.read(full)) throw std::runtime_error("cannot read two frames of " + args[2]);
       cv::resize(full, f, cv::Size(160, 120), 0, 0, cv::INTER_AREA);
     }
 

@@ -39,21 +39,27 @@ namespace fs = std::filesystem;
 using namespace odamot;
 using namespace odamot::doctor;
 
-const char* const kUsage = R"(usage: odamot-doctor [options]
-
-Checks this machine for the LCM process set of a profile and prints the exact
-sysctl / ip lines that fix what falls short (docs/operations.md explains each).
-
-  --config FILE   the pipeline profile whose messages are sized (default config/fast.yaml)
-  --url URL       the LCM URL of the set (default $LCM_DEFAULT_URL, else the nodes' default)
-  --source PATH   size the messages on the first frames of this sequence or video
-                  (default: a 1242 x 375 frame, KITTI's size, made here)
-  --width N       width of the frame made here (default 1242)
-  --height N      height of the frame made here (default 375)
-  --rate HZ       frame rate of the disk estimate (default 10)
-  --logs DIR      where the runs record (default logs/ of the checkout)
-  --models DIR    the digests to check: every SHA256SUMS below it (default config/models)
-)";
+const CommandLineSpec& commandLineSpec() {
+  static const CommandLineSpec spec = [] {
+    const fs::path root = tools::repositoryRoot();
+    CommandLineSpec s("odamot-doctor", "odamot-doctor [options]",
+                      "Checks this machine for the LCM process set of a profile and prints the exact sysctl / ip "
+                      "lines that fix what falls short (docs/operations.md explains each).");
+    s.option("config", "FILE", "the pipeline profile whose messages are sized",
+             (root / "config" / "fast.yaml").string())
+        .option("url", "URL", "the LCM URL of the set", "", "$LCM_DEFAULT_URL, else the nodes' default")
+        .option("source", "PATH", "size the messages on the first frames of this sequence or video", "",
+                "a --width x --height frame made here")
+        .option("width", "N", "width of the frame made here (KITTI's)", "1242")
+        .option("height", "N", "height of the frame made here (KITTI's)", "375")
+        .option("rate", "HZ", "frame rate of the disk estimate", "10")
+        .option("logs", "DIR", "where the runs record", (root / "logs").string())
+        .option("models", "DIR", "the digests to check: every SHA256SUMS below it",
+                (root / "config" / "models").string());
+    return s;
+  }();
+  return spec;
+}
 
 struct Frames {
   cv::Mat first, second;
@@ -262,32 +268,28 @@ std::vector<DigestFacts> measureDigests(const fs::path& models) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const fs::path root = tools::repositoryRoot();
   std::string config, url, source, logs, models;
-  int width = 1242, height = 375;
-  double rate = 10;
+  int width = 0, height = 0;
+  double rate = 0;
   try {
-    const CommandLine cl(argc, argv, 1, {"config", "url", "source", "width", "height", "rate", "logs", "models"},
-                         {"help"});
-    if (cl.flag("help")) {
-      std::cout << kUsage;
+    const CommandLine cl(commandLineSpec(), argc, argv);
+    if (cl.help()) {
+      std::cout << commandLineSpec().usage();
       return 0;
     }
-    config = cl.get("config", (root / "config" / "fast.yaml").string());
+    config = cl.get("config");
     transport::TransportParams transport;
     transport.url = cl.get("url");
     url = transport.resolvedUrl();
     source = cl.get("source");
-    width = cl.integer("width", width);
-    height = cl.integer("height", height);
-    rate = cl.real("rate", rate);
-    logs = cl.get("logs", (root / "logs").string());
-    models = cl.get("models", (root / "config" / "models").string());
-    if (width < 64 || height < 64) throw std::invalid_argument("--width and --height: expected at least 64");
-    if (!(rate > 0)) throw std::invalid_argument("--rate: expected a positive number");
-  } catch (const std::exception& e) {
-    std::cerr << "odamot-doctor: " << e.what() << "\n\n" << kUsage;
-    return 2;
+    width = cl.integerAtLeast("width", 64);
+    height = cl.integerAtLeast("height", 64);
+    rate = cl.real("rate");
+    logs = cl.get("logs");
+    models = cl.get("models");
+    if (!(rate > 0)) throw UsageError("--rate: expected a positive number, got '" + cl.get("rate") + "'");
+  } catch (const UsageError& e) {
+    return reportUsageError(commandLineSpec(), e);
   }
   try {
     std::cout << "odamot doctor: profile " << config << ", URL " << url << "\n";

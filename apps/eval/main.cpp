@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "logged_boxes.hpp"
+#include "odamot/common/command_line.hpp"
 #include "odamot/common/error.hpp"
 #include "odamot/eval.hpp"
 #include "odamot/tools/plot_script.hpp"
@@ -21,42 +22,6 @@ namespace {
 namespace fs = std::filesystem;
 using namespace odamot::eval;
 
-const char* const kUsage = R"(usage: odamot-eval --gt PATH (--results PATH | --log FILE) [options]
-       odamot-eval --compare A.json B.json ... [--markdown]
-
-Scores one tracker's output. KITTI ground truth is scored with the KITTI
-devkit's CLEAR MOT rules, MOTChallenge ground truth with TrackEval's rules of
-its benchmark (MOT15, MOT16/17, MOT20); HOTA and IDF1 are computed as TrackEval
-computes them. Combined figures come from counts summed over the sequences.
-
-  --gt PATH        KITTI label folder (label_02, <seq>.txt) or one label file;
-                   MOTChallenge folder of <seq>/gt/gt.txt or one gt.txt
-  --results PATH   folder of <seq>.txt result files, or one file for one sequence
-  --log FILE       an lcm-logger log of odamot::track_list_t messages instead of files
-  --channel NAME   the log's track channel (default TRACKS)
-  --format F       kitti, mot or auto (default: auto, from the ground truth)
-  --convention C   MOTChallenge rules: mot15, mot16 (= mot17) or mot20, or auto (default:
-                   auto: 9-column ground truth (class, visibility) is mot16, and mot20 when
-                   the sequence's seqinfo.ini name or folder starts with MOT20; 10 columns
-                   (world coordinates) is mot15)
-  --class C        car or pedestrian (KITTI; default car)
-  --seqmap FILE    KITTI devkit seqmap ("0000 empty 000000 000154"): the sequences and
-                   their frame counts (default: every label file, counted to its last
-                   labelled frame)
-  --sequences L    comma-separated sequences to score (default: all)
-  --max-frames N   score only the first N frames of each sequence (a run stopped
-                   early, as odamot-run --max-frames N scores itself)
-  --name NAME      the method's row label (default: the results folder or log name)
-  --json FILE      write every count and figure, per sequence and combined
-  --markdown       print the table as Markdown
-  --per-sequence   add a row per sequence
-  --compare F...   print the combined rows of JSON files side by side
-  --plot DIR       also draw the figures (scripts/plot_results.py, matplotlib): MOTA, HOTA
-                   and IDF1 per sequence, HOTA against alpha, TP/FP/FN/IDS per frame; of
-                   the --compare files, or of this run (its JSON written to --json, else
-                   to DIR/<name>.json)
-)";
-
 struct Options {
   std::string gt, results, log, channel = "TRACKS", format = "auto", convention = "auto", cls = "car", seqmap, name,
                                 json, plot;
@@ -64,6 +29,52 @@ struct Options {
   int max_frames = -1;
   bool markdown = false, per_sequence = false;
 };
+
+const odamot::CommandLineSpec& commandLineSpec() {
+  static const odamot::CommandLineSpec spec = [] {
+    const Options defaults;
+    odamot::CommandLineSpec s(
+        "odamot-eval",
+        "odamot-eval --gt PATH (--results PATH | --log FILE) [options]\n"
+        "       odamot-eval --compare A.json B.json ... [--markdown] [--plot DIR]",
+        "Scores one tracker's output. KITTI ground truth is scored with the KITTI devkit's CLEAR MOT rules, "
+        "MOTChallenge ground truth with TrackEval's rules of its benchmark (MOT15, MOT16/17, MOT20); HOTA and IDF1 "
+        "are computed as TrackEval computes them. Combined figures come from counts summed over the sequences.");
+    s.positionals("JSON...", "with --compare: the JSON files written by --json")
+        .option("gt", "PATH",
+                "KITTI label folder (label_02, <seq>.txt) or one label file; MOTChallenge folder of <seq>/gt/gt.txt "
+                "or one gt.txt (needed unless --compare)")
+        .option("results", "PATH", "folder of <seq>.txt result files, or one file for one sequence")
+        .option("log", "FILE", "an lcm-logger log of odamot::track_list_t messages instead of files")
+        .option("channel", "NAME", "the log's track channel", defaults.channel)
+        .option("format", "F", "kitti, mot or auto (from the ground truth)", defaults.format)
+        .option("convention", "C",
+                "MOTChallenge rules: mot15, mot16 (= mot17) or mot20, or auto: 9-column ground truth (class, "
+                "visibility) is mot16, and mot20 when the sequence's seqinfo.ini name or folder starts with MOT20; 10 "
+                "columns (world coordinates) is mot15",
+                defaults.convention)
+        .option("class", "C", "car or pedestrian (KITTI)", defaults.cls)
+        .option("seqmap", "FILE",
+                "KITTI devkit seqmap (\"0000 empty 000000 000154\"): the sequences and their frame counts", "",
+                "every label file, counted to its last labelled frame")
+        .option("sequences", "L", "comma-separated sequences to score", "", "all")
+        .option("max-frames", "N",
+                "score only the first N frames of each sequence (a run stopped early, as odamot-run --max-frames N "
+                "scores itself)",
+                "", "all frames")
+        .option("name", "NAME", "the method's row label", "", "the results folder or log name")
+        .option("json", "FILE", "write every count and figure, per sequence and combined")
+        .flag("markdown", "print the table as Markdown")
+        .flag("per-sequence", "add a row per sequence")
+        .flag("compare", "print the combined rows of the JSON files given as arguments side by side")
+        .option("plot", "DIR",
+                "also draw the figures (scripts/plot_results.py, matplotlib): MOTA, HOTA and IDF1 per sequence, HOTA "
+                "against alpha, TP/FP/FN/IDS per frame; of the --compare files, or of this run (its JSON written to "
+                "--json, else to DIR/<name>.json)");
+    return s;
+  }();
+  return spec;
+}
 
 std::vector<std::string> splitCommas(const std::string& s) {
   std::vector<std::string> out;
@@ -75,69 +86,42 @@ std::vector<std::string> splitCommas(const std::string& s) {
 }
 
 Options parseArgs(int argc, char** argv) {
+  const odamot::CommandLine cl(commandLineSpec(), argc, argv);
+  if (cl.help()) {
+    std::cout << commandLineSpec().usage();
+    std::exit(0);
+  }
   Options o;
-  auto value = [&](int& i) -> std::string {
-    if (i + 1 >= argc) throw std::invalid_argument(std::string(argv[i]) + " needs a value");
-    return argv[++i];
-  };
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--help" || a == "-h") {
-      std::cout << kUsage;
-      std::exit(0);
-    } else if (a == "--gt") {
-      o.gt = value(i);
-    } else if (a == "--results") {
-      o.results = value(i);
-    } else if (a == "--log") {
-      o.log = value(i);
-    } else if (a == "--channel") {
-      o.channel = value(i);
-    } else if (a == "--format") {
-      o.format = value(i);
-    } else if (a == "--convention") {
-      o.convention = value(i);
-    } else if (a == "--class") {
-      o.cls = value(i);
-    } else if (a == "--seqmap") {
-      o.seqmap = value(i);
-    } else if (a == "--sequences") {
-      o.sequences = splitCommas(value(i));
-    } else if (a == "--max-frames") {
-      const std::string v = value(i);
-      std::size_t used = 0;
-      try {
-        o.max_frames = std::stoi(v, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used != v.size() || v.empty() || o.max_frames < 1) {
-        throw std::invalid_argument("--max-frames needs a positive integer, got '" + v + "'");
-      }
-    } else if (a == "--name") {
-      o.name = value(i);
-    } else if (a == "--json") {
-      o.json = value(i);
-    } else if (a == "--plot") {
-      o.plot = value(i);
-    } else if (a == "--markdown") {
-      o.markdown = true;
-    } else if (a == "--per-sequence") {
-      o.per_sequence = true;
-    } else if (a == "--compare") {
-      while (i + 1 < argc && std::string(argv[i + 1]).rfind("--", 0) != 0) o.compare.emplace_back(argv[++i]);
-      if (o.compare.empty()) throw std::invalid_argument("--compare needs JSON files");
-    } else {
-      throw std::invalid_argument("unknown argument '" + a + "' (see --help)");
-    }
+  o.gt = cl.get("gt");
+  o.results = cl.get("results");
+  o.log = cl.get("log");
+  o.channel = cl.get("channel");
+  o.format = cl.choice("format", {"kitti", "mot", "auto"});
+  o.convention = cl.get("convention");
+  o.cls = cl.get("class");
+  o.seqmap = cl.get("seqmap");
+  o.sequences = splitCommas(cl.get("sequences"));
+  if (cl.has("max-frames")) o.max_frames = cl.integerAtLeast("max-frames", 1);
+  o.name = cl.get("name");
+  o.json = cl.get("json");
+  o.plot = cl.get("plot");
+  o.markdown = cl.flag("markdown");
+  o.per_sequence = cl.flag("per-sequence");
+  o.compare = cl.positional();
+  if (cl.flag("compare") != !o.compare.empty()) {
+    throw odamot::UsageError(o.compare.empty() ? "--compare needs JSON files"
+                                               : "unexpected argument '" + o.compare.front() + "' (without --compare)");
   }
   if (!o.compare.empty()) return o;
-  if (o.gt.empty()) throw std::invalid_argument("--gt is required (see --help)");
-  if (o.results.empty() == o.log.empty()) throw std::invalid_argument("give exactly one of --results and --log");
-  if (o.format != "auto" && o.format != "kitti" && o.format != "mot") {
-    throw std::invalid_argument("--format must be kitti, mot or auto, got '" + o.format + "'");
+  if (o.gt.empty()) throw odamot::UsageError("--gt is required");
+  if (o.results.empty() == o.log.empty()) throw odamot::UsageError("give exactly one of --results and --log");
+  if (o.convention != "auto") {
+    try {
+      conventionFromName(o.convention);
+    } catch (const std::invalid_argument& e) {
+      throw odamot::UsageError(std::string("--convention: ") + e.what());
+    }
   }
-  if (o.convention != "auto") conventionFromName(o.convention);  // names the bad value
   return o;
 }
 
@@ -249,6 +233,8 @@ int run(const Options& o) {
 int main(int argc, char** argv) {
   try {
     return run(parseArgs(argc, argv));
+  } catch (const odamot::UsageError& e) {
+    return odamot::reportUsageError(commandLineSpec(), e);
   } catch (const std::invalid_argument& e) {
     std::cerr << "odamot-eval: " << e.what() << "\n";
     return 2;

@@ -12,7 +12,9 @@
 
 #include "launch_config.hpp"
 #include "launcher.hpp"
+#include "odamot/common/command_line.hpp"
 #include "odamot/common/error.hpp"
+#include "odamot/tools/repository.hpp"
 
 namespace {
 
@@ -22,38 +24,34 @@ using odamot::launch::LaunchConfig;
 using odamot::launch::Launcher;
 using odamot::launch::LaunchResult;
 
-const char* const kUsage = R"(usage: odamot-launch <profile | file.yaml> [options]
-
-Starts the processes of config/launch/<profile>.yaml in order (each once its
-heartbeat is on STATUS), records the output channels with lcm-logger into
-<logs>/<run-id>/outputs.lcmlog, writes each process's output to
-<logs>/<run-id>/<name>.log, prints a live status line, and stops everything
-when the required processes are done (exit 0), when one of them dies (exit 1,
-naming it), or on Ctrl-C (SIGINT to every process, SIGKILL after the grace period).
-
-  --set NAME=VALUE   set a variable of the profile (e.g. --set source=seq/0017)
-  --run-id ID        the run's folder name (default: <profile>-<date>-<time>)
-  --logs DIR         where run folders go (default: <repo>/logs)
-  --url URL          LCM URL of every process (overrides the profile's url)
-  --prefix P         channel prefix of every process
-  --log-channels L   channels lcm-logger records, comma-separated (default: the
-                     profile's logger.channels: TRACKS,STATUS,MODEL_SNAPSHOTS;
-                     TRACKS,MODELS,STATUS for every frame's models)
-  --no-status        no live status line
-)";
+const odamot::CommandLineSpec& commandLineSpec() {
+  static const odamot::CommandLineSpec spec = [] {
+    odamot::CommandLineSpec s(
+        "odamot-launch", "odamot-launch <profile | file.yaml> [options]",
+        "Starts the processes of config/launch/<profile>.yaml in order (each once its heartbeat is on STATUS), "
+        "records the output channels with lcm-logger into <logs>/<run-id>/outputs.lcmlog, writes each process's "
+        "output to <logs>/<run-id>/<name>.log, prints a live status line, and stops everything when the required "
+        "processes are done (exit 0), when one of them dies (exit 1, naming it), or on Ctrl-C (SIGINT to every "
+        "process, SIGKILL after the grace period).");
+    s.positionals("PROFILE", "a profile of config/launch/, or a launch YAML file")
+        .repeated("set", "NAME=VALUE", "set a variable of the profile (e.g. --set source=seq/0017)")
+        .option("run-id", "ID", "the run's folder name", "", "<profile>-<date>-<time>")
+        .option("logs", "DIR", "where run folders go", "", "<repo>/logs")
+        .option("url", "URL", "LCM URL of every process", "", "the profile's url")
+        .option("prefix", "P", "channel prefix of every process")
+        .option("log-channels", "L", "channels lcm-logger records, comma-separated", "",
+                "the profile's logger.channels: TRACKS,STATUS,MODEL_SNAPSHOTS; TRACKS,MODELS,STATUS for every frame's "
+                "models")
+        .flag("no-status", "no live status line");
+    return s;
+  }();
+  return spec;
+}
 
 fs::path selfDir(const char* argv0) {
   std::error_code ec;
   const fs::path self = fs::read_symlink("/proc/self/exe", ec);
   return ec ? fs::absolute(argv0).parent_path() : self.parent_path();
-}
-
-// $ODAMOT_ROOT, else the checkout this build/bin belongs to, else the one it was built from.
-fs::path repoRoot(const fs::path& bin) {
-  if (const char* root = std::getenv("ODAMOT_ROOT")) return root;
-  const fs::path checkout = bin.parent_path().parent_path();
-  if (fs::exists(checkout / "config" / "launch")) return checkout;
-  return ODAMOT_SOURCE_DIR;
 }
 
 std::string defaultRunId(const std::string& profile) {
@@ -68,48 +66,28 @@ struct LaunchOptions {
   std::string profile, run_id, logs, url, prefix, log_channels;
   std::map<std::string, std::string> overrides;
   bool live = true;
-  bool help = false;
 };
 
-// Throws ConfigError for a command line that does not parse.
-LaunchOptions parseOptions(int argc, char** argv) {
+// Throws UsageError for a command line that does not parse.
+LaunchOptions parseOptions(const odamot::CommandLine& cl) {
   LaunchOptions o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "-h" || a == "--help") {
-      o.help = true;
-      return o;
-    }
-    if (a == "--no-status") {
-      o.live = false;
-      continue;
-    }
-    if (a.rfind("--", 0) != 0) {
-      if (!o.profile.empty()) throw ConfigError("one profile only, got '" + o.profile + "' and '" + a + "'");
-      o.profile = a;
-      continue;
-    }
-    if (i + 1 >= argc) throw ConfigError("option " + a + " needs a value");
-    const std::string v = argv[++i];
-    if (a == "--set") {
-      const auto eq = v.find('=');
-      if (eq == std::string::npos || eq == 0) throw ConfigError("--set: expected NAME=VALUE, got '" + v + "'");
-      o.overrides[v.substr(0, eq)] = v.substr(eq + 1);
-    } else if (a == "--run-id") {
-      o.run_id = v;
-    } else if (a == "--logs") {
-      o.logs = v;
-    } else if (a == "--url") {
-      o.url = v;
-    } else if (a == "--prefix") {
-      o.prefix = v;
-    } else if (a == "--log-channels") {
-      o.log_channels = v;
-    } else {
-      throw ConfigError("unknown option " + a);
-    }
+  if (cl.positional().size() != 1) {
+    throw odamot::UsageError(cl.positional().empty() ? "a launch profile is required"
+                                                     : "one profile only, got '" + cl.positional()[0] + "' and '" +
+                                                           cl.positional()[1] + "'");
   }
-  if (o.profile.empty()) throw ConfigError("a launch profile is required");
+  o.profile = cl.positional()[0];
+  o.live = !cl.flag("no-status");
+  for (const std::string& v : cl.all("set")) {
+    const auto eq = v.find('=');
+    if (eq == std::string::npos || eq == 0) throw odamot::UsageError("--set: expected NAME=VALUE, got '" + v + "'");
+    o.overrides[v.substr(0, eq)] = v.substr(eq + 1);
+  }
+  o.run_id = cl.get("run-id");
+  o.logs = cl.get("logs");
+  o.url = cl.get("url");
+  o.prefix = cl.get("prefix");
+  o.log_channels = cl.get("log-channels");
   return o;
 }
 
@@ -147,7 +125,7 @@ LaunchConfig loadConfig(const fs::path& file, const LaunchOptions& o, const fs::
 
 int launch(const LaunchOptions& o, const char* argv0) {
   const fs::path bin = selfDir(argv0);
-  const fs::path root = repoRoot(bin);
+  const fs::path root = odamot::tools::repositoryRoot();
   const fs::path file = profileFile(root, o.profile);
   const std::string name = file.stem().string();
   const fs::path run_dir = fs::absolute(fs::path(o.logs.empty() ? (root / "logs").string() : o.logs) /
@@ -174,14 +152,14 @@ int launch(const LaunchOptions& o, const char* argv0) {
 int main(int argc, char** argv) {
   LaunchOptions options;
   try {
-    options = parseOptions(argc, argv);
-  } catch (const std::exception& e) {
-    std::cerr << "odamot-launch: " << e.what() << "\n\n" << kUsage;
-    return 2;
-  }
-  if (options.help) {
-    std::cout << kUsage;
-    return 0;
+    const odamot::CommandLine cl(commandLineSpec(), argc, argv);
+    if (cl.help()) {
+      std::cout << commandLineSpec().usage();
+      return 0;
+    }
+    options = parseOptions(cl);
+  } catch (const odamot::UsageError& e) {
+    return odamot::reportUsageError(commandLineSpec(), e);
   }
   try {
     return launch(options, argv[0]);

@@ -22,17 +22,34 @@
 
 namespace {
 
-const char* const kUsage =
-    "usage: odamot-log-results --log FILE [--out DIR] [--channel TRACKS] [--prefix P] [--class pedestrian|car]\n"
-    "Writes DIR/<sequence>.txt (KITTI tracking results: the TRACKED boxes of every frame) from the\n"
-    "track_list_t messages of an LCM log. DIR defaults to the log's folder; --class sets the type\n"
-    "column (default pedestrian), as the profile's detector.category does for odamot-run.\n"
-    "With --timing, prints the per-stage latency and each module's last status (drops, errors)\n"
-    "instead (and writes them as JSON to --json FILE). Per-stage figures need every channel in the log\n"
-    "(IMAGE, FEATURES, FLOW, TRACKS, SAMPLES, MODELS, STATUS); image-to-tracks needs only TRACKS and\n"
-    "STATUS (the player's status of each frame says when its image went out).\n"
-    "With --timing --plot DIR, also writes DIR/latency.json (every frame's latency per stage) and\n"
-    "DIR/latency.png (a histogram per stage, scripts/plot_results.py).\n";
+const odamot::CommandLineSpec& commandLineSpec() {
+  static const odamot::CommandLineSpec spec = [] {
+    odamot::CommandLineSpec s(
+        "odamot-log-results",
+        "odamot-log-results --log FILE [--out DIR] [--channel TRACKS] [--prefix P] [--class pedestrian|car]\n"
+        "       odamot-log-results --log FILE --timing [--prefix P] [--plot DIR] [--json FILE]",
+        "Writes DIR/<sequence>.txt (KITTI tracking results: the TRACKED boxes of every frame) from the "
+        "track_list_t messages of an LCM log. With --timing, prints the per-stage latency and each module's last "
+        "status (drops, errors) instead. Per-stage figures need every channel in the log (IMAGE, FEATURES, FLOW, "
+        "TRACKS, SAMPLES, MODELS, STATUS); image-to-tracks needs only TRACKS and STATUS (the player's status of each "
+        "frame says when its image went out).");
+    s.required("log", "FILE", "the lcm-logger log")
+        .option("out", "DIR", "where <sequence>.txt goes", "", "the log's folder")
+        .option("channel", "NAME", "the track channel", std::string(odamot::transport::channels::kTracks))
+        .option("prefix", "P", "channel name prefix")
+        .option("class", "C",
+                "the type column, pedestrian or car, as the profile's detector.category does for "
+                "odamot-run",
+                "pedestrian")
+        .flag("timing", "print the per-stage latency and the modules' last status")
+        .option("plot", "DIR",
+                "with --timing: also write DIR/latency.json (every frame's latency per stage) and "
+                "DIR/latency.png (a histogram per stage, scripts/plot_results.py)")
+        .option("json", "FILE", "with --timing: also write the figures as JSON");
+    return s;
+  }();
+  return spec;
+}
 
 // {"stages": {"features": [ms, ...], ...}}: what scripts/plot_results.py latency reads.
 void writeLatencyJson(const std::string& path, const odamot::nodes::RunTiming& run) {
@@ -59,27 +76,23 @@ int main(int argc, char** argv) {
   std::string log, out, channel, prefix, cls, plot, json;
   bool timing = false;
   try {
-    const odamot::CommandLine cl(argc, argv, 1, {"log", "out", "channel", "prefix", "class", "plot", "json"},
-                                 {"timing", "help"});
-    if (cl.flag("help")) {
-      std::cout << kUsage;
+    const odamot::CommandLine cl(commandLineSpec(), argc, argv);
+    if (cl.help()) {
+      std::cout << commandLineSpec().usage();
       return 0;
     }
     log = cl.required("log");
     out = cl.get("out");
-    channel = cl.get("channel", std::string(odamot::transport::channels::kTracks));
+    channel = cl.get("channel");
     prefix = cl.get("prefix");
-    cls = cl.get("class", "pedestrian");
+    cls = cl.choice("class", {"pedestrian", "car"});
     timing = cl.flag("timing");
     plot = cl.get("plot");
-    if (!plot.empty() && !timing) throw std::invalid_argument("--plot needs --timing");
+    if (!plot.empty() && !timing) throw odamot::UsageError("--plot needs --timing");
     json = cl.get("json");
-    if (!json.empty() && !timing) throw std::invalid_argument("--json needs --timing");
-    if (cls != "pedestrian" && cls != "car")
-      throw std::invalid_argument("--class: expected pedestrian or car, got " + cls);
-  } catch (const std::exception& e) {
-    std::cerr << "odamot-log-results: " << e.what() << "\n\n" << kUsage;
-    return 2;
+    if (!json.empty() && !timing) throw odamot::UsageError("--json needs --timing");
+  } catch (const odamot::UsageError& e) {
+    return odamot::reportUsageError(commandLineSpec(), e);
   }
   try {
     if (timing) {

@@ -18,6 +18,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "odamot/common/command_line.hpp"
 #include "odamot/common/error.hpp"
 #include "odamot/common/random.hpp"
 #include "odamot/features/minifv_model.hpp"
@@ -39,73 +40,50 @@ struct Options {
   uint64_t seed = 1;
 };
 
-void usage(std::ostream& out) {
-  out << "usage: odamot-minifv-train --output FILE [options] IMAGE_OR_FOLDER...\n"
-         "  --output FILE          model file to write (YAML)\n"
-         "  --components K         PCA dimensions (default 64, the paper's)\n"
-         "  --bin-size N           pixels per spatial bin, even (default 4)\n"
-         "  --colour               append local colour statistics to the descriptors\n"
-         "  --min-gradient X       low-contrast fade threshold (default 0.01)\n"
-         "  --step N               descriptor grid step for training, pixels (default 4)\n"
-         "  --max-descriptors N    descriptors kept by uniform subsampling (default 200000)\n"
-         "  --seed N               subsampling seed (default 1)\n";
-}
-
-long long parseInteger(const std::string& flag, const std::string& text, long long min) {
-  size_t used = 0;
-  long long v = 0;
-  try {
-    v = std::stoll(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != text.size() || v < min) {
-    throw std::invalid_argument(flag + ": expected an integer >= " + std::to_string(min) + ", got '" + text + "'");
-  }
-  return v;
+const odamot::CommandLineSpec& commandLineSpec() {
+  static const odamot::CommandLineSpec spec = [] {
+    const Options defaults;
+    odamot::CommandLineSpec s("odamot-minifv-train", "odamot-minifv-train --output FILE [options] IMAGE_OR_FOLDER...",
+                              "Estimates the mini Fisher Vector model (PCA to K dimensions and one diagonal "
+                              "Gaussian, paper section 3.1) from the dense descriptors of source-domain images.");
+    s.positionals("IMAGE_OR_FOLDER...",
+                  "images, or folders whose .png/.jpg/.jpeg/.pgm/.ppm/.bmp files count in name order")
+        .required("output", "FILE", "model file to write (YAML)")
+        .option("components", "K", "PCA dimensions (the paper's)", std::to_string(defaults.components))
+        .option("bin-size", "N", "pixels per spatial bin, even", std::to_string(defaults.descriptor.bin_size))
+        .flag("colour", "append local colour statistics to the descriptors")
+        .option("min-gradient", "X", "low-contrast fade threshold",
+                odamot::numberText(defaults.descriptor.min_gradient))
+        .option("step", "N", "descriptor grid step for training, pixels", std::to_string(defaults.step))
+        .option("max-descriptors", "N", "descriptors kept by uniform subsampling",
+                std::to_string(defaults.max_descriptors))
+        .option("seed", "N", "subsampling seed", std::to_string(defaults.seed));
+    return s;
+  }();
+  return spec;
 }
 
 Options parse(int argc, char** argv) {
-  Options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw std::invalid_argument(a + ": missing value");
-      return argv[++i];
-    };
-    if (a == "--help" || a == "-h") {
-      usage(std::cout);
-      std::exit(0);
-    } else if (a == "--output") {
-      o.output = value();
-    } else if (a == "--components") {
-      o.components = static_cast<int>(parseInteger(a, value(), 1));
-    } else if (a == "--bin-size") {
-      o.descriptor.bin_size = static_cast<int>(parseInteger(a, value(), 2));
-      if (o.descriptor.bin_size % 2 != 0) throw std::invalid_argument("--bin-size: must be even");
-    } else if (a == "--colour") {
-      o.descriptor.colour = true;
-    } else if (a == "--min-gradient") {
-      const std::string text = value();
-      size_t used = 0;
-      o.descriptor.min_gradient = std::stod(text, &used);
-      if (used != text.size() || !(o.descriptor.min_gradient > 0)) {
-        throw std::invalid_argument("--min-gradient: expected a positive number, got '" + text + "'");
-      }
-    } else if (a == "--step") {
-      o.step = static_cast<int>(parseInteger(a, value(), 1));
-    } else if (a == "--max-descriptors") {
-      o.max_descriptors = parseInteger(a, value(), 1);
-    } else if (a == "--seed") {
-      o.seed = static_cast<uint64_t>(parseInteger(a, value(), 0));
-    } else if (!a.empty() && a[0] == '-') {
-      throw std::invalid_argument("unknown option '" + a + "'");
-    } else {
-      o.inputs.push_back(a);
-    }
+  const odamot::CommandLine cl(commandLineSpec(), argc, argv);
+  if (cl.help()) {
+    std::cout << commandLineSpec().usage();
+    std::exit(0);
   }
-  if (o.output.empty()) throw std::invalid_argument("--output is required");
-  if (o.inputs.empty()) throw std::invalid_argument("no input images or folders given");
+  Options o;
+  o.output = cl.required("output");
+  o.components = cl.integerAtLeast("components", 1);
+  o.descriptor.bin_size = cl.integerAtLeast("bin-size", 2);
+  if (o.descriptor.bin_size % 2 != 0) throw odamot::UsageError("--bin-size: must be even");
+  o.descriptor.colour = cl.flag("colour");
+  o.descriptor.min_gradient = cl.real("min-gradient");
+  if (!(o.descriptor.min_gradient > 0)) {
+    throw odamot::UsageError("--min-gradient: expected a positive number, got '" + cl.get("min-gradient") + "'");
+  }
+  o.step = cl.integerAtLeast("step", 1);
+  o.max_descriptors = cl.integerAtLeast("max-descriptors", 1);
+  o.seed = static_cast<uint64_t>(cl.integerAtLeast("seed", 0));
+  o.inputs = cl.positional();
+  if (o.inputs.empty()) throw odamot::UsageError("no input images or folders given");
   return o;
 }
 
@@ -137,8 +115,13 @@ std::vector<fs::path> imageFiles(const std::vector<std::string>& inputs) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  Options o;
   try {
-    const Options o = parse(argc, argv);
+    o = parse(argc, argv);
+  } catch (const odamot::UsageError& e) {
+    return odamot::reportUsageError(commandLineSpec(), e);
+  }
+  try {
     const std::vector<fs::path> files = imageFiles(o.inputs);
     const int d = o.descriptor.dimension();
     DescriptorRows kept(0, d);
@@ -169,10 +152,6 @@ int main(int argc, char** argv) {
               << " used), " << d << " -> " << o.components << " dimensions, explained variance "
               << model.explained_variance << "; wrote " << o.output << "\n";
     return 0;
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "odamot-minifv-train: " << e.what() << "\n";
-    usage(std::cerr);
-    return 2;
   } catch (const std::exception& e) {
     std::cerr << "odamot-minifv-train: " << e.what() << "\n";
     return 1;

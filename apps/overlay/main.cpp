@@ -3,7 +3,7 @@
 // shows the same pictures in a window (with trails and the nodes' status).
 //
 //   odamot-overlay --log outputs.lcmlog --source VIDEO|SEQUENCE --out overlay.avi
-//                  [--prefix P] [--summary FILE] [--fps F]
+//                  [--prefix P] [--summary FILE]
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -23,11 +23,21 @@ namespace {
 
 using namespace odamot;
 
-const char* const kUsage =
-    "usage: odamot-overlay --log FILE --source VIDEO|SEQUENCE --out FILE.avi [--prefix P] [--summary FILE]\n"
-    "Draws the TRACKED boxes of the log's TRACKS (id above each box, one colour per id) on the\n"
-    "source's frames and writes them as an MJPG video; frames without a TRACKS message (dropped at\n"
-    "real rate) are written without boxes and marked. --summary writes the track statistics.\n";
+const CommandLineSpec& commandLineSpec() {
+  static const CommandLineSpec spec = [] {
+    CommandLineSpec s("odamot-overlay", "odamot-overlay --log FILE --source VIDEO|SEQUENCE --out FILE.avi [options]",
+                      "Draws the TRACKED boxes of the log's TRACKS (id above each box, one colour per id) on the "
+                      "source's frames and writes them as an MJPG video; frames without a TRACKS message (dropped "
+                      "at real rate) are written without boxes and marked.");
+    s.required("log", "FILE", "the lcm-logger log with TRACKS")
+        .required("source", "PATH", "the run's video or image sequence")
+        .required("out", "FILE.avi", "the video written")
+        .option("prefix", "P", "channel name prefix")
+        .option("summary", "FILE", "also write the track statistics");
+    return s;
+  }();
+  return spec;
+}
 
 // What the overlay drew: per track its first and last frame and frame count,
 // and per run the frames, those without TRACKS, and the boxes.
@@ -114,9 +124,9 @@ int drawOverlay(const std::string& log, const std::string& source, const std::st
 int main(int argc, char** argv) {
   std::string log, source, out, prefix, summary;
   try {
-    const odamot::CommandLine cl(argc, argv, 1, {"log", "source", "out", "prefix", "summary"}, {"help"});
-    if (cl.flag("help")) {
-      std::cout << kUsage;
+    const CommandLine cl(commandLineSpec(), argc, argv);
+    if (cl.help()) {
+      std::cout << commandLineSpec().usage();
       return 0;
     }
     log = cl.required("log");
@@ -124,9 +134,8 @@ int main(int argc, char** argv) {
     out = cl.required("out");
     prefix = cl.get("prefix");
     summary = cl.get("summary");
-  } catch (const std::exception& e) {
-    std::cerr << "odamot-overlay: " << e.what() << "\n\n" << kUsage;
-    return 2;
+  } catch (const UsageError& e) {
+    return reportUsageError(commandLineSpec(), e);
   }
   try {
     return drawOverlay(log, source, out, prefix, summary);

@@ -2,70 +2,56 @@
 // image folder, a video file or a recorded LCM log on IMAGE, then the
 // end-of-sequence marker. See docs/operations.md.
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <string>
 #include <vector>
 
 #include "image_feed.hpp"
+#include "odamot/common/command_line.hpp"
 #include "odamot/common/config.hpp"
 #include "odamot/common/error.hpp"
 #include "player.hpp"
 
 namespace {
 
-using odamot::ConfigError;
-
-const char* const kUsage = R"(usage: odamot-player --source PATH [options]
-
-  --source PATH        KITTI sequence folder (.../image_02/SSSS), MOTChallenge
-                       sequence folder, image folder, video file, or an LCM log
-                       holding image_t messages (replayed as recorded)
-  --config FILE        YAML with sections player, transport, source, encoding;
-                       the options below override it
-  --mode M             lockstep (default), realtime, or window=K (K frames in flight)
-  --speed X            real-time speed factor (default 1)
-  --ack-from NAME      CONTROL ACK sender that paces lockstep (default learner;
-                       MODELS(t) always counts)
-  --ack-timeout-ms MS  re-send a frame after MS ms without acknowledgement (2000)
-  --max-resends N      give up (exit 1) after N re-sends of one frame (10)
-  --wait-for A,B       start after the heartbeats of A and B; end when they finish
-  --encoding E         png (lossless, default), jpeg or raw
-  --jpeg-quality Q     JPEG quality 1..100 (95)
-  --fps F              frame rate for sources without one (image folders)
-  --max-frames N       play the first N frames only
-  --loop N             play the source N times (0: without end), frame numbers
-                       and timestamps rising across passes (default 1)
-  --corrupt-frames P   a truncated or corrupt image file: decode (publish it as
-                       decoded, default) or skip (leave it out); either way a
-                       warning names it and STATUS counts it (corrupt_frames)
-  --url URL            LCM URL (default: $LCM_DEFAULT_URL, else the ODAMOT default)
-  --prefix P           channel name prefix
-  --log-channel CH     channel of the images in an LCM log (IMAGE)
-  --quiet              no progress lines
-)";
-
-int toInt(const std::string& flag, const std::string& value) {
-  try {
-    std::size_t used = 0;
-    const int v = std::stoi(value, &used);
-    if (used == value.size()) {
-      return v;
-    }
-  } catch (const std::exception&) {
-  }
-  throw ConfigError("option " + flag + ": expected an integer, got '" + value + "'");
-}
-
-double toDouble(const std::string& flag, const std::string& value) {
-  try {
-    std::size_t used = 0;
-    const double v = std::stod(value, &used);
-    if (used == value.size()) {
-      return v;
-    }
-  } catch (const std::exception&) {
-  }
-  throw ConfigError("option " + flag + ": expected a number, got '" + value + "'");
+const odamot::CommandLineSpec& commandLineSpec() {
+  static const odamot::CommandLineSpec spec = [] {
+    const odamot::player::PlayerParams player;
+    const odamot::io::SequenceSourceParams sequence;
+    const odamot::player::ImageEncodingParams encoding;
+    odamot::CommandLineSpec s("odamot-player", "odamot-player --source PATH [options]",
+                              "Publishes the images of a sequence on IMAGE, then the end-of-sequence marker. The "
+                              "options override the --config file; the defaults below are those without one.");
+    s.required("source", "PATH",
+               "KITTI sequence folder (.../image_02/SSSS), MOTChallenge sequence folder, image folder, video file, "
+               "or an LCM log holding image_t messages (replayed as recorded)")
+        .option("config", "FILE", "YAML with sections player, transport, source, encoding")
+        .option("mode", "M", "lockstep, realtime, or window=K (K frames in flight)", player.mode)
+        .option("speed", "X", "real-time speed factor", odamot::numberText(player.speed))
+        .option("ack-from", "NAME", "CONTROL ACK sender that paces lockstep (MODELS(t) always counts)", player.ack_from)
+        .option("ack-timeout-ms", "MS", "re-send a frame after MS ms without acknowledgement",
+                std::to_string(player.ack_timeout_ms))
+        .option("max-resends", "N", "give up (exit 1) after N re-sends of one frame",
+                std::to_string(player.max_resends))
+        .option("wait-for", "A,B", "start after the heartbeats of A and B; end when they finish", "", "none")
+        .option("encoding", "E", "png (lossless), jpeg or raw", encoding.format)
+        .option("jpeg-quality", "Q", "JPEG quality 1..100", std::to_string(encoding.jpeg_quality))
+        .option("fps", "F", "frame rate for sources without one (image folders)", "", "the source's")
+        .option("max-frames", "N", "play the first N frames only", "", "all")
+        .option("loop", "N",
+                "play the source N times (0: without end), frame numbers and timestamps rising across passes", "1")
+        .option("corrupt-frames", "P",
+                "a truncated or corrupt image file: decode (publish it as decoded) or skip (leave it out); either "
+                "way a warning names it and STATUS counts it (corrupt_frames)",
+                sequence.corrupt_frames)
+        .option("url", "URL", "LCM URL", "", "$LCM_DEFAULT_URL, else the ODAMOT default")
+        .option("prefix", "P", "channel name prefix")
+        .option("log-channel", "CH", "channel of the images in an LCM log", player.log_channel)
+        .flag("quiet", "no progress lines");
+    return s;
+  }();
+  return spec;
 }
 
 std::vector<std::string> splitList(const std::string& value) {
@@ -94,87 +80,53 @@ struct Options {
   int loop = 1;
 };
 
-Options parse(int argc, char** argv) {
-  std::vector<std::string> args(argv + 1, argv + argc);
+// Throws UsageError for a bad option, ConfigError for a bad --config file.
+Options parse(const odamot::CommandLine& cl) {
   Options o;
-  // The config file first, so that options override it wherever they stand.
-  for (std::size_t i = 0; i + 1 < args.size(); ++i) {
-    if (args[i] == "--config") {
-      const auto root = odamot::ConfigSection::loadFile(args[i + 1]);
-      o.player = odamot::player::PlayerParams::fromConfig(root.section("player", true));
-      o.transport = odamot::transport::TransportParams::fromConfig(root.section("transport", true));
-      o.sequence = odamot::io::SequenceSourceParams::fromConfig(root.section("source", true));
-      o.encoding = odamot::player::ImageEncodingParams::fromConfig(root.section("encoding", true));
+  // The config file first, so that options override it.
+  if (cl.has("config")) {
+    const auto root = odamot::ConfigSection::loadFile(cl.get("config"));
+    o.player = odamot::player::PlayerParams::fromConfig(root.section("player", true));
+    o.transport = odamot::transport::TransportParams::fromConfig(root.section("transport", true));
+    o.sequence = odamot::io::SequenceSourceParams::fromConfig(root.section("source", true));
+    o.encoding = odamot::player::ImageEncodingParams::fromConfig(root.section("encoding", true));
+  }
+  o.source = cl.required("source");
+  if (cl.flag("quiet")) o.player.progress = false;
+  if (cl.has("mode")) {
+    const std::string mode = cl.get("mode");
+    if (mode.rfind("window=", 0) == 0) {
+      o.player.mode = "window";
+      const std::string k = mode.substr(7);
+      char* end = nullptr;
+      const long window = std::strtol(k.c_str(), &end, 10);
+      if (k.empty() || *end != '\0' || window < 1 || window > 1000000) {
+        throw odamot::UsageError("--mode window=K: expected an integer K >= 1, got '" + k + "'");
+      }
+      o.player.window = static_cast<int>(window);
+    } else {
+      o.player.mode = mode;
     }
   }
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& flag = args[i];
-    if (flag == "--quiet") {
-      o.player.progress = false;
-      continue;
-    }
-    if (flag == "-h" || flag == "--help") {
-      std::cout << kUsage;
-      std::exit(0);
-    }
-    if (i + 1 >= args.size()) {
-      throw ConfigError("option " + flag + " needs a value");
-    }
-    const std::string& value = args[++i];
-    if (flag == "--source") {
-      o.source = value;
-    } else if (flag == "--mode") {
-      if (value.rfind("window=", 0) == 0) {
-        o.player.mode = "window";
-        o.player.window = toInt(flag, value.substr(7));
-      } else {
-        o.player.mode = value;
-      }
-    } else if (flag == "--speed") {
-      o.player.speed = toDouble(flag, value);
-    } else if (flag == "--ack-from") {
-      o.player.ack_from = value;
-    } else if (flag == "--ack-timeout-ms") {
-      o.player.ack_timeout_ms = toInt(flag, value);
-    } else if (flag == "--max-resends") {
-      o.player.max_resends = toInt(flag, value);
-    } else if (flag == "--wait-for") {
-      o.player.wait_for = splitList(value);
-    } else if (flag == "--encoding") {
-      if (value != "png" && value != "jpeg" && value != "raw") {
-        throw ConfigError("option --encoding: expected png, jpeg or raw, got '" + value + "'");
-      }
-      o.encoding.format = value;
-    } else if (flag == "--jpeg-quality") {
-      o.encoding.jpeg_quality = toInt(flag, value);
-      if (o.encoding.jpeg_quality < 1 || o.encoding.jpeg_quality > 100) {
-        throw ConfigError("option --jpeg-quality: expected 1..100, got '" + value + "'");
-      }
-    } else if (flag == "--fps") {
-      o.sequence.fps = toDouble(flag, value);
-    } else if (flag == "--max-frames") {
-      o.sequence.max_frames = toInt(flag, value);
-    } else if (flag == "--loop") {
-      o.loop = toInt(flag, value);
-      if (o.loop < 0) throw ConfigError("option --loop: expected N >= 0 passes (0: without end), got '" + value + "'");
-    } else if (flag == "--corrupt-frames") {
-      if (value != "decode" && value != "skip") {
-        throw ConfigError("option --corrupt-frames: expected decode or skip, got '" + value + "'");
-      }
-      o.sequence.corrupt_frames = value;
-    } else if (flag == "--url") {
-      o.transport.url = value;
-    } else if (flag == "--prefix") {
-      o.transport.channel_prefix = value;
-    } else if (flag == "--log-channel") {
-      o.player.log_channel = value;
-    } else if (flag != "--config") {  // --config was read above
-      throw ConfigError("unknown option " + flag);
+  if (cl.has("speed")) o.player.speed = cl.real("speed");
+  if (cl.has("ack-from")) o.player.ack_from = cl.get("ack-from");
+  if (cl.has("ack-timeout-ms")) o.player.ack_timeout_ms = cl.integer("ack-timeout-ms");
+  if (cl.has("max-resends")) o.player.max_resends = cl.integer("max-resends");
+  if (cl.has("wait-for")) o.player.wait_for = splitList(cl.get("wait-for"));
+  if (cl.has("encoding")) o.encoding.format = cl.choice("encoding", {"png", "jpeg", "raw"});
+  if (cl.has("jpeg-quality")) {
+    o.encoding.jpeg_quality = cl.integerAtLeast("jpeg-quality", 1);
+    if (o.encoding.jpeg_quality > 100) {
+      throw odamot::UsageError("--jpeg-quality: expected 1..100, got '" + cl.get("jpeg-quality") + "'");
     }
   }
-  if (o.source.empty()) {
-    throw ConfigError("--source PATH is required");
-  }
+  if (cl.has("fps")) o.sequence.fps = cl.real("fps");
+  if (cl.has("max-frames")) o.sequence.max_frames = cl.integer("max-frames");
+  o.loop = cl.integerAtLeast("loop", 0);
+  if (cl.has("corrupt-frames")) o.sequence.corrupt_frames = cl.choice("corrupt-frames", {"decode", "skip"});
+  if (cl.has("url")) o.transport.url = cl.get("url");
+  if (cl.has("prefix")) o.transport.channel_prefix = cl.get("prefix");
+  if (cl.has("log-channel")) o.player.log_channel = cl.get("log-channel");
   o.player.check();
   return o;
 }
@@ -184,9 +136,16 @@ Options parse(int argc, char** argv) {
 int main(int argc, char** argv) {
   Options options;
   try {
-    options = parse(argc, argv);
+    const odamot::CommandLine cl(commandLineSpec(), argc, argv);
+    if (cl.help()) {
+      std::cout << commandLineSpec().usage();
+      return 0;
+    }
+    options = parse(cl);
+  } catch (const odamot::UsageError& e) {
+    return odamot::reportUsageError(commandLineSpec(), e);
   } catch (const std::exception& e) {
-    std::cerr << "odamot-player: " << e.what() << "\n\n" << kUsage;
+    std::cerr << "odamot-player: " << e.what() << "\n";
     return 2;
   }
   try {

@@ -55,18 +55,53 @@ using features::FeatureMap;
 
 using Options = CommandLine;
 
+const CommandLineSpec& commandLineSpec() {
+  static const CommandLineSpec spec = [] {
+    CommandLineSpec s(
+        "odamot-pretrain", "odamot-pretrain train|calibrate|ap|distill [options]",
+        "train: logistic regression with hard-negative mining (paper section 5.2) on the UIUC car "
+        "crops (--uiuc) or labelled sequences (--source). calibrate: Platt scaling per component "
+        "of a model (--model) on source-domain detections. ap: sliding-window AP (VOC, IoU 0.5 and "
+        "0.7) of a model on labelled images, or with --config of a whole profile's detector. distill: fits the cnn "
+        "detector's score to YOLO's own on unlabelled frames (--config, --source video:FILE or a spec). "
+        "Source specs: uiuc-test:DIR, uiuc-scale:DIR, "
+        "kitti:..., mot:... (apps/pretrain/datasets.hpp).");
+    s.option("uiuc", "DIR", "UIUC car data (TrainImages, TestImages) for train and its --eval")
+        .option("out", "FILE", "the model file written by train and calibrate")
+        .option("rows", "N", "train, fhog: template rows", "5")
+        .option("cols", "N", "train, fhog: template columns", "12")
+        .option("rounds", "N", "train: hard-negative mining rounds", std::to_string(TrainingParams{}.rounds))
+        .option("lambda", "L", "train: the regulariser of equation (1)", numberText(TrainingParams{}.regression.lambda))
+        .option("features", "KIND", "train: fhog or minifv", "fhog")
+        .option("model", "FILE", "calibrate, ap: a DPM .xml or our model .yaml")
+        .option("category", "NAME", "the model's category", "", "car for train, object for ap; calibrate needs it")
+        .repeated("source", "SPEC", "labelled images")
+        .option("every", "N", "use every N-th image of a source", "1")
+        .option("levels-per-octave", "N", "fhog pyramid levels per octave",
+                std::to_string(features::FhogParams{}.levels_per_octave))
+        .option("outside", "SHARE", "ap, calibrate: how far windows may hang outside the image (share of the filter)",
+                "0")
+        .option("minifv-model", "FILE", "the PCA + Gaussian from odamot-minifv-train (minifv features)")
+        .option("minifv-step", "N", "minifv sampling step", std::to_string(features::MiniFvParams{}.step))
+        .option("window-aspect", "A", "minifv window width / height", "", "the model's source text")
+        .flag("eval", "train: also report held-out AP on the UIUC test sets")
+        .option("config", "FILE", "ap, distill: a pipeline profile whose detector is evaluated or fitted")
+        .repeated("set", "KEY=VALUE", "ap, distill: override one profile key")
+        .option("max-frames", "N", "distill: frames used of each source (-1: all)", "-1");
+    return s;
+  }();
+  return spec;
+}
+
 Options parse(int argc, char** argv) {
-  if (argc < 2) throw std::invalid_argument("expected a command: train, calibrate, ap or distill");
-  return CommandLine(
-      argc, argv, 2,
-      {"uiuc", "out", "rows", "cols", "rounds", "lambda", "features", "model", "category", "source", "every",
-       "levels-per-octave", "outside", "minifv-model", "minifv-step", "window-aspect", "config", "set", "max-frames"},
-      {"eval"});
+  if (argc < 2) throw UsageError("expected a command: train, calibrate, ap or distill");
+  if (std::string(argv[1]).rfind("-", 0) == 0) return CommandLine(commandLineSpec(), argc, argv, 1);
+  return CommandLine(commandLineSpec(), argc, argv, 2);
 }
 
 features::FhogParams fhogParams(const Options& o) {
   features::FhogParams p;
-  p.levels_per_octave = o.integer("levels-per-octave", p.levels_per_octave);
+  p.levels_per_octave = o.integerAtLeast("levels-per-octave", 1);
   return p;
 }
 
@@ -74,16 +109,16 @@ std::unique_ptr<FeatureExtractor> makeExtractor(const std::string& kind, const O
   if (kind == "fhog") return std::make_unique<features::FhogExtractor>(fhogParams(o));
   if (kind == "minifv") {
     if (!o.has("minifv-model")) {
-      throw std::invalid_argument(
+      throw UsageError(
           "minifv features need --minifv-model <file> (the PCA + Gaussian written by "
           "odamot-minifv-train)");
     }
     features::MiniFvParams p;
     p.model = o.get("minifv-model");
-    p.step = o.integer("minifv-step", p.step);
+    p.step = o.integerAtLeast("minifv-step", 1);
     return std::make_unique<features::MiniFvExtractor>(p);
   }
-  throw std::invalid_argument("--features '" + kind + "': expected 'fhog' or 'minifv'");
+  throw UsageError("--features '" + kind + "': expected 'fhog' or 'minifv'");
 }
 
 CategoryModel loadModel(const std::string& path, const std::string& category) {
@@ -111,7 +146,7 @@ struct Evaluated {
 WindowShape detectionWindows(const CategoryModel& model, const Options& o) {
   if (model.feature_kind == "fhog") return fhogWindows(model.components.front().geometry);
   return minifvWindows(
-      windowAspect(model, o.has("window-aspect") ? std::optional<double>(o.real("window-aspect", 0)) : std::nullopt));
+      windowAspect(model, o.has("window-aspect") ? std::optional<double>(o.real("window-aspect")) : std::nullopt));
 }
 
 Evaluated runDetector(const FeatureExtractor& extractor, const CategoryModel& model,
@@ -122,7 +157,7 @@ Evaluated runDetector(const FeatureExtractor& extractor, const CategoryModel& mo
   for (size_t i = 0; i < images.size(); ++i) {
     const FeatureMap map = extractor.computeMap(readImage(images[i].path));
     e.truth.push_back({images[i].objects, images[i].ignored});
-    for (const Detection& d : detect(extractor, map, model, windows, o.real("outside", 0.0))) {
+    for (const Detection& d : detect(extractor, map, model, windows, o.real("outside"))) {
       e.detections.push_back({static_cast<int>(i), d.box, d.log_odds});
       e.raw_scores.push_back(d.score);
       e.components.push_back(d.component);
@@ -142,7 +177,7 @@ void printAp(const std::string& name, const Evaluated& e, size_t images) {
 std::vector<LabeledImage> sources(const Options& o) {
   std::vector<LabeledImage> all;
   for (const std::string& spec : o.all("source")) {
-    const std::vector<LabeledImage> part = loadLabeledImages(spec, GroundTruthRules{}, o.integer("every", 1));
+    const std::vector<LabeledImage> part = loadLabeledImages(spec, GroundTruthRules{}, o.integerAtLeast("every", 1));
     all.insert(all.end(), part.begin(), part.end());
   }
   if (all.empty()) throw std::invalid_argument("no images: give --source <spec>");
@@ -150,13 +185,13 @@ std::vector<LabeledImage> sources(const Options& o) {
 }
 
 int commandAp(const Options& o) {
-  const CategoryModel model = loadModel(o.required("model"), o.get("category", "object"));
+  const CategoryModel model = loadModel(o.required("model"), o.has("category") ? o.get("category") : "object");
   const auto extractor = makeExtractor(model.feature_kind, o);
   model.validate(*extractor);
   std::printf(
       "| source | images | objects | AP@0.5 | AP@0.7 | recall@0.5 | s/image |\n|---|---|---|---|---|---|---|\n");
   for (const std::string& spec : o.all("source")) {
-    const std::vector<LabeledImage> images = loadLabeledImages(spec, GroundTruthRules{}, o.integer("every", 1));
+    const std::vector<LabeledImage> images = loadLabeledImages(spec, GroundTruthRules{}, o.integerAtLeast("every", 1));
     printAp(spec, runDetector(*extractor, model, images, o), images.size());
   }
   return 0;
@@ -236,15 +271,15 @@ double medianAspect(const std::vector<TrainingImage>& images) {
 }
 
 int commandTrain(const Options& o) {
-  const std::string kind = o.get("features", "fhog");
+  const std::string kind = o.get("features");
   const auto extractor = makeExtractor(kind, o);
   const std::vector<TrainingImage> images = trainingImages(o);
   TrainingParams params;
-  params.rounds = o.integer("rounds", params.rounds);
-  params.regression.lambda = o.real("lambda", params.regression.lambda);
+  params.rounds = o.integerAtLeast("rounds", 0);
+  params.regression.lambda = o.real("lambda");
   double aspect = 0;
   if (kind == "fhog") {
-    params.geometry = {o.integer("rows", 5), o.integer("cols", 12)};
+    params.geometry = {o.integerAtLeast("rows", 1), o.integerAtLeast("cols", 1)};
     params.windows = fhogWindows(params.geometry);
   } else {
     aspect = medianAspect(images);
@@ -253,7 +288,7 @@ int commandTrain(const Options& o) {
   const detector::LinearModel model = trainLinearModel(*extractor, images, params);
 
   CategoryModel category;
-  category.category = o.get("category", "car");
+  category.category = o.has("category") ? o.get("category") : "car";
   category.feature_kind = kind;
   category.feature_params_hash = kind == "fhog" ? 0 : extractor->paramsHash();
   category.source = "odamot-pretrain logistic regression, lambda " + std::to_string(params.regression.lambda) + ", " +
@@ -278,15 +313,26 @@ int commandTrain(const Options& o) {
 
 int main(int argc, char** argv) {
   using namespace odamot::pretrain;
+  std::optional<Options> o;
+  try {
+    o.emplace(parse(argc, argv));
+    if (o->help()) {
+      std::cout << commandLineSpec().usage();
+      return 0;
+    }
+  } catch (const odamot::UsageError& e) {
+    return odamot::reportUsageError(commandLineSpec(), e);
+  }
   try {
     cv::setNumThreads(1);
-    const Options o = parse(argc, argv);
     const std::string command = argv[1];
-    if (command == "train") return commandTrain(o);
-    if (command == "calibrate") return commandCalibrate(o);
-    if (command == "ap") return o.has("config") ? commandProfileAp(o) : commandAp(o);
-    if (command == "distill") return commandDistill(o);
-    throw std::invalid_argument("unknown command '" + command + "': expected train, calibrate, ap or distill");
+    if (command == "train") return commandTrain(*o);
+    if (command == "calibrate") return commandCalibrate(*o);
+    if (command == "ap") return o->has("config") ? commandProfileAp(*o) : commandAp(*o);
+    if (command == "distill") return commandDistill(*o);
+    throw odamot::UsageError("unknown command '" + command + "': expected train, calibrate, ap or distill");
+  } catch (const odamot::UsageError& e) {
+    return odamot::reportUsageError(commandLineSpec(), e);
   } catch (const std::exception& e) {
     std::cerr << "odamot-pretrain: " << e.what() << "\n";
     return 1;

@@ -56,7 +56,7 @@ int commandProfileAp(const CommandLine& o) {
   const pipeline::ModelFrame models = pipeline::initialModels(params, *extractor);
   std::printf("| source | images | objects | AP@0.5 | AP@0.7 | recall@0.5 |\n|---|---|---|---|---|---|\n");
   for (const std::string& spec : o.all("source")) {
-    const std::vector<LabeledImage> images = loadLabeledImages(spec, GroundTruthRules{}, o.integer("every", 1));
+    const std::vector<LabeledImage> images = loadLabeledImages(spec, GroundTruthRules{}, o.integerAtLeast("every", 1));
     std::vector<detector::ImageGroundTruth> truth;
     std::vector<detector::ScoredBox> category, own;
     for (size_t i = 0; i < images.size(); ++i) {
@@ -88,7 +88,7 @@ int commandDistill(const CommandLine& o) {
   }
   const features::CnnExtractor extractor(params.features.cnn);
   detector::HeadScoreFit fit(extractor.pooler().model(), params.detector.heads.coco_class);
-  const int every = o.integer("every", 1), max_frames = o.integer("max-frames", -1);
+  const int every = o.integerAtLeast("every", 1), max_frames = o.integerAtLeast("max-frames", -1);
   if (every < 1) throw std::invalid_argument("--every must be >= 1");
   int frames = 0;
   for (const std::string& spec : o.all("source")) {

@@ -14,13 +14,13 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <ctime>
 #include <filesystem>
 #include <iostream>
 #include <limits>
 #include <map>
 #include <memory>
-#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -28,6 +28,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "odamot/common/command_line.hpp"
 #include "odamot/common/config.hpp"
 #include "odamot/detector/dpm_import.hpp"
 #include "odamot/features/cnn.hpp"
@@ -159,41 +160,58 @@ struct RecallOptions {
   fs::path cnn_model = fs::path(ODAMOT_SOURCE_DIR) / "config/models/yolo-fastest-1.1";
 };
 
-const char* const kUsage =
-    "usage: odamot-proposal-recall [--shared DIR] [--config FILE] "
-    "[--methods edge_boxes,bing,dense_windows,yolo_heads] [--datasets kitti17,tud,cars] [--counts 100,500,...] "
-    "[--frame-step N] [--dense-upsampled 0|1] [--cnn-model DIR]\n";
+std::string joinList(const std::vector<std::string>& items) {
+  std::string out;
+  for (const auto& item : items) out += (out.empty() ? "" : ",") + item;
+  return out;
+}
 
-// The options, or nothing for an unknown argument. Throws
-// std::invalid_argument for an option without its value.
-std::optional<RecallOptions> parseOptions(int argc, char** argv) {
+const odamot::CommandLineSpec& commandLineSpec() {
+  static const odamot::CommandLineSpec spec = [] {
+    const RecallOptions defaults;
+    std::string counts;
+    for (const int c : defaults.counts) counts += (counts.empty() ? "" : ",") + std::to_string(c);
+    odamot::CommandLineSpec s("odamot-proposal-recall", "odamot-proposal-recall [options]",
+                              "Recall of ground-truth boxes by object proposals (IoU 0.5 and 0.7 against the number "
+                              "of proposals) on the real frames in ../shared/data, per method; prints the "
+                              "docs/results.md table.");
+    s.option("shared", "DIR", "the shared data folder", defaults.shared.string())
+        .option("config", "FILE", "a profile whose `proposals` section sets the methods' parameters", "",
+                "the ProposalParams defaults")
+        .option("methods", "L", "comma-separated: edge_boxes, bing, dense_windows, yolo_heads",
+                joinList(defaults.methods))
+        .option("datasets", "L", "comma-separated: kitti17, tud, cars", "", "all")
+        .option("counts", "L", "comma-separated proposal counts of the table's columns", counts)
+        .option("frame-step", "N", "every N-th frame", std::to_string(defaults.step))
+        .option("dense-upsampled", "0|1", "dense windows: fhog pyramid with the upsampled octave",
+                defaults.dense_upsampled ? "1" : "0")
+        .option("cnn-model", "DIR", "head proposals: the Yolo-Fastest folder (cfg, weights, coco.names, SHA256SUMS)",
+                defaults.cnn_model.string());
+    return s;
+  }();
+  return spec;
+}
+
+// The options; UsageError for a bad one.
+RecallOptions parseOptions(const odamot::CommandLine& cl) {
   RecallOptions o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw std::invalid_argument(arg + " needs a value");
-      return argv[++i];
-    };
-    if (arg == "--shared")
-      o.shared = value();
-    else if (arg == "--config")
-      o.config_path = value();
-    else if (arg == "--methods")
-      o.methods = splitList(value());
-    else if (arg == "--datasets")
-      o.only = splitList(value());
-    else if (arg == "--counts") {
-      o.counts.clear();
-      for (const auto& c : splitList(value())) o.counts.push_back(std::stoi(c));
-    } else if (arg == "--frame-step")
-      o.step = std::stoi(value());
-    else if (arg == "--dense-upsampled")
-      o.dense_upsampled = std::stoi(value()) != 0;
-    else if (arg == "--cnn-model")
-      o.cnn_model = value();
-    else
-      return std::nullopt;
+  o.shared = cl.get("shared");
+  o.config_path = cl.get("config");
+  o.methods = splitList(cl.get("methods"));
+  o.only = splitList(cl.get("datasets"));
+  o.counts.clear();
+  for (const auto& c : splitList(cl.get("counts"))) {
+    char* end = nullptr;
+    const long count = std::strtol(c.c_str(), &end, 10);
+    if (*end != '\0' || count < 1 || count > 1000000) {
+      throw odamot::UsageError("--counts: expected positive integers, got '" + c + "'");
+    }
+    o.counts.push_back(static_cast<int>(count));
   }
+  if (o.counts.empty()) throw odamot::UsageError("--counts: expected at least one count");
+  o.step = cl.integerAtLeast("frame-step", 1);
+  o.dense_upsampled = cl.choice("dense-upsampled", {"0", "1"}) == "1";
+  o.cnn_model = cl.get("cnn-model");
   return o;
 }
 
@@ -324,13 +342,19 @@ int run(const RecallOptions& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  RecallOptions options;
   try {
-    const std::optional<RecallOptions> options = parseOptions(argc, argv);
-    if (!options) {
-      std::cerr << kUsage;
-      return 2;
+    const odamot::CommandLine cl(commandLineSpec(), argc, argv);
+    if (cl.help()) {
+      std::cout << commandLineSpec().usage();
+      return 0;
     }
-    return run(*options);
+    options = parseOptions(cl);
+  } catch (const odamot::UsageError& e) {
+    return odamot::reportUsageError(commandLineSpec(), e);
+  }
+  try {
+    return run(options);
   } catch (const std::exception& e) {
     std::cerr << "odamot-proposal-recall: " << e.what() << "\n";
     return 1;

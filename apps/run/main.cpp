@@ -36,36 +36,50 @@ struct Options {
   std::vector<std::string> overrides;
 };
 
-void usage(std::ostream& os) {
-  os << "usage: odamot-run --source <KITTI image_02/SSSS dir | MOT sequence dir | video> [--config FILE]\n"
-        "                  [--mode odamot|cit|cft|sort] [--out DIR] [--max-frames N] [--corrupt-frames decode|skip]\n"
-        "                  [--set key=value]...\n"
-        "Runs features, flow, tracker and learner in memory; writes <out>/<sequence>.txt (KITTI result\n"
-        "format, or MOTChallenge format for MOT sources) and, when ground truth is found next to the\n"
-        "source, <out>/<sequence>.json with the evaluation (the same as odamot-eval's on these files,\n"
-        "with its --max-frames when given here), printed as a table.\n"
-        "--set overrides one config key, e.g. --set detector.model=car.yaml --set tracker.odamot.seed=2.\n"
-        "--corrupt-frames: a truncated or corrupt image file is processed as decoded (default) or skipped;\n"
-        "either way a warning names it.\n";
+const odamot::CommandLineSpec& commandLineSpec() {
+  static const odamot::CommandLineSpec spec = [] {
+    const Options defaults;
+    odamot::CommandLineSpec s(
+        "odamot-run", "odamot-run --source <KITTI image_02/SSSS dir | MOT sequence dir | video> [options]",
+        "Runs features, flow, tracker and learner in memory; writes <out>/<sequence>.txt (KITTI result format, or "
+        "MOTChallenge format for MOT sources) and, when ground truth is found next to the source, "
+        "<out>/<sequence>.json with the evaluation (the same as odamot-eval's on these files, with its --max-frames "
+        "when given here), printed as a table.");
+    s.required("source", "PATH", "KITTI image_02/SSSS folder, MOT sequence folder or video")
+        .option("config", "FILE", "the pipeline profile", defaults.config)
+        .option("mode", "M", "tracker variant odamot, cit, cft or sort", "", "the profile's")
+        .option("out", "DIR", "where the result files go", defaults.out)
+        .option("max-frames", "N", "stop after N frames (-1: all)", std::to_string(defaults.max_frames))
+        .option("corrupt-frames", "P",
+                "a truncated or corrupt image file is processed as decoded (decode) or "
+                "skipped (skip); either way a warning names it",
+                defaults.corrupt_frames)
+        .repeated("set", "KEY=VALUE", "override one config key, e.g. --set tracker.odamot.seed=2");
+    return s;
+  }();
+  return spec;
 }
 
 Options parse(int argc, char** argv) {
-  const odamot::CommandLine cl(argc, argv, 1,
-                               {"config", "source", "mode", "out", "max-frames", "corrupt-frames", "set"}, {"help"});
-  if (cl.flag("help")) {
-    usage(std::cout);
+  const odamot::CommandLine cl(commandLineSpec(), argc, argv);
+  if (cl.help()) {
+    std::cout << commandLineSpec().usage();
     std::exit(0);
   }
   Options o;
-  o.config = cl.get("config", o.config);
+  o.config = cl.get("config");
   o.source = cl.required("source");
   o.mode = cl.get("mode");
-  o.out = cl.get("out", o.out);
-  o.max_frames = cl.integer("max-frames", o.max_frames);
-  o.corrupt_frames = cl.get("corrupt-frames", o.corrupt_frames);
-  if (o.corrupt_frames != "decode" && o.corrupt_frames != "skip") {
-    throw odamot::ConfigError("--corrupt-frames: expected decode or skip, got '" + o.corrupt_frames + "'");
+  if (!o.mode.empty()) {
+    try {
+      odamot::pipeline::parseMode(o.mode);
+    } catch (const std::invalid_argument& e) {
+      throw odamot::UsageError(std::string("--mode: ") + e.what());
+    }
   }
+  o.out = cl.get("out");
+  o.max_frames = cl.integerAtLeast("max-frames", -1);
+  o.corrupt_frames = cl.choice("corrupt-frames", {"decode", "skip"});
   o.overrides = cl.all("set");
   return o;
 }
@@ -125,8 +139,13 @@ class DamageReporter : public odamot::io::SequenceSource {
 
 int main(int argc, char** argv) {
   using namespace odamot;
+  Options opt;
   try {
-    const Options opt = parse(argc, argv);
+    opt = parse(argc, argv);
+  } catch (const UsageError& e) {
+    return reportUsageError(commandLineSpec(), e);
+  }
+  try {
     pipeline::PipelineParams params = pipeline::PipelineParams::load(opt.config, opt.overrides);
     if (!opt.mode.empty()) params.setMode(pipeline::parseMode(opt.mode));
     cv::setNumThreads(params.runtime.opencv_threads);

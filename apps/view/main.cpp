@@ -42,35 +42,41 @@ namespace fs = std::filesystem;
 using namespace odamot;
 using Clock = std::chrono::steady_clock;
 
-const char* const kUsage = R"(usage: odamot-view [--url URL] [--prefix P] [options]      live, from LCM
-       odamot-view --log FILE --source PATH [options]         a recorded run
-
-Draws each frame's TRACKED boxes (id and score above, a short trail of their
-centres) on its image, and below it one line per node from STATUS (last frame,
-frames/s, input lag, drops, errors). Keys in the window: space pauses and
-resumes, n shows the next frame while paused, q or Esc quits.
-
-  --url URL        LCM URL (default $LCM_DEFAULT_URL, else the nodes' default)
-  --prefix P       the run's channel prefix (default none)
-  --log FILE       an lcm-logger log with the TRACKS (and STATUS) of a run, instead of LCM
-  --source PATH    with --log: the run's input (sequence folder, video), drawn on
-  --trail N        centres kept per track (default 12)
-  --headless       no window: write the pictures to --out
-  --out PATH       FILE.avi: an MJPEG video of the pictures; else a folder of <frame>.png
-  --frames N       stop after N pictures (default: live until q or Ctrl-C; a log to its end)
-  --fps F          pictures per second of a recorded run and of the video (default: the
-                   source's, needed for a folder of images; live: 10 for the video)
-)";
-
-volatile std::sig_atomic_t g_stop = 0;
-void onSignal(int) { g_stop = 1; }
-
 struct Options {
   std::string url, prefix, log, source, out;
   int trail = 12, frames = 0;
   bool headless = false;
   double fps = 0;
 };
+
+const CommandLineSpec& commandLineSpec() {
+  static const CommandLineSpec spec = [] {
+    const Options defaults;
+    CommandLineSpec s("odamot-view",
+                      "odamot-view [--url URL] [--prefix P] [options]      live, from LCM\n"
+                      "       odamot-view --log FILE --source PATH [options]         a recorded run",
+                      "Draws each frame's TRACKED boxes (id and score above, a short trail of their centres) on its "
+                      "image, and below it one line per node from STATUS (last frame, frames/s, input lag, drops, "
+                      "errors). Keys in the window: space pauses and resumes, n shows the next frame while paused, q "
+                      "or Esc quits.");
+    s.option("url", "URL", "LCM URL", "", "$LCM_DEFAULT_URL, else the nodes' default")
+        .option("prefix", "P", "the run's channel prefix")
+        .option("log", "FILE", "an lcm-logger log with the TRACKS (and STATUS) of a run, instead of LCM")
+        .option("source", "PATH", "with --log: the run's input (sequence folder, video), drawn on")
+        .option("trail", "N", "centres kept per track", std::to_string(defaults.trail))
+        .flag("headless", "no window: write the pictures to --out")
+        .option("out", "PATH", "FILE.avi: an MJPEG video of the pictures; else a folder of <frame>.png")
+        .option("frames", "N", "stop after N pictures (0: live until q or Ctrl-C; a log to its end)",
+                std::to_string(defaults.frames))
+        .option("fps", "F", "pictures per second of a recorded run and of the video", numberText(defaults.fps),
+                "0: the source's, needed for a folder of images; live: 10 for the video");
+    return s;
+  }();
+  return spec;
+}
+
+volatile std::sig_atomic_t g_stop = 0;
+void onSignal(int) { g_stop = 1; }
 
 enum class Key { kNone, kPause, kStep, kQuit };
 
@@ -332,10 +338,9 @@ int runRecorded(const Options& o, Output& output, double fps) {
 }
 
 Options parseOptions(int argc, char** argv) {
-  const CommandLine cl(argc, argv, 1, {"url", "prefix", "log", "source", "trail", "out", "frames", "fps"},
-                       {"headless", "help"});
-  if (cl.flag("help")) {
-    std::cout << kUsage;
+  const CommandLine cl(commandLineSpec(), argc, argv);
+  if (cl.help()) {
+    std::cout << commandLineSpec().usage();
     std::exit(0);
   }
   Options o;
@@ -344,16 +349,16 @@ Options parseOptions(int argc, char** argv) {
   o.log = cl.get("log");
   o.source = cl.get("source");
   o.out = cl.get("out");
-  o.trail = cl.integer("trail", o.trail);
-  o.frames = cl.integer("frames", o.frames);
-  o.fps = cl.real("fps", o.fps);
+  o.trail = cl.integerAtLeast("trail", 0);
+  o.frames = cl.integerAtLeast("frames", 0);
+  o.fps = cl.real("fps");
   o.headless = cl.flag("headless");
-  if (o.log.empty() != o.source.empty()) throw std::invalid_argument("--log and --source go together");
-  if (o.headless && o.out.empty()) throw std::invalid_argument("--headless needs --out (FILE.avi or a folder)");
+  if (o.log.empty() != o.source.empty()) throw UsageError("--log and --source go together");
+  if (o.headless && o.out.empty()) throw UsageError("--headless needs --out (FILE.avi or a folder)");
   if (!o.headless && std::getenv("DISPLAY") == nullptr) {
-    throw std::invalid_argument("no display ($DISPLAY is not set): use --headless --out PATH");
+    throw UsageError("no display ($DISPLAY is not set): use --headless --out PATH");
   }
-  if (o.trail < 0 || o.frames < 0 || o.fps < 0) throw std::invalid_argument("--trail, --frames, --fps: expected >= 0");
+  if (o.fps < 0) throw UsageError("--fps: expected >= 0, got '" + cl.get("fps") + "'");
   return o;
 }
 
@@ -363,9 +368,8 @@ int main(int argc, char** argv) {
   Options o;
   try {
     o = parseOptions(argc, argv);
-  } catch (const std::exception& e) {
-    std::cerr << "odamot-view: " << e.what() << "\n\n" << kUsage;
-    return 2;
+  } catch (const UsageError& e) {
+    return reportUsageError(commandLineSpec(), e);
   }
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);

@@ -2,12 +2,8 @@
 // tests. It takes IMAGE(t) through the node base's FrameStage and answers each
 // frame with an ACK on CONTROL, re-ACKing a frame whose image is re-sent.
 //
-// usage: odamot-test-echo-node --url URL [--prefix P] [--name N]
-//                              [--delivery in_order|newest] [--drop-ack FRAME]
-//                              [--work-ms MS]
-//   --drop-ack FRAME  withhold the first ACK of FRAME (a lost message), so the
-//                     player's re-send path is exercised
-//   --work-ms MS      pretend each frame takes MS milliseconds of work
+// --drop-ack withholds the first ACK of a frame (a lost message), so the
+// player's re-send path is exercised; odamot-test-echo-node --help lists the options.
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -15,6 +11,7 @@
 #include <string>
 #include <thread>
 
+#include "odamot/common/command_line.hpp"
 #include "odamot/image_t.hpp"
 #include "odamot/transport.hpp"
 
@@ -22,11 +19,16 @@ namespace {
 
 using odamot::transport::FrameStage;
 
-int usage(const std::string& problem) {
-  std::cerr << "odamot-test-echo-node: " << problem
-            << "\nusage: odamot-test-echo-node --url URL [--prefix P] [--name N] [--delivery in_order|newest]"
-               " [--drop-ack FRAME] [--work-ms MS]\n";
-  return 2;
+odamot::CommandLineSpec commandLineSpec() {
+  odamot::CommandLineSpec s("odamot-test-echo-node", "odamot-test-echo-node --url URL [options]",
+                            "A test stage: answers each IMAGE(t) with an ACK on CONTROL.");
+  s.required("url", "URL", "LCM URL")
+      .option("prefix", "P", "channel name prefix")
+      .option("name", "N", "the node's name", "echo")
+      .option("delivery", "D", "in_order or newest", "in_order")
+      .option("drop-ack", "FRAME", "withhold the first ACK of FRAME (a lost message)", "-1")
+      .option("work-ms", "MS", "pretend each frame takes MS milliseconds of work", "0");
+  return s;
 }
 
 }  // namespace
@@ -37,30 +39,24 @@ int main(int argc, char** argv) {
   std::string name = "echo";
   int drop_ack = -1;
   int work_ms = 0;
+  const odamot::CommandLineSpec spec = commandLineSpec();
   try {
-    for (int i = 1; i < argc; ++i) {
-      const std::string arg = argv[i];
-      if (i + 1 >= argc) {
-        return usage("missing value after " + arg);
-      }
-      const std::string value = argv[++i];
-      if (arg == "--url") {
-        transport.url = value;
-      } else if (arg == "--prefix") {
-        transport.channel_prefix = value;
-      } else if (arg == "--name") {
-        name = value;
-      } else if (arg == "--delivery" && (value == "in_order" || value == "newest")) {
-        inputs.delivery =
-            value == "newest" ? odamot::transport::Delivery::kNewest : odamot::transport::Delivery::kInOrder;
-      } else if (arg == "--drop-ack") {
-        drop_ack = std::stoi(value);
-      } else if (arg == "--work-ms") {
-        work_ms = std::stoi(value);
-      } else {
-        return usage("unknown argument " + arg + " " + value);
-      }
+    const odamot::CommandLine cl(spec, argc, argv);
+    if (cl.help()) {
+      std::cout << spec.usage();
+      return 0;
     }
+    transport.url = cl.required("url");
+    transport.channel_prefix = cl.get("prefix");
+    name = cl.get("name");
+    inputs.delivery = cl.choice("delivery", {"in_order", "newest"}) == "newest" ? odamot::transport::Delivery::kNewest
+                                                                                : odamot::transport::Delivery::kInOrder;
+    drop_ack = cl.integer("drop-ack");
+    work_ms = cl.integerAtLeast("work-ms", 0);
+  } catch (const odamot::UsageError& e) {
+    return odamot::reportUsageError(spec, e);
+  }
+  try {
     odamot::transport::Node node(name, transport);
     using Stage = FrameStage<odamot::image_t>;
     // Headers of processed frames, to re-ACK a re-sent one.

@@ -3,7 +3,7 @@
 // What the four pipeline nodes share around their stage: the command line,
 // the profile, the transport, OpenCV's thread count, and the exit code.
 //
-//   odamot-<node> --config <profile.yaml> [--lcm-url URL] [--prefix P]
+//   odamot-<node> --config <profile.yaml> [--url URL] [--prefix P]
 //                 [--delivery in_order|newest] [--mode M] [--set key=value ...]
 //
 // The profile is the same file odamot-run reads (pipeline::PipelineParams);
@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "odamot/common/command_line.hpp"
 #include "odamot/pipeline/params.hpp"
 #include "odamot/transport/frame_schedule.hpp"
 #include "odamot/transport/node.hpp"
@@ -41,12 +42,12 @@ struct NodeSetup {
   RecordingParams recording;
 };
 
-// Parses the options and loads the profile. Throws ConfigError (bad option,
-// bad profile) with the file, line and key.
-NodeSetup loadNodeSetup(const std::vector<std::string>& args);
+// The options of node odamot-<name>; `what` says what it consumes and produces.
+CommandLineSpec nodeCommandLine(const std::string& name, const std::string& what);
 
-// The usage text of a node; `what` says what it consumes and produces.
-std::string nodeUsage(const std::string& exe, const std::string& what);
+// Loads the profile with the options of nodeCommandLine. Throws UsageError
+// for a bad option, ConfigError for a bad profile (with the file, line and key).
+NodeSetup loadNodeSetup(const CommandLine& options);
 
 // main() of a node: loads the setup, fixes OpenCV's threads, creates the
 // transport::Node named `name`, and runs `body` (which builds its stage and
