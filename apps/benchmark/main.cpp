@@ -35,23 +35,6 @@ namespace {
 namespace fs = std::filesystem;
 using namespace odamot;
 
-const char* const kUsage =
-    "usage: odamot-benchmark [--config FILE]... [--sequences DIR]... [--modes odamot,cit,cft,sort]\n"
-    "                        [--out DIR] [--max-frames N] [--set key=value]...\n"
-    "Runs every mode of --modes (default: all four) of every profile (--config, repeatable; default\n"
-    "config/fast.yaml) on every sequence, scores each run with the evaluator (KITTI devkit rules for\n"
-    "KITTI sequences, MOTChallenge rules for MOT sequences, as odamot-run and odamot-eval do), and writes\n"
-    "  <out>/benchmark.json  one record per profile, sequence and mode with the evaluator's JSON,\n"
-    "  <out>/benchmark.md    the table (MOTA, MOTP, IDF1, HOTA, recall, precision, IDS, FRG, frames/s),\n"
-    "  <out>/<profile>/<mode>/<sequence>.txt and .json  each run's results and evaluation.\n"
-    "The table is also printed. --out defaults to logs/benchmark.\n"
-    "--sequences (repeatable): a KITTI image_02/SSSS folder (with label_02/SSSS.txt), a KITTI split folder\n"
-    "(every sequence with images and labels), a MOTChallenge sequence folder (img1/, gt/gt.txt) or a folder\n"
-    "of them. Default: the real sequences under ../shared ($ODAMOT_SHARED): KITTI tracking training\n"
-    "(0017) and MOT15 (TUD-Campus).\n"
-    "--max-frames N runs and scores the first N frames of each sequence; --set overrides a config key\n"
-    "of every profile (as odamot-run --set).\n";
-
 struct Options {
   std::vector<std::string> configs;
   std::vector<std::string> sequences;
@@ -61,6 +44,32 @@ struct Options {
   std::vector<std::string> overrides;
 };
 
+const CommandLineSpec& commandLineSpec() {
+  static const CommandLineSpec spec = [] {
+    const Options defaults;
+    CommandLineSpec s(
+        "odamot-benchmark", "odamot-benchmark [--config FILE]... [--sequences DIR]... [options]",
+        "Runs every mode of --modes of every profile on every sequence, scores each run with the evaluator (KITTI "
+        "devkit rules for KITTI sequences, MOTChallenge rules for MOT sequences, as odamot-run and odamot-eval do), "
+        "and writes <out>/benchmark.json (one record per profile, sequence and mode with the evaluator's JSON), "
+        "<out>/benchmark.md (the table: MOTA, MOTP, IDF1, HOTA, recall, precision, IDS, FRG, frames/s, also "
+        "printed) and <out>/<profile>/<mode>/<sequence>.txt and .json (each run's results and evaluation).");
+    s.repeated("config", "FILE", "a profile (default: config/fast.yaml)")
+        .repeated("sequences", "DIR",
+                  "a KITTI image_02/SSSS folder (with label_02/SSSS.txt), a KITTI split folder (every sequence with "
+                  "images and labels), a MOTChallenge sequence folder (img1/, gt/gt.txt) or a folder of them "
+                  "(default: the real sequences under ../shared ($ODAMOT_SHARED): KITTI tracking training (0017) and "
+                  "MOT15 (TUD-Campus))")
+        .option("modes", "L", "comma-separated tracker modes", "odamot,cit,cft,sort")
+        .option("out", "DIR", "where the records, the table and the runs go", defaults.out)
+        .option("max-frames", "N", "run and score the first N frames of each sequence (-1: all)",
+                std::to_string(defaults.max_frames))
+        .repeated("set", "KEY=VALUE", "override a config key of every profile (as odamot-run --set)");
+    return s;
+  }();
+  return spec;
+}
+
 std::vector<pipeline::Mode> parseModes(const std::string& list) {
   std::vector<pipeline::Mode> modes;
   std::stringstream in(list);
@@ -69,17 +78,17 @@ std::vector<pipeline::Mode> parseModes(const std::string& list) {
     try {
       modes.push_back(pipeline::parseMode(name));
     } catch (const std::exception&) {
-      throw std::invalid_argument("--modes: unknown mode '" + name + "' (expected odamot, cit, cft or sort)");
+      throw UsageError("--modes: unknown mode '" + name + "' (expected odamot, cit, cft or sort)");
     }
   }
-  if (modes.empty()) throw std::invalid_argument("--modes: no mode given");
+  if (modes.empty()) throw UsageError("--modes: no mode given");
   return modes;
 }
 
 Options parse(int argc, char** argv) {
-  const CommandLine cl(argc, argv, 1, {"config", "sequences", "modes", "out", "max-frames", "set"}, {"help"});
-  if (cl.flag("help")) {
-    std::cout << kUsage;
+  const CommandLine cl(commandLineSpec(), argc, argv);
+  if (cl.help()) {
+    std::cout << commandLineSpec().usage();
     std::exit(0);
   }
   Options o;
@@ -88,19 +97,16 @@ Options parse(int argc, char** argv) {
   for (std::size_t i = 0; i < o.configs.size(); ++i) {
     for (std::size_t k = 0; k < i; ++k) {
       if (fs::path(o.configs[i]).stem() == fs::path(o.configs[k]).stem()) {
-        throw std::invalid_argument("--config: " + o.configs[k] + " and " + o.configs[i] +
-                                    " have the same name; a profile is named by its file's stem");
+        throw UsageError("--config: " + o.configs[k] + " and " + o.configs[i] +
+                         " have the same name; a profile is named by its file's stem");
       }
     }
   }
   o.sequences = cl.all("sequences");
-  o.modes = parseModes(cl.get("modes", "odamot,cit,cft,sort"));
-  o.out = cl.get("out", o.out);
-  o.max_frames = cl.integer("max-frames", o.max_frames);
-  if (o.max_frames == 0 || o.max_frames < -1) {
-    throw std::invalid_argument("--max-frames: expected a positive number of frames, got " +
-                                std::to_string(o.max_frames));
-  }
+  o.modes = parseModes(cl.get("modes"));
+  o.out = cl.get("out");
+  o.max_frames = cl.integerAtLeast("max-frames", -1);
+  if (o.max_frames == 0) throw UsageError("--max-frames: expected a positive number of frames, got 0");
   o.overrides = cl.all("set");
   return o;
 }
@@ -252,9 +258,8 @@ int main(int argc, char** argv) {
   Options options;
   try {
     options = parse(argc, argv);
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "odamot-benchmark: " << e.what() << "\n\n" << kUsage;
-    return 2;
+  } catch (const UsageError& e) {
+    return reportUsageError(commandLineSpec(), e);
   }
   try {
     return run(options);
