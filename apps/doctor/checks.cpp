@@ -142,7 +142,7 @@ Finding checkDisk(const DiskFacts& f) {
   Finding out{"disk",
               Verdict::kOk,
               megabytes(free) + " free for " + f.folder + "; an hour at " + rate + " records " +
-                  megabytes(hour_recorded) + " (TRACKS, MODELS, STATUS) or " + megabytes(hour_all) +
+                  megabytes(hour_recorded) + " (TRACKS, STATUS, MODEL_SNAPSHOTS) or " + megabytes(hour_all) +
                   " (every channel): " + all_fits,
               {}};
   if (free < hour_recorded) {

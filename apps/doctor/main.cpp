@@ -28,6 +28,7 @@
 #include "odamot/io/sequence_source.hpp"
 #include "odamot/module_status_t.hpp"
 #include "odamot/nodes/conversions.hpp"
+#include "odamot/nodes/node_main.hpp"
 #include "odamot/pipeline/stages.hpp"
 #include "odamot/tools/repository.hpp"
 #include "odamot/track_list_t.hpp"
@@ -214,10 +215,13 @@ DiskFacts measureDisk(const fs::path& logs, const MessageSizes& s, double rate) 
   struct statvfs st {};
   if (::statvfs(existing.c_str(), &st) != 0) throw std::runtime_error("cannot stat the file system of " + d.folder);
   d.free_bytes = static_cast<uint64_t>(st.f_bavail) * st.f_frsize;
-  // Six modules report once a second.
-  const int64_t status_per_frame = static_cast<int64_t>(6 * s.status / std::max(1.0, rate));
-  d.recorded_per_frame = s.tracks + s.models + status_per_frame;
-  d.all_per_frame = d.recorded_per_frame + s.image + s.features + s.flow + s.tracks;  // SAMPLES about as TRACKS
+  // Six modules report once a second, the player with every frame; the
+  // learner's MODELS are recorded every recording.model_snapshot_every frames.
+  const int64_t status_per_frame = static_cast<int64_t>(6 * s.status / std::max(1.0, rate)) + s.status;
+  const int snapshot_every = std::max(1, nodes::RecordingParams{}.model_snapshot_every);
+  d.recorded_per_frame = s.tracks + s.models / snapshot_every + status_per_frame;
+  d.all_per_frame =
+      s.tracks + s.models + status_per_frame + s.image + s.features + s.flow + s.tracks;  // SAMPLES about as TRACKS
   return d;
 }
 
