@@ -92,14 +92,14 @@ BENCHMARK(BM_CnnFeatureStage)->Apply(sizesAndThreads);
 }  // namespace
 
 int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 2;
   if (!fs::exists(sharedDir() / kKittiFrame) || !fs::exists(sharedDir() / kMotFrame)) {
     std::cout << "odamot-bench-cnn: skipped, no " << (sharedDir() / kKittiFrame) << " or " << (sharedDir() / kMotFrame)
               << " (set ODAMOT_SHARED)\n";
     return 0;
   }
   cv::setNumThreads(1);
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;
