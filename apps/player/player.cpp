@@ -157,7 +157,10 @@ void Player::printProgress(bool force) {
 Player::Step Player::realtimeStep(int64_t& wait_us) {
   // When the next frame is due: the source's clock, scaled.
   auto due = [&] { return start_us_ + static_cast<int64_t>((next_.header.utime - first_utime_) / params_.speed); };
-  while (have_next_ && monotonicMicros() >= due()) {
+  // One frame per turn, even when several are due: a player behind its
+  // source's clock must still spin between frames, for its heartbeat (STATUS)
+  // and a stop signal.
+  if (have_next_ && monotonicMicros() >= due()) {
     publishFrame(next_);
     have_next_ = feed_.next(next_);
   }

@@ -82,7 +82,7 @@ class Player {
   // One turn of the play loop: publish what is due and say how long to wait
   // (wait_us), or that the feed is done, or that the run failed.
   enum class Step { kWait, kEnd, kFailed };
-  // Real time: every frame whose source time has come.
+  // Real time: the next frame if its source time has come (one per turn).
   Step realtimeStep(int64_t& wait_us);
   // Lockstep and window: frames while the window has room, then re-sends.
   Step windowStep(int64_t& wait_us);

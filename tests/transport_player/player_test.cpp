@@ -1,7 +1,10 @@
 // odamot-player as a real process, paced by a real ACK-ing node over udpm.
 // This test process listens on the same bus and checks what went out.
+#include <signal.h>
+
 #include <chrono>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -50,6 +53,7 @@ class Listener {
       if (s.module == "echo") {
         echo_ = s;
       }
+      if (s.module == "player") player_.push_back(s);
     });
   }
   static TransportParams params() {
@@ -76,11 +80,20 @@ class Listener {
   }
   const std::vector<image_t>& images() const { return images_; }
   const module_status_t& echo() const { return echo_; }
+  // Every STATUS of the player, in arrival order.
+  const std::vector<module_status_t>& player() const { return player_; }
+  // Spins for `duration`, or until `done` holds.
+  void spinFor(
+      milliseconds duration, const std::function<bool()>& done = [] { return false; }) {
+    const int64_t deadline = monotonicMicros() + duration.count() * 1000;
+    while (!done() && monotonicMicros() < deadline) node_.spinOnce(10);
+  }
 
  private:
   Node node_;
   std::vector<image_t> images_;
   module_status_t echo_{};
+  std::vector<module_status_t> player_;
 };
 
 std::vector<std::string> concat(std::vector<std::string> a, const std::vector<std::string>& b) {
@@ -144,6 +157,33 @@ TEST(Player, WindowAndRealtimeModesPlayEveryFrameInOrder) {
       EXPECT_GE(monotonicMicros() - start, 140000);
     }
   }
+}
+
+// A player behind its source's clock (every frame due at once: 1000 frames/s
+// at 1000 x speed, played without end) publishes one frame per turn and spins
+// between them: its STATUS goes on naming the frames it published (the
+// launcher's status line and summary.txt showed frame -1 and 0 frames for a
+// player that had fallen behind real rate), and it stops on SIGINT.
+TEST(Player, BehindItsSourceClockItStillReportsStatusAndStops) {
+  std::vector<cv::Mat> frames;
+  const fs::path sequence = writeKittiSequence(&frames);
+  Listener bus;
+  ChildProcess echo(concat({ODAMOT_ECHO_NODE_EXE}, bus.nodeArgs()));
+  ChildProcess player(concat({ODAMOT_PLAYER_EXE, "--source", sequence.string(), "--mode", "realtime", "--fps", "1000",
+                              "--speed", "1000", "--loop", "0", "--wait-for", "echo", "--quiet"},
+                             bus.nodeArgs()));
+  auto lastFrame = [&] { return bus.player().empty() ? -1 : bus.player().back().header.frame; };
+  bus.spinFor(milliseconds(15000), [&] { return lastFrame() >= 0; });
+  ASSERT_GE(lastFrame(), 0) << "no STATUS of the player names a published frame";
+  const module_status_t first = bus.player().back();
+  EXPECT_EQ(first.state, int8_t{module_status_t::STATE_RUNNING});
+  EXPECT_GT(first.frames_processed, 0);
+  // The next heartbeat (1 s) names a later frame.
+  bus.spinFor(milliseconds(5000), [&] { return lastFrame() > first.header.frame; });
+  EXPECT_GT(lastFrame(), first.header.frame) << "the player's STATUS stopped at frame " << first.header.frame;
+  EXPECT_GT(bus.player().back().frames_processed, first.frames_processed);
+  player.signal(SIGINT);
+  EXPECT_EQ(player.waitExit(milliseconds(5000)), 0) << "the player did not stop on SIGINT";
 }
 
 TEST(Player, ReplaysTheImagesOfAnLcmLog) {
