@@ -231,10 +231,11 @@ TEST(Player, ReplaysTheImagesOfAnLcmLog) {
 }
 
 TEST(Player, BadSourceIsAClearError) {
+  // 30 s: under load average 15 the player took 7 s (0.3 s of CPU) to start and exit.
   ChildProcess player({ODAMOT_PLAYER_EXE, "--source", "/nonexistent/image_02/0001", "--quiet"});
-  EXPECT_EQ(player.waitExit(milliseconds(5000)), 1);
+  EXPECT_EQ(player.waitExit(milliseconds(30000)), 1);
   ChildProcess bad_mode({ODAMOT_PLAYER_EXE, "--source", "x", "--mode", "fast"});
-  EXPECT_EQ(bad_mode.waitExit(milliseconds(5000)), 2);
+  EXPECT_EQ(bad_mode.waitExit(milliseconds(30000)), 2);
 }
 
 }  // namespace
