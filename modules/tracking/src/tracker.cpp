@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "odamot/common/assignment.hpp"
 #include "odamot/common/random.hpp"
 #include "odamot/tracking/detections.hpp"
 #include "random_streams.hpp"
@@ -21,6 +22,7 @@ TrackerParams TrackerParams::fromConfig(const ConfigSection& s) {
   s.read("detection_nms_iou", p.detection_nms_iou, Range<double>{0.0, 1.0});
   s.read("new_target_max_iou", p.new_target_max_iou, Range<double>{0.0, 1.0});
   s.read("lost_threshold", p.lost_threshold, Range<double>{0.0, 1.0});
+  s.read("lost_category_threshold", p.lost_category_threshold, Range<double>{0.0, 1.0});
   s.read("reacquire_threshold", p.reacquire_threshold, Range<double>{0.0, 1.0});
   s.read("reacquire_radius", p.reacquire_radius, Range<double>{0.0, 100.0});
   s.read("reacquire_min_scale", p.reacquire_min_scale, Range<double>{0.0, 1.0});
@@ -37,6 +39,9 @@ TrackerParams TrackerParams::fromConfig(const ConfigSection& s) {
   s.read("near_negative_max_dy", p.near_negative_max_dy, Range<double>{0.0, 100.0});
   s.read("near_negative_attempts", p.near_negative_attempts, Range<int>{1, 1000});
   s.read("hard_negative_fraction", p.hard_negative_fraction, Range<double>{0.0, 1.0});
+  s.read("box_agreement_floor", p.box_agreement_floor, Range<double>{0.0, 1.0});
+  s.read("support_threshold", p.support_threshold, Range<double>{0.0, 1.0});
+  s.read("support_iou", p.support_iou, Range<double>{0.0, 1.0});
   s.read("seed", p.seed, Range<int>{0, 2147483647});
   s.finish();
   return p;
@@ -63,9 +68,10 @@ FrameOutput Tracker::update(const FrameInput& in, const AppearanceScorer& scorer
       std::remove_if(targets_.begin(), targets_.end(), [](const auto& t) { return t->state == TrackState::kEnded; }),
       targets_.end());
   for (auto& t : targets_) t->is_new = false;
-  moveTargets(in, scorer);
-  reacquireLost(in, scorer);
   const std::vector<CategoryScore> proposal_scores = scorer.scoreCategory(in.proposals, in.proposal_components);
+  moveTargets(in, scorer, proposal_scores);
+  supportWithDetections(in, proposal_scores);
+  reacquireLost(in, scorer, proposal_scores);
   detectNewTargets(in, proposal_scores);
   mergeOverlapping();
   verifyWithOwnModels(scorer);
@@ -79,7 +85,26 @@ FrameOutput Tracker::update(const FrameInput& in, const AppearanceScorer& scorer
 // predict with the flow, weigh by the observation likelihood, estimate, and
 // resample when degenerate. The step is split into these calls so that the
 // particles of every target are scored in one batch between predict and weigh.
-void Tracker::moveTargets(const FrameInput& in, const AppearanceScorer& scorer) {
+double boxAgreement(const Box& box, const std::vector<Box>& proposals, const std::vector<double>& probabilities,
+                    double floor) {
+  double best = floor;
+  for (std::size_t j = 0; j < proposals.size(); ++j) {
+    if (probabilities[j] > best) best = std::max(best, probabilities[j] * iou(box, proposals[j]));
+  }
+  return best;
+}
+
+void Tracker::moveTargets(const FrameInput& in, const AppearanceScorer& scorer,
+                          const std::vector<CategoryScore>& proposal_scores) {
+  // Only proposals above the floor can raise a particle's box term.
+  std::vector<Box> agreeing;
+  std::vector<double> agreeing_probability;
+  for (std::size_t j = 0; j < in.proposals.size(); ++j) {
+    if (proposal_scores[j].probability > params_.box_agreement_floor) {
+      agreeing.push_back(in.proposals[j]);
+      agreeing_probability.push_back(proposal_scores[j].probability);
+    }
+  }
   std::vector<Target*> moving;
   std::vector<ScoringRequest> requests;
   for (auto& t : targets_) {
@@ -95,7 +120,9 @@ void Tracker::moveTargets(const FrameInput& in, const AppearanceScorer& scorer) 
     Target& t = *moving[k];
     std::vector<double> likelihood(scores[k].target.size());
     for (std::size_t p = 0; p < likelihood.size(); ++p) {
-      likelihood[p] = observationLikelihood(scores[k].target[p], scores[k].category[p]);
+      likelihood[p] =
+          observationLikelihood(scores[k].target[p], scores[k].category[p]) *
+          boxAgreement(t.filter.particles()[p], agreeing, agreeing_probability, params_.box_agreement_floor);
     }
     t.filter.weigh(likelihood);
     t.box = t.filter.estimate();
@@ -103,14 +130,39 @@ void Tracker::moveTargets(const FrameInput& in, const AppearanceScorer& scorer) 
   }
 }
 
-void Tracker::reacquireLost(const FrameInput& in, const AppearanceScorer& scorer) {
+void Tracker::supportWithDetections(const FrameInput& in, const std::vector<CategoryScore>& proposal_scores) {
+  if (params_.support_iou <= 0) return;
+  std::vector<Target*> tracked;
+  for (auto& t : targets_) {
+    if (t->state == TrackState::kTracked) tracked.push_back(t.get());
+  }
+  const std::vector<Detection> detections =
+      detectionsAbove(in.proposals, proposal_scores, params_.support_threshold, params_.detection_nms_iou);
+  if (tracked.empty() || detections.empty()) return;
+  Eigen::MatrixXd cost(static_cast<Eigen::Index>(tracked.size()), static_cast<Eigen::Index>(detections.size()));
+  for (std::size_t i = 0; i < tracked.size(); ++i) {
+    for (std::size_t j = 0; j < detections.size(); ++j) {
+      cost(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = 1.0 - iou(tracked[i]->box, detections[j].box);
+    }
+  }
+  for (const auto& [i, j] : matchWithGate(cost, 1.0 - params_.support_iou)) {
+    Target& t = *tracked[i];
+    t.box = detections[j].box;
+    t.filter.reset(t.box, in.frame);
+  }
+}
+
+void Tracker::reacquireLost(const FrameInput& in, const AppearanceScorer& scorer,
+                            const std::vector<CategoryScore>& proposal_scores) {
   std::vector<Target*> lost;
   std::vector<ScoringRequest> requests;
   for (auto& t : targets_) {
     if (t->state != TrackState::kLost) continue;
     ScoringRequest r{t->id, t->component, {}};
     const double radius = params_.reacquire_radius * std::max(t->box.w, t->box.h);
-    for (const Box& p : in.proposals) {
+    for (std::size_t j = 0; j < in.proposals.size(); ++j) {
+      const Box& p = in.proposals[j];
+      if (params_.support_iou > 0 && proposal_scores[j].probability <= params_.support_threshold) continue;
       const double scale = p.h / t->box.h;
       if (centreDistance(p, t->box) <= radius && scale > params_.reacquire_min_scale &&
           scale < params_.reacquire_max_scale) {
@@ -195,7 +247,7 @@ void Tracker::verifyWithOwnModels(const AppearanceScorer& scorer) {
     Target& t = *checked[k];
     const double own = scores[k].target[0];
     t.score = observationLikelihood(own, scores[k].category[0]);
-    if (own < params_.lost_threshold) {
+    if (own < params_.lost_threshold || scores[k].category[0] < params_.lost_category_threshold) {
       t.state = TrackState::kLost;
       t.lost_frames = 0;
     } else {

@@ -235,6 +235,78 @@ TEST(Tracker, HardNegativesAreTheCategoryModelsBestWindowsAwayFromTargets) {
   EXPECT_EQ(out.samples[0].negatives, (std::vector<Box>{proposals[10], proposals[9], proposals[8]}));
 }
 
+TEST(BoxAgreement, IsTheBestProbabilityTimesOverlapAboveTheFloor) {
+  const std::vector<Box> proposals = {{0, 0, 10, 10}, {5, 0, 10, 10}, {100, 100, 10, 10}};
+  const std::vector<double> p = {0.5, 0.9, 1.0};
+  // IoU with the first 1, with the second 1/3: max(0.5 * 1, 0.9 / 3) = 0.5.
+  EXPECT_DOUBLE_EQ(boxAgreement({0, 0, 10, 10}, proposals, p, 0.05), 0.5);
+  // IoU with the second 1, with the first 1/3: 0.9.
+  EXPECT_DOUBLE_EQ(boxAgreement({5, 0, 10, 10}, proposals, p, 0.05), 0.9);
+  // Far from every proposal: the floor.
+  EXPECT_DOUBLE_EQ(boxAgreement({300, 0, 10, 10}, proposals, p, 0.05), 0.05);
+  // A floor of 1 is the paper's likelihood: the term is 1 everywhere.
+  EXPECT_DOUBLE_EQ(boxAgreement({0, 0, 10, 10}, proposals, p, 1.0), 1.0);
+}
+
+// Objects move 6 px a frame while the flow says they stand still: the
+// particles lag behind, a matched detection puts the box back on the object.
+TEST(Tracker, DetectionSupportTakesTheDetectorsBox) {
+  auto lastBox = [](double support_iou) {
+    TrackerParams params;
+    params.support_iou = support_iou;
+    Tracker tracker(params);
+    OverlapScorer scorer;
+    const auto still = uniformFlow(0, 0);
+    Box object{20, 40, 40, 80};
+    Box tracked;
+    for (int f = 0; f < 8; ++f) {
+      object.x = 20 + 6 * f;
+      scorer.visible = {object};
+      FrameInput in{f, 640, 240, proposalsFor(scorer.visible, f), f > 0 ? &still : nullptr, {}};
+      const FrameOutput out = tracker.update(in, scorer);
+      EXPECT_EQ(out.tracks.size(), 1u) << "frame " << f;
+      if (!out.tracks.empty()) tracked = out.tracks[0].box;
+    }
+    return iou(tracked, object);
+  };
+  EXPECT_GT(lastBox(0.3), 0.999);
+  EXPECT_LT(lastBox(0.0), 0.99);
+}
+
+// An instance model that accepts everything (one adapted onto the background):
+// only the category model can say the person has gone.
+class OverconfidentTargetScorer : public OverlapScorer {
+ public:
+  std::vector<TargetScores> scoreTargets(const std::vector<ScoringRequest>& requests) const override {
+    std::vector<TargetScores> out = OverlapScorer::scoreTargets(requests);
+    for (auto& s : out) std::fill(s.target.begin(), s.target.end(), 0.99);
+    return out;
+  }
+};
+
+TEST(Tracker, LostCategoryThresholdLosesATargetItsOwnModelStillAccepts) {
+  auto stateAfterLeaving = [](double lost_category_threshold) {
+    TrackerParams params;
+    params.lost_category_threshold = lost_category_threshold;
+    Tracker tracker(params);
+    OverconfidentTargetScorer scorer;
+    const auto flow = uniformFlow(4, 0);
+    Box object{20, 40, 40, 80};
+    TrackState state = TrackState::kEnded;
+    for (int f = 0; f < 7; ++f) {
+      if (f > 0) object.x += 4;
+      scorer.visible.clear();
+      if (f < 5) scorer.visible.push_back(object);  // the person leaves at frame 5
+      FrameInput in{f, 640, 240, proposalsFor(scorer.visible, f), f > 0 ? &flow : nullptr, {}};
+      const FrameOutput out = tracker.update(in, scorer);
+      state = out.tracks.empty() ? TrackState::kEnded : out.tracks[0].state;
+    }
+    return state;
+  };
+  EXPECT_EQ(stateAfterLeaving(0.0), TrackState::kTracked);
+  EXPECT_EQ(stateAfterLeaving(0.3), TrackState::kLost);
+}
+
 TEST(TrackerParams, ReadsEveryKeyOfItsSection) {
   const auto p = TrackerParams::fromConfig(ConfigSection::loadString(R"(odamot:
   reacquire_min_scale: 0.25
@@ -244,6 +316,10 @@ TEST(TrackerParams, ReadsEveryKeyOfItsSection) {
   near_negative_max_dx: 2
   near_negative_max_dy: 0.5
   near_negative_attempts: 20
+  lost_category_threshold: 0.4
+  box_agreement_floor: 0.1
+  support_threshold: 0.35
+  support_iou: 0.45
   particle_filter:
     num_particles: 50
 )")
@@ -255,6 +331,10 @@ TEST(TrackerParams, ReadsEveryKeyOfItsSection) {
   EXPECT_EQ(p.near_negative_max_dx, 2);
   EXPECT_EQ(p.near_negative_max_dy, 0.5);
   EXPECT_EQ(p.near_negative_attempts, 20);
+  EXPECT_EQ(p.lost_category_threshold, 0.4);
+  EXPECT_EQ(p.box_agreement_floor, 0.1);
+  EXPECT_EQ(p.support_threshold, 0.35);
+  EXPECT_EQ(p.support_iou, 0.45);
   EXPECT_EQ(p.particle_filter.num_particles, 50);
   EXPECT_THROW(
       TrackerParams::fromConfig(ConfigSection::loadString("odamot:\n  reacquire_max_scale: 0.5\n").section("odamot")),

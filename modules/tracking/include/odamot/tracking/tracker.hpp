@@ -24,10 +24,17 @@ struct TrackerParams {
   // A tracked target whose own probability at its estimate falls below this
   // is lost (paper §4.3): 0.5 is where its logistic model rejects the window.
   double lost_threshold = 0.5;
+  // ... or whose category probability there falls below this: an instance
+  // model adapted for a few frames can still accept the background a person
+  // has left, the category model does not (0: the paper's test alone).
+  double lost_category_threshold = 0.0;
   // A lost target is re-found by the best proposal within this distance of
   // its last box (in box sizes), of a height between reacquire_min_scale and
   // reacquire_max_scale times its last height (exclusive), whose own
-  // probability exceeds the threshold.
+  // probability exceeds the threshold; with detection support on
+  // (support_iou > 0), only proposals the category model accepts
+  // (probability above support_threshold) are candidates, since the own
+  // model alone, like the head it starts from, cannot tell box sizes apart.
   double reacquire_threshold = 0.5;
   double reacquire_radius = 1.0;
   double reacquire_min_scale = 0.5;
@@ -58,6 +65,24 @@ struct TrackerParams {
   // scores highest away from every tracked target (its would-be false
   // alarms, as in P-N learning); the rest are drawn at random.
   double hard_negative_fraction = 0.5;
+  // The particle likelihood's box term (a departure from paper §4.1, which
+  // scores a window by the linear models alone): a linear head that scores a
+  // box by its centre cell cannot tell box sizes apart, so each particle is
+  // also weighed by how well it agrees with the frame's proposals, the boxes
+  // the detector itself decoded: A(x) = max(box_agreement_floor,
+  // max_j P(x_j | z; w_bar) IoU(x, x_j)). The floor keeps a target whose
+  // detector is silent (occlusion) on its own models; 1 switches the term off.
+  double box_agreement_floor = 1.0;
+  // Detection support (a departure from the paper): after the particle
+  // step, tracked targets and the frame's detections (proposals whose
+  // category probability exceeds support_threshold, after NMS) are matched
+  // one to one (Hungarian on IoU, pairs below support_iou forbidden), and a
+  // matched target takes the detection's box and re-centres its particles on
+  // it. The detector localises better than the particle mean; targets
+  // without a detection go on with their particles and their own models.
+  // support_iou 0 switches it off.
+  double support_threshold = 0.3;
+  double support_iou = 0.0;
   // Seed of every random draw (particles, negatives).
   int seed = 1;
 
@@ -93,6 +118,12 @@ inline double observationLikelihood(double target_probability, double category_p
   return target_probability * category_probability;
 }
 
+// The box term of the particle likelihood (TrackerParams::box_agreement_floor):
+// max(floor, max_j p_j IoU(box, proposals_j)) over the proposals and their
+// category probabilities p_j.
+double boxAgreement(const Box& box, const std::vector<Box>& proposals, const std::vector<double>& probabilities,
+                    double floor);
+
 struct FrameOutput {
   std::vector<TrackedObject> tracks;  // tracked, lost and (in their last frame) ended targets, by id
   std::vector<SampleBoxes> samples;   // by id
@@ -114,8 +145,11 @@ class Tracker {
 
  private:
   struct Target;
-  void moveTargets(const FrameInput& in, const AppearanceScorer& scorer);
-  void reacquireLost(const FrameInput& in, const AppearanceScorer& scorer);
+  void moveTargets(const FrameInput& in, const AppearanceScorer& scorer,
+                   const std::vector<CategoryScore>& proposal_scores);
+  void reacquireLost(const FrameInput& in, const AppearanceScorer& scorer,
+                     const std::vector<CategoryScore>& proposal_scores);
+  void supportWithDetections(const FrameInput& in, const std::vector<CategoryScore>& proposal_scores);
   void detectNewTargets(const FrameInput& in, const std::vector<CategoryScore>& proposal_scores);
   void mergeOverlapping();
   void verifyWithOwnModels(const AppearanceScorer& scorer);
