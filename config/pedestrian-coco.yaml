@@ -62,8 +62,28 @@ flow:
 tracker:
   # The SORT-style baseline (--mode sort): constant velocity, Hungarian on
   # IoU >= 0.3, 3 hits to confirm, 3 frames of coasting (the defaults), on the
-  # heads' person detections with P >= 0.3 after NMS at 0.5, as in
-  # ../shared/design/CNN_FEATURES.md; the probabilities are YOLO's (the
-  # fitted score above), so the threshold means what it means there.
-  sort_detection_threshold: 0.3
+  # heads' person detections with P >= 0.5 after NMS at 0.5. The threshold
+  # was tuned on the first 60 frames of KITTI 0017 (0.3: 48.91, 0.5: 49.35,
+  # 0.7: 39.35 % MOTA), not on TUD-Campus (docs/results.md).
+  sort_detection_threshold: 0.5
   sort_detection_nms_iou: 0.5
+  # ODAMOT, CIT and CFT: the departures from the paper for a detector that
+  # scores a box by its centre cell (docs/architecture.md §3b), all tuned on
+  # the first 60 frames of KITTI 0017 and reported on TUD-Campus
+  # (docs/results.md, "what each default was tuned on").
+  odamot:
+    # Particles also weighed by their best overlap with the proposals.
+    box_agreement_floor: 0.05
+    # A tracked target takes the box of the detection (P > 0.3) it overlaps
+    # by IoU >= 0.5, matched one to one.
+    support_threshold: 0.3
+    support_iou: 0.5
+    # Lost when the category model's P at the estimate falls below 0.5, as
+    # when the own model's does.
+    lost_category_threshold: 0.5
+
+learner:
+  # Eq. (3) with the pre-trained heads counted as 10 instance models, so that
+  # a few early targets cannot pull the category model onto the background:
+  # tuned on the first 60 frames of KITTI 0017 (0: 36.52, 10: 40.00 % MOTA).
+  category_prior_count: 10
