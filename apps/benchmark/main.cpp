@@ -6,6 +6,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -23,10 +24,13 @@
 #include "benchmark.hpp"
 #include "odamot/common/command_line.hpp"
 #include "odamot/common/error.hpp"
+#include "odamot/eval/evaluation.hpp"
+#include "odamot/eval/report.hpp"
 #include "odamot/io/kitti_labels.hpp"
 #include "odamot/io/mot_format.hpp"
 #include "odamot/pipeline/results.hpp"
 #include "odamot/pipeline/sequential_pipeline.hpp"
+#include "odamot/tools/plot_script.hpp"
 #include "odamot/tools/repository.hpp"
 #include "run_evaluation.hpp"
 
@@ -42,6 +46,7 @@ struct Options {
   std::string out = "logs/benchmark";
   int max_frames = -1;
   std::vector<std::string> overrides;
+  std::string plot;  // empty: no figures
 };
 
 const CommandLineSpec& commandLineSpec() {
@@ -64,7 +69,11 @@ const CommandLineSpec& commandLineSpec() {
         .option("out", "DIR", "where the records, the table and the runs go", defaults.out)
         .option("max-frames", "N", "run and score the first N frames of each sequence (-1: all)",
                 std::to_string(defaults.max_frames))
-        .repeated("set", "KEY=VALUE", "override a config key of every profile (as odamot-run --set)");
+        .repeated("set", "KEY=VALUE", "override a config key of every profile (as odamot-run --set)")
+        .option("plot", "DIR",
+                "also write odamot-eval --plot's figures there, one run per profile, mode and rules with its "
+                "sequences side by side (empty: none)",
+                defaults.plot);
     return s;
   }();
   return spec;
@@ -108,7 +117,39 @@ Options parse(int argc, char** argv) {
   o.max_frames = cl.integerAtLeast("max-frames", -1);
   if (o.max_frames == 0) throw UsageError("--max-frames: expected a positive number of frames, got 0");
   o.overrides = cl.all("set");
+  o.plot = cl.get("plot");
   return o;
+}
+
+// The figures of odamot-eval --plot, drawn by the same script: the records of
+// one profile, mode and rules are one run, its sequences side by side (counts
+// under different rules are never summed).
+void drawFigures(const std::string& dir, const std::vector<tools::BenchmarkRecord>& records) {
+  std::vector<std::string> keys;
+  std::vector<eval::MethodScores> runs;
+  for (const auto& r : records) {
+    const std::string key = r.profile + " " + r.mode + " " + eval::conventionName(r.scores.options.convention);
+    auto it = std::find(keys.begin(), keys.end(), key);
+    if (it == keys.end()) {
+      keys.push_back(key);
+      runs.emplace_back();
+      runs.back().method = key;
+      runs.back().options = r.scores.options;
+      it = keys.end() - 1;
+    }
+    auto& run = runs[static_cast<std::size_t>(it - keys.begin())];
+    run.sequences.insert(run.sequences.end(), r.scores.sequences.begin(), r.scores.sequences.end());
+  }
+  fs::create_directories(dir);
+  std::vector<std::string> args = {"eval", "--out", dir};
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    runs[i].combined = eval::combineScores(runs[i].sequences, "combined");
+    std::string name = keys[i];
+    std::replace(name.begin(), name.end(), ' ', '-');
+    args.push_back((fs::path(dir) / (name + ".json")).string());
+    eval::writeJson(args.back(), runs[i]);
+  }
+  tools::runPlotScript(args);
 }
 
 std::string sharedFolder() {
@@ -249,6 +290,7 @@ int run(const Options& o) {
   }
   std::cout << table;
   std::cerr << "odamot-benchmark: records in " << json << ", table in " << markdown << "\n";
+  if (!o.plot.empty()) drawFigures(o.plot, bench.records);
   return 0;
 }
 

@@ -7,7 +7,9 @@ frames laid out as a MOTChallenge sequence (given as a folder of sequences),
 with --max-frames. For every record of benchmark.json, `odamot-eval` is run
 here on the record's result file and ground truth, and its JSON must equal the
 record's "evaluation"; the Markdown table (benchmark.md, and stdout) must show
-the same MOTA, IDF1, HOTA, IDS. Unknown options and bad values must exit 2.
+the same MOTA, IDF1, HOTA, IDS; --plot must write one run file per mode and
+rules with the records' counts, and the figures. Unknown options and bad
+values must exit 2.
 """
 import argparse
 import json
@@ -91,7 +93,7 @@ def main():
     out = args.work / "bench"
     result = run([bench, "--config", args.config_dir / "fast.yaml", "--set", f"detector.model={model}", "--set",
                   "detector.category=car", "--sequences", kitti, "--sequences", mot_root, "--out", out,
-                  "--max-frames", max_frames])
+                  "--max-frames", max_frames, "--plot", out / "plots"])
     table = (out / "benchmark.md").read_text()
     if result.stdout != table:
         sys.exit("FAIL: stdout is not the table of benchmark.md")
@@ -133,6 +135,23 @@ def main():
               f"record = odamot-eval's JSON")
     if found == 0:
         sys.exit("FAIL: no run output a box; the comparison would not exercise the figures")
+
+    # --plot: one run per profile, mode and rules, drawn by odamot-eval --plot's script.
+    plots = out / "plots"
+    for record in records:
+        run_json = plots / f"fast-{record['mode']}-{record['rules']}.json"
+        if not run_json.is_file():
+            sys.exit(f"FAIL: --plot wrote no {run_json}")
+        drawn = json.loads(run_json.read_text())
+        if drawn["combined"]["counts"] != record["evaluation"]["combined"]["counts"]:
+            sys.exit(f"FAIL: {run_json}: its counts differ from the record's")
+    frame_figures = sorted(plots.glob("frames-*.png"))
+    if len(frame_figures) != len(records):
+        sys.exit(f"FAIL: --plot drew {len(frame_figures)} per-frame figures for {len(records)} records")
+    for figure in ("sequences.png", "hota-alpha.png"):
+        if not (plots / figure).stat().st_size > 0:
+            sys.exit(f"FAIL: --plot drew no {figure}")
+    print(f"--plot: {len(frame_figures) + 2} figures in {plots}")
 
 
 if __name__ == "__main__":
