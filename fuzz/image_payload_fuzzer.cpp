@@ -6,7 +6,7 @@
 #include "fuzz_input.hpp"
 #include "odamot/image_t.hpp"
 #include "odamot/io/encoded_image.hpp"
-#include "odamot/nodes/conversions.hpp"
+#include "odamot/nodes/image_codec.hpp"
 #include "odamot/transport/message_codec.hpp"
 #include "odamot/transport/validate.hpp"
 

@@ -14,6 +14,7 @@
 #include "odamot/model_set_t.hpp"
 #include "odamot/module_status_t.hpp"
 #include "odamot/nodes/conversions.hpp"
+#include "odamot/nodes/image_codec.hpp"
 #include "odamot/sample_set_t.hpp"
 #include "odamot/track_list_t.hpp"
 #include "odamot/transport/message_codec.hpp"

@@ -20,6 +20,7 @@
 #include "odamot/control_t.hpp"
 #include "odamot/detector/dpm_import.hpp"
 #include "odamot/detector/model_file.hpp"
+#include "odamot/image_t.hpp"
 #include "odamot/module_status_t.hpp"
 #include "odamot/nodes/conversions.hpp"
 #include "odamot/pipeline/params.hpp"

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "odamot/nodes/conversions.hpp"
+#include "odamot/nodes/image_codec.hpp"
 #include "odamot/nodes/node_main.hpp"
 #include "odamot/pipeline/stages.hpp"
 #include "odamot/transport/frame_stage.hpp"

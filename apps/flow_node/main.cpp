@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "odamot/nodes/conversions.hpp"
+#include "odamot/nodes/image_codec.hpp"
 #include "odamot/nodes/node_main.hpp"
 #include "odamot/pipeline/stages.hpp"
 #include "odamot/transport/frame_stage.hpp"

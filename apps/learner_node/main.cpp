@@ -5,6 +5,7 @@
 // also goes out on MODEL_SNAPSHOTS, the low-rate copy that logs record.
 #include <optional>
 
+#include "odamot/nodes/compatibility.hpp"
 #include "odamot/nodes/conversions.hpp"
 #include "odamot/nodes/node_main.hpp"
 #include "odamot/pipeline/stages.hpp"

@@ -16,43 +16,11 @@
 
 namespace odamot::player {
 
-ImageEncodingParams ImageEncodingParams::fromConfig(const ConfigSection& section) {
-  ImageEncodingParams p;
-  section.read("format", p.format, {"png", "jpeg", "raw"});
-  section.read("png_compression", p.png_compression, Range<int>{0, 9});
-  section.read("jpeg_quality", p.jpeg_quality, Range<int>{1, 100});
-  section.finish();
-  return p;
-}
-
-void encodeImage(const cv::Mat& bgr, const ImageEncodingParams& params, image_t& msg) {
-  msg.width = bgr.cols;
-  msg.height = bgr.rows;
-  if (params.format == "raw") {
-    const cv::Mat packed = bgr.isContinuous() ? bgr : bgr.clone();
-    msg.encoding = image_t::ENCODING_BGR;
-    msg.data.assign(packed.data, packed.data + packed.total() * packed.elemSize());
-  } else {
-    const bool png = params.format == "png";
-    // The RLE strategy: on a KITTI frame (1242x375) at level 1 it encodes in
-    // 50 ms instead of zlib's default 63 ms, for a 2 % smaller file.
-    const std::vector<int> options = png ? std::vector<int>{cv::IMWRITE_PNG_COMPRESSION, params.png_compression,
-                                                            cv::IMWRITE_PNG_STRATEGY, cv::IMWRITE_PNG_STRATEGY_RLE}
-                                         : std::vector<int>{cv::IMWRITE_JPEG_QUALITY, params.jpeg_quality};
-    if (!cv::imencode(png ? ".png" : ".jpg", bgr, msg.data, options)) {
-      throw InputError("cannot encode a " + std::to_string(bgr.cols) + "x" + std::to_string(bgr.rows) + " frame as " +
-                       params.format);
-    }
-    msg.encoding = png ? image_t::ENCODING_PNG : image_t::ENCODING_JPEG;
-  }
-  msg.size = static_cast<int32_t>(msg.data.size());
-}
-
 namespace {
 
 class SequenceFeed : public ImageFeed {
  public:
-  SequenceFeed(std::unique_ptr<io::SequenceSource> source, ImageEncodingParams encoding)
+  SequenceFeed(std::unique_ptr<io::SequenceSource> source, nodes::ImageEncodingParams encoding)
       : source_(std::move(source)), encoding_(std::move(encoding)) {}
 
   const std::string& sequence() const override { return source_->name(); }
@@ -73,13 +41,13 @@ class SequenceFeed : public ImageFeed {
     msg.header.frame = frame.index;
     msg.header.utime = frame.utime;
     if (!frame.damage.empty()) reportDamage(msg.header, frame.damage, false);
-    encodeImage(frame.image, encoding_, msg);
+    nodes::encodeImage(frame.image, encoding_, msg);
     return true;
   }
 
  private:
   std::unique_ptr<io::SequenceSource> source_;
-  ImageEncodingParams encoding_;
+  nodes::ImageEncodingParams encoding_;
 };
 
 // Replays a recorded camera: the image_t messages of one channel, as logged.
@@ -247,7 +215,7 @@ bool isLcmLog(const std::string& path) {
 }
 
 std::unique_ptr<ImageFeed> openImageFeed(const std::string& path, const io::SequenceSourceParams& source,
-                                         const ImageEncodingParams& encoding, const std::string& log_channel) {
+                                         const nodes::ImageEncodingParams& encoding, const std::string& log_channel) {
   if (isLcmLog(path)) {
     return std::make_unique<LogFeed>(path, log_channel, source.max_frames, source.corrupt_frames == "skip");
   }

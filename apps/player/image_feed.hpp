@@ -7,23 +7,9 @@
 #include "odamot/common/config.hpp"
 #include "odamot/image_t.hpp"
 #include "odamot/io/sequence_source.hpp"
+#include "odamot/nodes/image_codec.hpp"
 
 namespace odamot::player {
-
-// How decoded frames are put into image_t (YAML section `encoding`).
-struct ImageEncodingParams {
-  // png (lossless), jpeg (lossy, smaller) or raw (BGR bytes, largest, no codec time).
-  std::string format = "png";
-  // PNG zlib level 0..9; every level is lossless, 1 is the fastest that still compresses.
-  int png_compression = 1;
-  // JPEG quality 1..100.
-  int jpeg_quality = 95;
-
-  static ImageEncodingParams fromConfig(const ConfigSection& section);
-};
-
-// Fills `msg` (all but the header) with `bgr` encoded as `params` says.
-void encodeImage(const cv::Mat& bgr, const ImageEncodingParams& params, image_t& msg);
 
 // Where the player's images come from: a sequence (KITTI, MOTChallenge, image
 // folder, video) encoded per frame, or the image_t messages of an LCM log.
@@ -66,6 +52,6 @@ bool isLcmLog(const std::string& path);
 // An LCM log (isLcmLog) replays its image_t messages on `log_channel`;
 // anything else opens through io::openSequence.
 std::unique_ptr<ImageFeed> openImageFeed(const std::string& path, const io::SequenceSourceParams& source,
-                                         const ImageEncodingParams& encoding, const std::string& log_channel);
+                                         const nodes::ImageEncodingParams& encoding, const std::string& log_channel);
 
 }  // namespace odamot::player

@@ -19,7 +19,7 @@ const odamot::CommandLineSpec& commandLineSpec() {
   static const odamot::CommandLineSpec spec = [] {
     const odamot::player::PlayerParams player;
     const odamot::io::SequenceSourceParams sequence;
-    const odamot::player::ImageEncodingParams encoding;
+    const odamot::nodes::ImageEncodingParams encoding;
     odamot::CommandLineSpec s("odamot-player", "odamot-player --source PATH [options]",
                               "Publishes the images of a sequence on IMAGE, then the end-of-sequence marker. The "
                               "options override the --config file; the defaults below are those without one.");
@@ -76,7 +76,7 @@ struct Options {
   odamot::player::PlayerParams player;
   odamot::transport::TransportParams transport;
   odamot::io::SequenceSourceParams sequence;
-  odamot::player::ImageEncodingParams encoding;
+  odamot::nodes::ImageEncodingParams encoding;
   int loop = 1;
 };
 
@@ -89,7 +89,7 @@ Options parse(const odamot::CommandLine& cl) {
     o.player = odamot::player::PlayerParams::fromConfig(root.section("player", true));
     o.transport = odamot::transport::TransportParams::fromConfig(root.section("transport", true));
     o.sequence = odamot::io::SequenceSourceParams::fromConfig(root.section("source", true));
-    o.encoding = odamot::player::ImageEncodingParams::fromConfig(root.section("encoding", true));
+    o.encoding = odamot::nodes::ImageEncodingParams::fromConfig(root.section("encoding", true));
   }
   o.source = cl.required("source");
   if (cl.flag("quiet")) o.player.progress = false;

@@ -15,6 +15,7 @@
 #include <map>
 #include <optional>
 
+#include "odamot/nodes/compatibility.hpp"
 #include "odamot/nodes/conversions.hpp"
 #include "odamot/nodes/node_main.hpp"
 #include "odamot/pipeline/stages.hpp"

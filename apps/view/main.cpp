@@ -29,6 +29,7 @@
 #include "odamot/io/sequence_source.hpp"
 #include "odamot/module_status_t.hpp"
 #include "odamot/nodes/conversions.hpp"
+#include "odamot/nodes/image_codec.hpp"
 #include "odamot/nodes/track_log.hpp"
 #include "odamot/track_list_t.hpp"
 #include "odamot/transport/channels.hpp"

@@ -5,11 +5,6 @@
 #include <set>
 #include <stdexcept>
 
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
-
-#include "odamot/common/error.hpp"
-#include "odamot/io/encoded_image.hpp"
 #include "odamot/transport/message_codec.hpp"
 
 namespace odamot::nodes {
@@ -328,61 +323,6 @@ pipeline::ModelFrame toModelFrame(const model_set_t& msg) {
     }
   }
   return frame;
-}
-
-void requireCompatible(const pipeline::FeatureFrame& frame, const features::FeaturePooler& pooler) {
-  if (frame.map.kind != pooler.kind() || frame.map.params_hash != pooler.paramsHash()) {
-    throw MessageError("FEATURES of frame " + std::to_string(frame.header.frame) + " hold a '" + frame.map.kind +
-                       "' map with parameters " + transport::detail::hex(static_cast<int64_t>(frame.map.params_hash)) +
-                       ", but this node's profile pools '" + pooler.kind() + "' with " +
-                       transport::detail::hex(static_cast<int64_t>(pooler.paramsHash())) +
-                       " (the features process runs another profile)");
-  }
-}
-
-void requireCompatible(const pipeline::ModelFrame& frame, const features::FeaturePooler& pooler) {
-  auto check = [&](const detector::LinearModel& m, const std::string& which) {
-    if (m.feature_kind != pooler.kind()) {
-      throw MessageError("MODELS of frame " + std::to_string(frame.header.frame) + ": " + which + " is a '" +
-                         m.feature_kind + "' model, this node pools '" + pooler.kind() + "'");
-    }
-    const int dim = pooler.dimension(m.geometry);
-    if (m.weights.size() != dim) {
-      throw MessageError("MODELS of frame " + std::to_string(frame.header.frame) + ": " + which + " has " +
-                         std::to_string(m.weights.size()) + " weights, its " + std::to_string(m.geometry.rows) + " x " +
-                         std::to_string(m.geometry.cols) + " template needs " + std::to_string(dim));
-    }
-  };
-  for (std::size_t c = 0; c < frame.models.category.size(); ++c)
-    check(frame.models.category[c], "component " + std::to_string(c));
-  for (const auto& [id, m] : frame.models.targets) check(m, "target " + std::to_string(id));
-}
-
-cv::Mat decodeImage(const image_t& msg, std::string* damage) {
-  if (damage != nullptr) damage->clear();
-  cv::Mat bgr;
-  switch (msg.encoding) {
-    case image_t::ENCODING_GRAY:
-      cv::cvtColor(cv::Mat(msg.height, msg.width, CV_8UC1, const_cast<uint8_t*>(msg.data.data())), bgr,
-                   cv::COLOR_GRAY2BGR);
-      break;
-    case image_t::ENCODING_BGR:
-      bgr = cv::Mat(msg.height, msg.width, CV_8UC3, const_cast<uint8_t*>(msg.data.data())).clone();
-      break;
-    default: {
-      // Checked before OpenCV sees the bytes: the header's size must be the
-      // message's, and a truncated or corrupt file is named, not decoded silently.
-      const io::EncodedImageInfo info = io::inspectEncodedImage(msg.data.data(), msg.data.size());
-      try {
-        bgr = io::decodeEncodedImage(msg.data.data(), msg.data.size(), info, "field data",
-                                     cv::Size(msg.width, msg.height));
-      } catch (const InputError& e) {
-        throw MessageError(e.what());
-      }
-      if (damage != nullptr) *damage = info.damage;
-    }
-  }
-  return bgr;
 }
 
 }  // namespace odamot::nodes

@@ -10,37 +10,16 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "node_test_frames.hpp"
 #include "odamot/features/fhog.hpp"
 #include "odamot/nodes/conversions.hpp"
 #include "odamot/pipeline/stages.hpp"
 #include "odamot/transport/message_codec.hpp"
-#include "odamot/transport/validate.hpp"
 
 namespace odamot::nodes {
 namespace {
 
 using ::testing::HasSubstr;
-
-// Through the bytes, as a node receives it.
-template <class Msg>
-Msg overTheWire(const Msg& msg) {
-  transport::validate(msg);
-  const std::vector<uint8_t> bytes = transport::encodeMessage(msg);
-  return transport::decodeMessage<Msg>(bytes.data(), bytes.size());
-}
-
-cv::Mat texturedImage(int shift) {
-  cv::Mat image(96, 128, CV_8UC3);
-  cv::RNG rng(7);
-  rng.fill(image, cv::RNG::UNIFORM, 0, 255);
-  cv::GaussianBlur(image, image, cv::Size(7, 7), 2);
-  cv::Mat shifted;
-  const cv::Mat m = (cv::Mat_<double>(2, 3) << 1, 0, shift, 0, 1, 0);
-  cv::warpAffine(image, shifted, m, image.size(), cv::INTER_LINEAR, cv::BORDER_REFLECT);
-  return shifted;
-}
-
-const FrameHeader kHeader{1'200'000, "0042", 12};
 
 void expectSameMap(const features::FeatureMap& a, const features::FeatureMap& b) {
   EXPECT_EQ(a.kind, b.kind);
@@ -247,51 +226,6 @@ TEST(Conversions, ModelsThatCannotTravelAreRefused) {
   msg.category[0].id = 1;
   EXPECT_THAT([&] { toModelFrame(msg); },
               ::testing::ThrowsMessage<transport::MessageError>(HasSubstr("expected the component index 0")));
-}
-
-TEST(Conversions, ImagesDecodeFromEveryEncoding) {
-  const cv::Mat bgr = texturedImage(0);
-  image_t msg;
-  msg.header = toMessage(kHeader);
-  msg.width = bgr.cols;
-  msg.height = bgr.rows;
-  msg.encoding = image_t::ENCODING_PNG;
-  cv::imencode(".png", bgr, msg.data);
-  msg.size = static_cast<int32_t>(msg.data.size());
-  EXPECT_EQ(cv::norm(decodeImage(overTheWire(msg)), bgr, cv::NORM_INF), 0.0);
-
-  msg.encoding = image_t::ENCODING_BGR;
-  msg.data.assign(bgr.data, bgr.data + bgr.total() * 3);
-  msg.size = static_cast<int32_t>(msg.data.size());
-  EXPECT_EQ(cv::norm(decodeImage(overTheWire(msg)), bgr, cv::NORM_INF), 0.0);
-
-  msg.encoding = image_t::ENCODING_PNG;
-  cv::imencode(".png", bgr(cv::Rect(0, 0, 64, 48)), msg.data);
-  msg.size = static_cast<int32_t>(msg.data.size());
-  EXPECT_THAT([&] { decodeImage(msg); },
-              ::testing::ThrowsMessage<transport::MessageError>(HasSubstr("gives 64 x 48, expected")));
-  cv::imencode(".png", bgr, msg.data);
-  msg.data.resize(40);
-  msg.size = 40;
-  EXPECT_THAT([&] { decodeImage(msg); },
-              ::testing::ThrowsMessage<transport::MessageError>(HasSubstr("cannot decode the PNG bytes")));
-}
-
-TEST(Conversions, ATruncatedJpegDecodesAndItsDamageIsReported) {
-  const cv::Mat bgr = texturedImage(0);
-  image_t msg;
-  msg.header = toMessage(kHeader);
-  msg.width = bgr.cols;
-  msg.height = bgr.rows;
-  msg.encoding = image_t::ENCODING_JPEG;
-  cv::imencode(".jpg", bgr, msg.data);
-  std::string damage = "stale";
-  EXPECT_EQ(decodeImage(msg, &damage).size(), bgr.size());
-  EXPECT_EQ(damage, "");
-  msg.data.resize(msg.data.size() / 2);
-  msg.size = static_cast<int32_t>(msg.data.size());
-  EXPECT_EQ(decodeImage(msg, &damage).size(), bgr.size());
-  EXPECT_THAT(damage, HasSubstr("truncated: no EOI marker"));
 }
 
 }  // namespace

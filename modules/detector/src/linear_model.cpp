@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "odamot/common/fingerprint.hpp"
+
 namespace odamot::detector {
 
 double sigmoid(double x) {
@@ -32,8 +34,8 @@ void CategoryModel::validate(const features::FeaturePooler& pooler) const {
                                 pooler.kind() + "'");
   }
   if (feature_params_hash != 0 && feature_params_hash != pooler.paramsHash()) {
-    throw std::invalid_argument(name + " needs feature parameters with hash " + std::to_string(feature_params_hash) +
-                                ", the extractor has " + std::to_string(pooler.paramsHash()));
+    throw std::invalid_argument(name + " needs feature parameters with hash " + hashText(feature_params_hash) +
+                                ", the extractor has " + hashText(pooler.paramsHash()));
   }
   for (size_t c = 0; c < components.size(); ++c) {
     const LinearModel& m = components[c];

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "odamot/common/error.hpp"
+#include "odamot/common/fingerprint.hpp"
 #include "odamot/detector.hpp"
 #include "odamot/features/fhog.hpp"
 #include "odamot_test/shared_data.hpp"
@@ -176,6 +177,18 @@ TEST(ModelFile, CorruptFilesGiveFileLineAndKey) {
   EXPECT_THAT([&] { loadModelFile(path).validate(features::FhogExtractor()); },
               ::testing::ThrowsMessage<std::invalid_argument>(
                   AllOf(HasSubstr("component 1"), HasSubstr("128 weights"), HasSubstr("need 192"))));
+}
+
+TEST(ModelFile, ParametersOfAnotherExtractorAreNamedByTheirHashes) {
+  CategoryModel model = smallModel();
+  const features::FhogExtractor extractor;
+  model.feature_params_hash = extractor.paramsHash() ^ 1;
+  EXPECT_THAT([&] { model.validate(extractor); },
+              ::testing::ThrowsMessage<std::invalid_argument>(
+                  HasSubstr("needs feature parameters with hash " + hashText(model.feature_params_hash) +
+                            ", the extractor has " + hashText(extractor.paramsHash()))));
+  model.feature_params_hash = 0;  // any parameters of the kind
+  model.validate(extractor);
 }
 
 }  // namespace

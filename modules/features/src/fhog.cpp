@@ -391,8 +391,7 @@ int FhogExtractor::dimension(const TemplateGeometry& geometry) const {
 void FhogExtractor::checkMap(const FeatureMap& map) const {
   if (map.kind != kind() || map.params_hash != paramsHash()) {
     throw std::invalid_argument("FhogExtractor::pool: the map is of kind '" + map.kind + "' with params hash " +
-                                std::to_string(map.params_hash) + ", expected 'fhog' with " +
-                                std::to_string(paramsHash()));
+                                hashText(map.params_hash) + ", expected 'fhog' with " + hashText(paramsHash()));
   }
   if (map.levels.empty()) throw std::invalid_argument("FhogExtractor::pool: the map has no levels");
   for (const FeatureLevel& level : map.levels) {

@@ -97,7 +97,7 @@ FeatureMap MiniFvExtractor::computeMap(const cv::Mat& image) const {
 MiniFvIntegral MiniFvExtractor::integrate(const FeatureMap& map) const {
   if (map.kind != kind() || map.params_hash != hash_) {
     throw std::invalid_argument("MiniFvExtractor: the map is of kind '" + map.kind + "' with params hash " +
-                                std::to_string(map.params_hash) + ", expected 'minifv' with " + std::to_string(hash_) +
+                                hashText(map.params_hash) + ", expected 'minifv' with " + hashText(hash_) +
                                 " (computed with another model or step?)");
   }
   if (map.levels.size() != 1) {

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 
+#include "odamot/common/fingerprint.hpp"
 #include "odamot/features.hpp"
 #include "odamot_test/shared_data.hpp"
 
@@ -183,7 +184,9 @@ TEST_F(FhogPooling, RejectsForeignMapsAndBadInput) {
       [&] {
         FhogExtractor(other).pool(map_, {Box{0, 0, 40, 24}}, {3, 5});
       },
-      ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("params hash")));
+      ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("params hash " + hashText(extractor_.paramsHash()) +
+                                                                ", expected 'fhog' with " +
+                                                                hashText(FhogExtractor(other).paramsHash()))));
   EXPECT_THROW(extractor_.pool(map_, {Box{0, 0, 40, 24}}, {0, 5}), std::invalid_argument);
   EXPECT_THROW(extractor_.pool(map_, {Box{0, 0, NAN, 24}}, {3, 5}), std::invalid_argument);
   EXPECT_EQ(extractor_.pool(map_, {}, {3, 5}).rows(), 0);

@@ -6,6 +6,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "minifv_test_support.hpp"
+#include "odamot/common/fingerprint.hpp"
 #include "odamot/features/minifv.hpp"
 #include "odamot/features/quantization.hpp"
 #include "odamot_test/shared_data.hpp"
@@ -147,7 +148,8 @@ TEST_F(MiniFv, RejectsForeignMapsAndNonFiniteBoxes) {
     extractor().pool(other, box);
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_THAT(e.what(), HasSubstr("expected 'minifv' with"));
+    EXPECT_THAT(e.what(), HasSubstr("params hash " + hashText(other.params_hash) + ", expected 'minifv' with " +
+                                    hashText(extractor().paramsHash())));
   }
   other = map;
   other.levels[0].data.pop_back();

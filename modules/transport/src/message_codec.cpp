@@ -1,6 +1,6 @@
 #include "odamot/transport/message_codec.hpp"
 
-#include <cstdio>
+#include "odamot/common/fingerprint.hpp"
 
 namespace odamot::transport::detail {
 
@@ -13,12 +13,6 @@ int64_t readFingerprint(const void* data) {
   return static_cast<int64_t>(v);
 }
 
-std::string hex(int64_t fingerprint) {
-  char text[19];
-  std::snprintf(text, sizeof text, "0x%016llx", static_cast<unsigned long long>(fingerprint));
-  return text;
-}
-
 void checkFingerprint(const void* data, std::size_t size, const char* type_name, int64_t expected) {
   if (size < 8) {
     throw MessageError("payload of " + std::to_string(size) + " bytes is too short for an " + std::string(type_name) +
@@ -26,7 +20,8 @@ void checkFingerprint(const void* data, std::size_t size, const char* type_name,
   }
   const int64_t got = readFingerprint(data);
   if (got != expected) {
-    throw MessageError("fingerprint " + hex(got) + " is not " + type_name + "'s " + hex(expected) +
+    throw MessageError("fingerprint " + hashText(static_cast<uint64_t>(got)) + " is not " + type_name + "'s " +
+                       hashText(static_cast<uint64_t>(expected)) +
                        " (another message type on this channel, or garbage)");
   }
 }

@@ -14,17 +14,16 @@
 //   (only the learner, which keeps its own, uses them).
 // Decoding throws transport::MessageError naming the field for what the
 // node's per-type validation cannot see (duplicate target ids, a component
-// index out of order, a feature kind the node's extractor cannot pool).
+// index out of order). Whether a producer ran this node's profile is checked
+// by compatibility.hpp; images are image_codec.hpp's.
 
 #include <string>
 
 #include <opencv2/core.hpp>
 
-#include "odamot/features/extractor.hpp"
 #include "odamot/features_t.hpp"
 #include "odamot/flow_t.hpp"
 #include "odamot/header_t.hpp"
-#include "odamot/image_t.hpp"
 #include "odamot/model_set_t.hpp"
 #include "odamot/pipeline/frames.hpp"
 #include "odamot/sample_set_t.hpp"
@@ -60,19 +59,5 @@ pipeline::TrackFrame toTrackFrame(const track_list_t& tracks, const sample_set_t
 // of several feature kinds.
 model_set_t toMessage(const pipeline::ModelFrame& frame);
 pipeline::ModelFrame toModelFrame(const model_set_t& msg);
-
-// Throw MessageError unless `pooler` (the node's own, from its profile) can
-// pool this map (same feature kind and parameters), or score with these models
-// (same kind, every model's dimension that of its template geometry): a
-// producer started with another profile.
-void requireCompatible(const pipeline::FeatureFrame& frame, const features::FeaturePooler& pooler);
-void requireCompatible(const pipeline::ModelFrame& frame, const features::FeaturePooler& pooler);
-
-// IMAGE(t) as 8-bit BGR (grey and BGR raw, PNG, JPEG). Throws MessageError for
-// bytes that do not decode, or whose PNG/JPEG header gives another size than
-// the message (checked before decoding). `damage`, when given, receives what
-// io::inspectEncodedImage found wrong with bytes that still decoded (a JPEG
-// cut short decodes with grey rows), else "".
-cv::Mat decodeImage(const image_t& msg, std::string* damage = nullptr);
 
 }  // namespace odamot::nodes

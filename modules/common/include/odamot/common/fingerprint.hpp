@@ -2,6 +2,8 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
+#include <string>
 
 namespace odamot {
 
@@ -26,5 +28,13 @@ class Fingerprint {
  private:
   uint64_t hash_ = 1469598103934665603ull;
 };
+
+// A hash (a Fingerprint, an LCM type fingerprint) as every message and error
+// prints it: 0x and 16 lower-case hex digits, e.g. 0x00000000000000ff.
+inline std::string hashText(uint64_t hash) {
+  char text[19];
+  std::snprintf(text, sizeof text, "0x%016llx", static_cast<unsigned long long>(hash));
+  return text;
+}
 
 }  // namespace odamot

@@ -18,7 +18,6 @@ class MessageError : public std::runtime_error {
 namespace detail {
 // The big-endian fingerprint at the start of an LCM payload (size >= 8).
 int64_t readFingerprint(const void* data);
-std::string hex(int64_t fingerprint);
 // Throws MessageError describing why `data` is not a `type_name` whose
 // fingerprint is `expected` (payload shorter than a fingerprint, or another
 // fingerprint). Returns normally when the fingerprint matches.
