@@ -40,14 +40,21 @@ if(ODAMOT_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
 endif()
 
+# The helpers of tests/support (header-only) and where ../shared is, for the
+# tests and the benchmarks.
+add_library(odamot_shared_data INTERFACE)
+add_library(odamot::shared_data ALIAS odamot_shared_data)
+target_include_directories(odamot_shared_data INTERFACE ${CMAKE_SOURCE_DIR}/tests/support/include)
+get_filename_component(_shared_abs "${ODAMOT_SHARED_DIR}" ABSOLUTE)
+target_compile_definitions(odamot_shared_data INTERFACE ODAMOT_SHARED_DIR="${_shared_abs}")
+
 if(ODAMOT_BUILD_TESTS)
   # Shared helpers for every test binary (e.g. skipping when ../shared is absent).
   add_library(odamot_test_support INTERFACE)
   add_library(odamot::test_support ALIAS odamot_test_support)
-  target_include_directories(odamot_test_support INTERFACE ${CMAKE_SOURCE_DIR}/tests/support/include)
-  get_filename_component(_shared_abs "${ODAMOT_SHARED_DIR}" ABSOLUTE)
-  target_compile_definitions(odamot_test_support INTERFACE ODAMOT_SHARED_DIR="${_shared_abs}"
-                             ODAMOT_SOURCE_DIR="${CMAKE_SOURCE_DIR}" ODAMOT_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  target_link_libraries(odamot_test_support INTERFACE odamot::shared_data)
+  target_compile_definitions(odamot_test_support INTERFACE ODAMOT_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                             ODAMOT_BINARY_DIR="${CMAKE_BINARY_DIR}")
   # gtest's main with a temporary folder per test process (tests/support/src/test_main.cpp).
   add_library(odamot_test_main STATIC ${CMAKE_SOURCE_DIR}/tests/support/src/test_main.cpp)
   target_link_libraries(odamot_test_main PUBLIC GTest::gtest)

@@ -11,15 +11,13 @@
 #include <benchmark/benchmark.h>
 
 #include "odamot/eval.hpp"
+#include "odamot_test/benchmark_support.hpp"
 
 namespace {
 
 using namespace odamot::eval;
 
-std::string sharedDir() {
-  const char* env = std::getenv("ODAMOT_SHARED");
-  return env ? env : ODAMOT_SHARED_DIR;
-}
+std::string sharedDir() { return odamot::benchmarking::sharedDir().string(); }
 
 const GroundTruthSet& kittiGroundTruth() {
   static const GroundTruthSet set = findGroundTruth(sharedDir() + "/data/kitti_tracking/training/label_02",
@@ -65,8 +63,7 @@ void BM_ScoreKitti(benchmark::State& state, const std::string& tracker) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 2;
+  if (!odamot::benchmarking::initializeBenchmarks(argc, argv)) return 2;
   try {
     kittiGroundTruth();
   } catch (const std::exception& e) {
@@ -79,7 +76,5 @@ int main(int argc, char** argv) {
     benchmark::RegisterBenchmark(("ScoreKitti/" + tracker).c_str(), BM_ScoreKitti, tracker)
         ->Unit(benchmark::kMillisecond);
   }
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
+  return odamot::benchmarking::runRegisteredBenchmarks();
 }

@@ -11,36 +11,20 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "odamot/features.hpp"
+#include "odamot_test/benchmark_fhog.hpp"
+#include "odamot_test/benchmark_support.hpp"
 
 namespace {
 
 using odamot::Box;
 using namespace odamot::features;
 
-const cv::Mat& kittiFrame() {
-  static const cv::Mat image = [] {
-    const char* env = std::getenv("ODAMOT_SHARED");
-    const std::string shared = env ? env : ODAMOT_SHARED_DIR;
-    const std::string path = shared + "/data/kitti_car_frames/0001/000010.png";
-    cv::Mat frame = cv::imread(path);
-    if (frame.empty()) {
-      std::cerr << "odamot-bench-fhog: cannot read " << path << "\n";
-      std::exit(2);
-    }
-    return frame;
-  }();
-  return image;
-}
+const cv::Mat& kittiFrame() { return odamot::benchmarking::kittiCarFrame("odamot-bench-fhog"); }
 
-FhogParams params(int levels_per_octave, bool upsampled) {
-  FhogParams p;
-  p.levels_per_octave = levels_per_octave;
-  p.upsampled_octave = upsampled;
-  return p;
-}
+using odamot::benchmarking::fhogParams;
 
 void BM_FhogMap(benchmark::State& state) {
-  const FhogExtractor extractor(params(static_cast<int>(state.range(0)), state.range(1) != 0));
+  const FhogExtractor extractor(fhogParams(static_cast<int>(state.range(0)), state.range(1) != 0));
   size_t levels = 0, bytes = 0;
   for (auto _ : state) {
     FeatureMap map = extractor.computeMap(kittiFrame());
@@ -61,7 +45,7 @@ BENCHMARK(BM_FhogMap)
     ->Unit(benchmark::kMillisecond);
 
 void BM_Quantize(benchmark::State& state) {
-  const FeatureMap map = FhogExtractor(params(10, true)).computeMap(kittiFrame());
+  const FeatureMap map = FhogExtractor(fhogParams(10, true)).computeMap(kittiFrame());
   for (auto _ : state) benchmark::DoNotOptimize(quantize(map));
 }
 BENCHMARK(BM_Quantize)->Unit(benchmark::kMillisecond);
@@ -77,7 +61,7 @@ std::vector<Box> randomBoxes(int count) {
 }
 
 void BM_Pool4000(benchmark::State& state) {
-  const FhogExtractor extractor(params(10, true));
+  const FhogExtractor extractor(fhogParams(10, true));
   const FeatureMap map = extractor.computeMap(kittiFrame());
   const std::vector<Box> boxes = randomBoxes(4000);
   const TemplateGeometry geometry{static_cast<int>(state.range(0)), static_cast<int>(state.range(1))};
@@ -89,7 +73,7 @@ BENCHMARK(BM_Pool4000)->ArgNames({"rows", "cols"})->Args({4, 11})->Args({15, 5})
 // or `filters` of them in one product per level.
 void BM_ScoreDensePyramid(benchmark::State& state) {
   const FeatureMap map =
-      FhogExtractor(params(static_cast<int>(state.range(0)), state.range(1) != 0)).computeMap(kittiFrame());
+      FhogExtractor(fhogParams(static_cast<int>(state.range(0)), state.range(1) != 0)).computeMap(kittiFrame());
   std::vector<GridFilter> filters(static_cast<size_t>(state.range(2)));
   cv::RNG rng(1);
   for (GridFilter& f : filters) {
@@ -111,11 +95,4 @@ BENCHMARK(BM_ScoreDensePyramid)
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  cv::setNumThreads(1);
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 2;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
-}
+int main(int argc, char** argv) { return odamot::benchmarking::runBenchmarks(argc, argv); }

@@ -4,9 +4,7 @@
 # modules are built.
 if(ODAMOT_BUILD_BENCHMARKS)
   odamot_add_app(odamot-bench-perception SOURCES bench_perception.cpp
-    LIBS odamot::features odamot::flow benchmark::benchmark opencv_imgcodecs opencv_imgproc)
-  get_filename_component(_bench_perception_shared "${ODAMOT_SHARED_DIR}" ABSOLUTE)
-  target_compile_definitions(odamot-bench-perception PRIVATE ODAMOT_SHARED_DIR="${_bench_perception_shared}")
+    LIBS odamot::features odamot::flow benchmark::benchmark opencv_imgcodecs opencv_imgproc odamot::shared_data)
   if(TARGET odamot_proposals)
     target_link_libraries(odamot-bench-perception PRIVATE odamot::proposals)
     target_compile_definitions(odamot-bench-perception PRIVATE ODAMOT_BENCH_PROPOSALS=1)

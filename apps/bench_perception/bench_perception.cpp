@@ -25,6 +25,8 @@
 #include "odamot/features/minifv.hpp"
 #include "odamot/features/quantization.hpp"
 #include "odamot/flow.hpp"
+#include "odamot_test/benchmark_fhog.hpp"
+#include "odamot_test/benchmark_support.hpp"
 #ifdef ODAMOT_BENCH_PROPOSALS
 #include "odamot/proposals/bing.hpp"
 #include "odamot/proposals/dense_windows.hpp"
@@ -47,25 +49,14 @@ const cv::Size kFrameSize(1242, 375);
 constexpr int kBoxes = 4000;
 constexpr int kModels = 21;
 
-fs::path sharedDir() {
-  const char* env = std::getenv("ODAMOT_SHARED");
-  return env ? fs::path(env) : fs::path(ODAMOT_SHARED_DIR);
-}
+using odamot::benchmarking::sharedDir;
 
 cv::Mat readImage(const fs::path& path) {
-  cv::Mat image = cv::imread(path.string(), cv::IMREAD_COLOR);
-  if (image.empty()) {
-    std::cerr << "odamot-bench-perception: cannot read " << path << "\n";
-    std::exit(2);
-  }
-  return image;
+  return odamot::benchmarking::readImageOrExit(path, "odamot-bench-perception");
 }
 
 // A KITTI car frame, already 1242x375.
-const cv::Mat& frame() {
-  static const cv::Mat image = readImage(sharedDir() / "data/kitti_car_frames/0001/000010.png");
-  return image;
-}
+const cv::Mat& frame() { return odamot::benchmarking::kittiCarFrame("odamot-bench-perception"); }
 
 // Two consecutive KITTI frames (sequence 0017, 1224x370 JPEG), resized to
 // 1242x375 so that flow runs at the benchmark size on real consecutive motion.
@@ -112,12 +103,7 @@ const MiniFvModel& miniFvModel() {
   return model;
 }
 
-FhogParams fhogParams(int levels_per_octave, bool upsampled) {
-  FhogParams p;
-  p.levels_per_octave = levels_per_octave;
-  p.upsampled_octave = upsampled;
-  return p;
-}
+using odamot::benchmarking::fhogParams;
 
 // --- features ---------------------------------------------------------------
 
@@ -302,8 +288,7 @@ BENCHMARK(BM_FastProfileFrame)
 }  // namespace
 
 int main(int argc, char** argv) {
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 2;
+  if (!odamot::benchmarking::initializeBenchmarks(argc, argv)) return 2;
   for (const char* needed : {"data/kitti_car_frames/0001/000010.png", "data/kitti_tracking/training/image_02/0017",
                              "data/uiuc_cars/TrainImages"}) {
     if (!fs::exists(sharedDir() / needed)) {
@@ -311,8 +296,5 @@ int main(int argc, char** argv) {
       return 0;
     }
   }
-  cv::setNumThreads(1);
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
+  return odamot::benchmarking::runRegisteredBenchmarks();
 }

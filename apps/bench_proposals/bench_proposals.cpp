@@ -15,28 +15,15 @@
 #include "odamot/detector/dpm_import.hpp"
 #include "odamot/features/fhog.hpp"
 #include "odamot/proposals.hpp"
+#include "odamot_test/benchmark_support.hpp"
 
 namespace {
 
 using namespace odamot::proposals;
 
-std::string sharedDir() {
-  const char* env = std::getenv("ODAMOT_SHARED");
-  return env ? env : ODAMOT_SHARED_DIR;
-}
+using odamot::benchmarking::sharedDir;
 
-const cv::Mat& kittiFrame() {
-  static const cv::Mat image = [] {
-    const std::string path = sharedDir() + "/data/kitti_car_frames/0001/000010.png";
-    cv::Mat frame = cv::imread(path);
-    if (frame.empty()) {
-      std::cerr << "odamot-bench-proposals: cannot read " << path << "\n";
-      std::exit(2);
-    }
-    return frame;
-  }();
-  return image;
-}
+const cv::Mat& kittiFrame() { return odamot::benchmarking::kittiCarFrame("odamot-bench-proposals"); }
 
 // The root filters of a DPM and the fhog pyramid of the frame.
 struct DenseSetup {
@@ -46,8 +33,8 @@ struct DenseSetup {
 
 // per_octave 0: the model's own interval (INRIA person 5, VOC car 10).
 DenseSetup denseSetup(bool car, bool upsampled, int per_octave) {
-  const std::string path =
-      car ? sharedDir() + "/models/dpm-voc2007/car.xml" : "/usr/share/doc/opencv-doc/examples/dpm/data/inriaperson.xml";
+  const std::string path = car ? (sharedDir() / "models/dpm-voc2007/car.xml").string()
+                               : "/usr/share/doc/opencv-doc/examples/dpm/data/inriaperson.xml";
   const auto imported = odamot::detector::importDpmModel(path, car ? "car" : "pedestrian");
   DenseSetup s;
   s.filters = odamot::detector::gridFilters(imported.model);
@@ -182,11 +169,4 @@ BENCHMARK(BM_DenseWindows)
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  cv::setNumThreads(1);
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 2;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
-}
+int main(int argc, char** argv) { return odamot::benchmarking::runBenchmarks(argc, argv); }

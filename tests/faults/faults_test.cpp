@@ -14,6 +14,7 @@
 #include "odamot/features_t.hpp"
 #include "odamot/image_t.hpp"
 #include "odamot/transport.hpp"
+#include "odamot_test/messages.hpp"
 #include "odamot_test/pipeline_runs.hpp"
 
 namespace odamot::testing {
@@ -54,19 +55,7 @@ class Bus {
 };
 
 features_t validFeatures(const std::string& sequence, int frame) {
-  features_t f;
-  f.header.sequence = sequence;
-  f.header.frame = frame;
-  f.header.utime = frame * 100000;
-  f.image_width = 480;
-  f.image_height = 160;
-  f.num_proposals = 1;
-  f.boxes = {{10, 20, 30, 40}};
-  f.objectness = {0.5f};
-  f.component = {-1};
-  f.feature_kind = "fhog";
-  f.num_levels = 0;
-  return f;
+  return proposalFeatures(frameHeader(sequence, frame), 480, 160);
 }
 
 TEST(Faults, ANodeFedGarbageKeepsRunningAndCountsEveryBadMessage) {
@@ -86,13 +75,8 @@ TEST(Faults, ANodeFedGarbageKeepsRunningAndCountsEveryBadMessage) {
   for (std::size_t i = 0; i < garbage.size(); ++i) garbage[i] = static_cast<uint8_t>(i * 37 + 11);
   publish(channels::kFeatures, garbage);
   publish(channels::kFlow, {1, 2, 3});
-  image_t image;
-  image.header.sequence = "seqA";
-  image.width = image.height = 1;
-  image.encoding = image_t::ENCODING_GRAY;
-  image.size = 1;
-  image.data = {0};
-  publish(channels::kModels, transport::encodeMessage(image));  // another type's fingerprint
+  // Another type's fingerprint.
+  publish(channels::kModels, transport::encodeMessage(rawImage(frameHeader("seqA", 0), 1, 1, 0)));
   std::vector<uint8_t> truncated = transport::encodeMessage(validFeatures("seqA", 1));
   truncated.resize(truncated.size() - 9);
   publish(channels::kFeatures, truncated);

@@ -14,11 +14,11 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "odamot/common/header.hpp"
 #include "odamot/features_t.hpp"
 #include "odamot/image_t.hpp"
 #include "odamot/process/child_process.hpp"
 #include "odamot/transport.hpp"
+#include "odamot_test/messages.hpp"
 #include "odamot_test/unique_bus.hpp"
 
 namespace odamot::transport {
@@ -89,25 +89,12 @@ class Bus {
   int echo_statuses_ = 0;
 };
 
-header_t frameHeader(int frame) {
-  header_t h;
-  h.sequence = kSequence;
-  h.frame = frame;
-  h.utime = frameTimestampUs(frame, 10.0);
-  return h;
-}
+header_t frameHeader(int frame) { return odamot::testing::frameHeader(kSequence, frame); }
 
 // A raw BGR KITTI-sized frame: 1242 x 375 x 3 = 1.4 MB, the size that the
 // default kernel receive buffer loses (ARCHITECTURE §5).
 image_t kittiSizedImage(int frame) {
-  image_t msg;
-  msg.header = frameHeader(frame);
-  msg.width = 1242;
-  msg.height = 375;
-  msg.encoding = image_t::ENCODING_BGR;
-  msg.size = msg.width * msg.height * 3;
-  msg.data.assign(static_cast<std::size_t>(msg.size), static_cast<uint8_t>(frame));
-  return msg;
+  return odamot::testing::rawImage(frameHeader(frame), 1242, 375, static_cast<uint8_t>(frame), true);
 }
 
 TEST(TransportUdpm, LockstepImagesAreAckedAndTheNodeFinishesAtTheEnd) {

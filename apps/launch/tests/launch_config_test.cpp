@@ -1,10 +1,10 @@
-#include <fstream>
 #include <map>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "launch_config.hpp"
+#include "odamot_test/files.hpp"
 
 namespace odamot::launch {
 namespace {
@@ -16,9 +16,7 @@ const std::map<std::string, std::string> kBuiltins{
     {"root", "/repo"}, {"bin", "/repo/build/bin"}, {"run_dir", "/repo/logs/r1"}, {"url", ""}, {"prefix", ""}};
 
 std::string writeFile(const std::string& name, const std::string& body) {
-  const std::string path = ::testing::TempDir() + "/" + name;
-  std::ofstream(path) << body;
-  return path;
+  return odamot::testing::writeText(odamot::testing::tempFile(name), body);
 }
 
 TEST(LaunchConfig, ShippedProfilesLoadWithTheirVariablesExpanded) {

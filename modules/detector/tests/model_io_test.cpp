@@ -10,6 +10,7 @@
 #include "odamot/common/fingerprint.hpp"
 #include "odamot/detector.hpp"
 #include "odamot/features/fhog.hpp"
+#include "odamot_test/files.hpp"
 #include "odamot_test/shared_data.hpp"
 
 namespace odamot::detector {
@@ -22,20 +23,9 @@ const std::string kPersonModel = "/usr/share/doc/opencv-doc/examples/dpm/data/in
 
 std::string carModelPath() { return (odamot::testing::sharedDir() / "models/dpm-voc2007/car.xml").string(); }
 
-std::string tempPath(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / "odamot_detector_test";
-  std::filesystem::create_directories(dir);
-  return (dir / name).string();
-}
-
-std::string readText(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-void writeText(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
+using odamot::testing::readText;
+using odamot::testing::tempFile;
+using odamot::testing::writeText;
 
 template <class F>
 std::string inputErrorOf(F&& f) {
@@ -81,7 +71,7 @@ TEST(DpmImport, VocCarHasSixComponentsInMirroredPairs) {
 TEST(DpmImport, CorruptOrMismatchedFilesNameTheFileAndNode) {
   if (!std::filesystem::exists(kPersonModel)) GTEST_SKIP() << kPersonModel << " not installed";
   const std::string original = readText(kPersonModel);
-  const std::string path = tempPath("bad_person.xml");
+  const std::string path = tempFile("bad_person.xml");
   auto withEdit = [&](const std::string& from, const std::string& to) {
     std::string text = original;
     const size_t at = text.find(from);
@@ -102,7 +92,7 @@ TEST(DpmImport, CorruptOrMismatchedFilesNameTheFileAndNode) {
   EXPECT_THAT(withEdit("0.068140", ".nan"), HasSubstr("node 'RootFilters[0]': holds a value that is not finite"));
   writeText(path, original.substr(0, original.size() / 2));
   EXPECT_THAT(inputErrorOf([&] { importDpmModel(path, "pedestrian"); }), HasSubstr(path));
-  EXPECT_THAT(inputErrorOf([&] { importDpmModel(tempPath("missing.xml"), "x"); }), HasSubstr("not found"));
+  EXPECT_THAT(inputErrorOf([&] { importDpmModel(tempFile("missing.xml"), "x"); }), HasSubstr("not found"));
 }
 
 CategoryModel smallModel() {
@@ -123,7 +113,7 @@ CategoryModel smallModel() {
 }
 
 TEST(ModelFile, RoundTripIsExact) {
-  const std::string path = tempPath("model.yaml");
+  const std::string path = tempFile("model.yaml");
   saveModelFile(path, smallModel());
   const CategoryModel back = loadModelFile(path);
   const CategoryModel original = smallModel();
@@ -144,7 +134,7 @@ TEST(ModelFile, RoundTripIsExact) {
 TEST(ModelFile, AComponentsLevelRoundTrips) {
   CategoryModel m = smallModel();
   m.components[0].geometry.level = 1;
-  const std::string path = tempPath("levels.yaml");
+  const std::string path = tempFile("levels.yaml");
   saveModelFile(path, m);
   const CategoryModel back = loadModelFile(path);
   EXPECT_EQ(back.components[0].geometry.level, 1);
@@ -154,10 +144,10 @@ TEST(ModelFile, AComponentsLevelRoundTrips) {
 }
 
 TEST(ModelFile, CorruptFilesGiveFileLineAndKey) {
-  const std::string good = tempPath("good.yaml");
+  const std::string good = tempFile("good.yaml");
   saveModelFile(good, smallModel());
   const std::string text = readText(good);
-  const std::string path = tempPath("bad.yaml");
+  const std::string path = tempFile("bad.yaml");
   auto withEdit = [&](const std::string& pattern, const std::string& to) {
     writeText(path, std::regex_replace(text, std::regex(pattern), to, std::regex_constants::format_first_only));
     return inputErrorOf([&] { loadModelFile(path); });
@@ -169,7 +159,7 @@ TEST(ModelFile, CorruptFilesGiveFileLineAndKey) {
               HasSubstr("components[0].weights[0]': not a finite"));
   EXPECT_THAT(withEdit("  category: [^\n]*\n|category: [^\n]*\n", ""), HasSubstr("missing key 'category'"));
   EXPECT_THAT(withEdit("weights: \\[", "weights: {"), HasSubstr(path));
-  EXPECT_THAT(inputErrorOf([&] { loadModelFile(tempPath("nope.yaml")); }), HasSubstr("not found"));
+  EXPECT_THAT(inputErrorOf([&] { loadModelFile(tempFile("nope.yaml")); }), HasSubstr("not found"));
   // Syntactically valid but the wrong size for the features.
   CategoryModel wrong = smallModel();
   wrong.components[1].geometry = {3, 2};

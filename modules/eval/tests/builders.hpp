@@ -2,13 +2,10 @@
 
 // Small hand-made sequences for the evaluator's tests.
 
-#include <filesystem>
-#include <fstream>
 #include <string>
 
-#include <gtest/gtest.h>
-
 #include "odamot/eval.hpp"
+#include "odamot_test/files.hpp"
 
 namespace odamot::eval::testing {
 
@@ -31,20 +28,7 @@ inline ClearMotCounts kittiCar(const SequenceBoxes& gt, const SequenceBoxes& res
   return kittiClearMot(gt, results, KittiClass::Car);
 }
 
-// A new empty folder under the gtest temp dir, named after the running test.
-inline std::filesystem::path freshDir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const auto dir = std::filesystem::path(::testing::TempDir()) / "odamot_eval" /
-                   (std::string(info->test_suite_name()) + "." + info->name());
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
-
-inline std::string writeText(const std::filesystem::path& path, const std::string& text) {
-  std::filesystem::create_directories(path.parent_path());
-  std::ofstream(path, std::ios::binary) << text;
-  return path.string();
-}
+using odamot::testing::freshDir;
+using odamot::testing::writeText;
 
 }  // namespace odamot::eval::testing

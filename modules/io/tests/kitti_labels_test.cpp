@@ -15,7 +15,7 @@
 namespace odamot::io {
 namespace {
 
-using testing::freshTestDir;
+using testing::freshDir;
 using ::testing::HasSubstr;
 using testing::readText;
 using testing::writeText;
@@ -29,7 +29,7 @@ const char* const kGtRow =
     "-0.875495 1.374252 6.816363 0.607547";
 
 TEST(KittiLabels, ReadsAll17ColumnsOfAGroundTruthRow) {
-  const auto rows = readKittiFile(writeText(freshTestDir() / "0000.txt", std::string(kGtRow) + "\n"));
+  const auto rows = readKittiFile(writeText(freshDir() / "0000.txt", std::string(kGtRow) + "\n"));
   ASSERT_EQ(rows.size(), 1u);
   const KittiObject& o = rows[0];
   EXPECT_EQ(o.frame, 3);
@@ -59,7 +59,7 @@ TEST(KittiLabels, AcceptsTrackerDummyValuesTrailingBlanksCrlfAndBlankLines) {
       "3 0 Pedestrian -1.000000 -1 -5.046892 797.70 162.86 888.06 330.08 1.40 0.66 0.90 2.17 1.47 6.17 "
       "-10.000000 0.481789 \r\n"
       "4 -1 DontCare -1 -1 -10 0 0 10 10 -1000 -1000 -1000 -10 -1 -1 -1\n";
-  const auto rows = readKittiFile(writeText(freshTestDir() / "0000.txt", content));
+  const auto rows = readKittiFile(writeText(freshDir() / "0000.txt", content));
   ASSERT_EQ(rows.size(), 3u);
   EXPECT_EQ(rows[0].truncated, -1.0);
   EXPECT_EQ(rows[0].occluded, -1);
@@ -118,7 +118,7 @@ TEST(KittiLabels, WritesDevkitResultRowsWithFixedPrecision) {
 }
 
 TEST(KittiLabels, ResultsRoundTripAndAreByteIdenticalWhenRewritten) {
-  const auto dir = freshTestDir();
+  const auto dir = freshDir();
   std::vector<KittiObject> rows{resultRow(0, 1, 0.5), resultRow(0, 2, 0.25), resultRow(1, 1, 2.0)};
   rows[1].type = "Pedestrian";
   rows[1].occluded = 2;
@@ -139,7 +139,7 @@ TEST(KittiLabels, ResultsRoundTripAndAreByteIdenticalWhenRewritten) {
 }
 
 TEST(KittiLabels, LabelsAreWrittenWith17Columns) {
-  const auto dir = freshTestDir();
+  const auto dir = freshDir();
   KittiObject o = resultRow(5, 3, 0.9);
   writeKittiLabels((dir / "0000.txt").string(), {o});
   const auto back = readKittiFile((dir / "0000.txt").string());
@@ -150,7 +150,7 @@ TEST(KittiLabels, LabelsAreWrittenWith17Columns) {
 }
 
 TEST(KittiLabels, WriterRefusesRowsTheDevkitWouldReject) {
-  const std::string path = (freshTestDir() / "r.txt").string();
+  const std::string path = (freshDir() / "r.txt").string();
   EXPECT_THROW(writeKittiResults(path, {resultRow(0, 1, 0.5), resultRow(0, 1, 0.7)}), std::invalid_argument);
   KittiObject no_score = resultRow(0, 1, 0.5);
   no_score.score.reset();
@@ -201,7 +201,7 @@ TEST(KittiLabels, ReadsEveryRealLabelFile) {
 TEST(KittiLabels, RealTrackerOutputsSurviveARewrite) {
   ODAMOT_REQUIRE_SHARED("data/kitti_tracker_outputs");
   const auto root = odamot::testing::sharedDir() / "data/kitti_tracker_outputs";
-  const auto out_dir = freshTestDir();
+  const auto out_dir = freshDir();
   for (const char* tracker : {"CIWT", "YOLO-SORT", "YOLOX-OC-SORT"}) {
     const auto path = root / tracker / "0001.txt";
     const auto rows = readKittiFile(path.string());

@@ -12,7 +12,7 @@
 namespace odamot::io {
 namespace {
 
-using testing::freshTestDir;
+using testing::freshDir;
 using ::testing::HasSubstr;
 using testing::readText;
 using testing::writeText;
@@ -27,7 +27,7 @@ TEST(MotFormat, ReadsRowsOfEveryLayout) {
       "2, -1, 198, 203, 62.22, 141.19, 42.848\r\n"  // a det row with blanks and CRLF, 7 fields
       "\n"
       "3,4,10.5,20,30,40,1,1,0.75\n";  // MOT16+ gt: class, visibility
-  const auto rows = readMotFile(writeText(freshTestDir() / "gt.txt", content));
+  const auto rows = readMotFile(writeText(freshDir() / "gt.txt", content));
   ASSERT_EQ(rows.size(), 3u);
   EXPECT_EQ(rows[0].frame, 1);
   EXPECT_EQ(rows[0].id, 1);
@@ -53,7 +53,7 @@ TEST(MotFormat, MalformedRowsNameFileLineAndField) {
 }
 
 TEST(MotFormat, ResultsRoundTripWithFixedFormatting) {
-  const auto dir = freshTestDir();
+  const auto dir = freshDir();
   std::vector<MotObject> rows(2);
   rows[0] = {1, 3, {113.84, 274.5, 57.307, 130.05}, 0.5, {}};
   rows[1] = {2, 3, {-4.25, 0, 10, 20}, 1, {}};
@@ -73,7 +73,7 @@ TEST(MotFormat, ResultsRoundTripWithFixedFormatting) {
 }
 
 TEST(MotFormat, ReadsSeqinfo) {
-  const auto path = writeText(freshTestDir() / "seqinfo.ini",
+  const auto path = writeText(freshDir() / "seqinfo.ini",
                               "[Sequence]\r\nname=MOT16-02\nimDir=img1\nframeRate=30\nseqLength=600\n"
                               "imWidth=1920\nimHeight=1080\nimExt=.jpg\n");
   const auto info = readMotSequenceInfo(path);
@@ -87,7 +87,7 @@ TEST(MotFormat, ReadsSeqinfo) {
 }
 
 std::string seqinfoError(const std::string& content) {
-  const auto path = writeText(freshTestDir() / "seqinfo.ini", content);
+  const auto path = writeText(freshDir() / "seqinfo.ini", content);
   try {
     readMotSequenceInfo(path);
   } catch (const InputError& e) {
@@ -145,7 +145,7 @@ TEST(MotFormat, ReadsTheMotmetricsReferencePair) {
   EXPECT_EQ(gt.size(), 359u);  // Recall 0.582173 = 209 / 359 and FN 150 in the reference
   EXPECT_FALSE(test.empty());
   // Writing the tracker output and reading it back keeps every box to 1e-3 px.
-  const auto path = (freshTestDir() / "test.txt").string();
+  const auto path = (freshDir() / "test.txt").string();
   writeMotResults(path, test);
   const auto back = readMotFile(path);
   ASSERT_EQ(back.size(), test.size());

@@ -21,7 +21,7 @@ namespace odamot::io {
 namespace {
 
 namespace fs = std::filesystem;
-using testing::freshTestDir;
+using testing::freshDir;
 using ::testing::HasSubstr;
 using testing::writeText;
 
@@ -59,7 +59,7 @@ std::vector<Frame> readAll(SequenceSource& source) {
 }
 
 TEST(SequenceSource, KittiFolderGivesFramesInOrderWithTimestamps) {
-  const auto root = freshTestDir() / "training";
+  const auto root = freshDir() / "training";
   const auto seq_dir = root / "image_02" / "0004";
   writeFrames(seq_dir, 0, 11);  // 10 .. 11 sort after 9 only numerically
   EXPECT_EQ(detectSourceKind(seq_dir.string()), SourceKind::kKitti);
@@ -89,7 +89,7 @@ TEST(SequenceSource, KittiFolderGivesFramesInOrderWithTimestamps) {
 }
 
 TEST(SequenceSource, ParamsOverrideRateAndLimitFrames) {
-  const auto seq_dir = freshTestDir() / "image_02" / "0000";
+  const auto seq_dir = freshDir() / "image_02" / "0000";
   writeFrames(seq_dir, 0, 5);
   SequenceSourceParams params = SequenceSourceParams::fromConfig(
       ConfigSection::loadString("source:\n  fps: 4\n  max_frames: 3\n").section("source"));
@@ -102,20 +102,20 @@ TEST(SequenceSource, ParamsOverrideRateAndLimitFrames) {
 }
 
 TEST(SequenceSource, GapInFrameNumbersListsTheMissingFrames) {
-  const auto seq_dir = freshTestDir() / "image_02" / "0001";
+  const auto seq_dir = freshDir() / "image_02" / "0001";
   writeFrames(seq_dir, 0, 2);
   writeFrames(seq_dir, 4, 4);
   writeFrames(seq_dir, 8, 9);
   const auto message = errorOf([&] { openKittiSequence(seq_dir.string()); });
   EXPECT_THAT(message, HasSubstr(seq_dir.string() + ": gap in the frame numbers: missing 000003, 000005-000007 "
                                                     "(4 missing)"));
-  const auto late_dir = freshTestDir() / "image_02" / "0002";
+  const auto late_dir = freshDir() / "image_02" / "0002";
   writeFrames(late_dir, 2, 3);
   EXPECT_THAT(errorOf([&] { openKittiSequence(late_dir.string()); }), HasSubstr("missing 000000-000001"));
 }
 
 TEST(SequenceSource, CorruptImageIsNamed) {
-  const auto seq_dir = freshTestDir() / "image_02" / "0000";
+  const auto seq_dir = freshDir() / "image_02" / "0000";
   writeFrames(seq_dir, 0, 3);
   const auto bad = seq_dir / numbered(2, ".png");
   writeText(bad, "\x89PNG\r\n\x1a\n truncated, not a PNG body");
@@ -130,7 +130,7 @@ TEST(SequenceSource, CorruptImageIsNamed) {
 }
 
 TEST(SequenceSource, TruncatedJpegDecodesButNamesTheDamage) {
-  const auto seq_dir = freshTestDir() / "image_02" / "0000";
+  const auto seq_dir = freshDir() / "image_02" / "0000";
   fs::create_directories(seq_dir);
   cv::Mat noise(375, 1242, CV_8UC3);
   cv::randu(noise, 0, 255);
@@ -162,7 +162,7 @@ TEST(SequenceSource, TruncatedJpegDecodesButNamesTheDamage) {
 }
 
 TEST(SequenceSource, InconsistentImageSizeIsNamed) {
-  const auto seq_dir = freshTestDir() / "image_02" / "0000";
+  const auto seq_dir = freshDir() / "image_02" / "0000";
   writeFrames(seq_dir, 0, 2);
   ASSERT_TRUE(cv::imwrite((seq_dir / numbered(1, ".png")).string(), patternImage(1, {33, 24})));
   auto source = openKittiSequence(seq_dir.string());
@@ -173,7 +173,7 @@ TEST(SequenceSource, InconsistentImageSizeIsNamed) {
 }
 
 TEST(SequenceSource, MissingAndEmptyFoldersAreErrors) {
-  const auto dir = freshTestDir();
+  const auto dir = freshDir();
   EXPECT_THAT(errorOf([&] { openKittiSequence((dir / "image_02/0009").string()); }),
               HasSubstr("image_02/0009: image folder not found"));
   EXPECT_THAT(errorOf([&] { openKittiSequence(dir.string(), 9); }), HasSubstr("image_02/0009: image folder not found"));
@@ -186,7 +186,7 @@ TEST(SequenceSource, MissingAndEmptyFoldersAreErrors) {
 }
 
 TEST(SequenceSource, MotFolderUsesSeqinfoAndOneBasedImages) {
-  const auto seq = freshTestDir() / "MOT-X";
+  const auto seq = freshDir() / "MOT-X";
   writeFrames(seq / "img1", 1, 4, ".jpg");
   writeText(seq / "seqinfo.ini",
             "[Sequence]\nname=MOT-X\nimDir=img1\nframeRate=25\nseqLength=4\n"
@@ -218,7 +218,7 @@ TEST(SequenceSource, MotFolderUsesSeqinfoAndOneBasedImages) {
 }
 
 TEST(SequenceSource, NumberedImageFolderNeedsARate) {
-  const auto dir = freshTestDir() / "frames";
+  const auto dir = freshDir() / "frames";
   writeFrames(dir, 1, 3);
   EXPECT_EQ(detectSourceKind(dir.string()), SourceKind::kImageFolder);
   EXPECT_THAT(errorOf([&] { openSequence(dir.string()); }), HasSubstr("no frame rate known"));
@@ -229,7 +229,7 @@ TEST(SequenceSource, NumberedImageFolderNeedsARate) {
 }
 
 TEST(SequenceSource, VideoFileWrittenByTheTest) {
-  const auto path = (freshTestDir() / "clip.avi").string();
+  const auto path = (freshDir() / "clip.avi").string();
   {
     cv::VideoWriter writer(path, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 15.0, cv::Size(64, 48));
     ASSERT_TRUE(writer.isOpened());
@@ -246,7 +246,7 @@ TEST(SequenceSource, VideoFileWrittenByTheTest) {
   EXPECT_EQ(frames[6].utime, frameTimestampUs(6, 15.0));
   EXPECT_NEAR(frames[6].image.at<cv::Vec3b>(10, 10)[0], 180, 8);  // JPEG-compressed blue level of frame 6
 
-  const auto garbage = writeText(freshTestDir() / "broken.avi", "RIFF not really a video");
+  const auto garbage = writeText(freshDir() / "broken.avi", "RIFF not really a video");
   EXPECT_THAT(errorOf([&] { openVideoFile(garbage); }), HasSubstr("broken.avi"));
 }
 

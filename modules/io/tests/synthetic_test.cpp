@@ -16,7 +16,7 @@ namespace odamot::io {
 namespace {
 
 namespace fs = std::filesystem;
-using testing::freshTestDir;
+using testing::freshDir;
 using testing::readText;
 
 SyntheticSceneParams smallScene(int seed) {
@@ -29,7 +29,7 @@ SyntheticSceneParams smallScene(int seed) {
 }
 
 TEST(Synthetic, SameSeedGivesByteIdenticalFilesWhateverTheThreadCount) {
-  const auto dir = freshTestDir();
+  const auto dir = freshDir();
   SyntheticSceneParams one_thread = smallScene(7), three_threads = smallScene(7);
   one_thread.threads = 1;
   three_threads.threads = 3;
@@ -52,7 +52,7 @@ TEST(Synthetic, SameSeedGivesByteIdenticalFilesWhateverTheThreadCount) {
 }
 
 TEST(Synthetic, WrittenSequenceReadsBackAsKitti) {
-  const auto dir = freshTestDir();
+  const auto dir = freshDir();
   SyntheticSceneParams p = smallScene(3);
   p.sequence = 12;
   const auto out = generateSyntheticSequence(p, dir.string());

@@ -13,30 +13,16 @@
 #include "odamot/track_list_t.hpp"
 #include "odamot/transport/message_codec.hpp"
 #include "odamot/transport/validate.hpp"
+#include "odamot_test/messages.hpp"
 
 namespace odamot::transport {
 namespace {
 
 using ::testing::HasSubstr;
 
-header_t frameHeader(const std::string& sequence, int frame) {
-  header_t h;
-  h.sequence = sequence;
-  h.frame = frame;
-  h.utime = frame * 100000;
-  return h;
-}
+using odamot::testing::frameHeader;
 
-image_t grayImage(int width, int height) {
-  image_t msg;
-  msg.header = frameHeader("0017", 3);
-  msg.width = width;
-  msg.height = height;
-  msg.encoding = image_t::ENCODING_GRAY;
-  msg.size = width * height;
-  msg.data.assign(static_cast<std::size_t>(msg.size), 7);
-  return msg;
-}
+image_t grayImage(int width, int height) { return odamot::testing::rawImage(frameHeader("0017", 3), width, height); }
 
 features_t smallFeatures() {
   features_t msg;
@@ -181,17 +167,8 @@ TEST(Validate, FeaturesMustBeFiniteAndConsistent) {
 }
 
 TEST(Validate, FlowTracksAndModels) {
-  flow_t flow;
-  flow.header = frameHeader("s", 5);
+  flow_t flow = odamot::testing::smallFlow(frameHeader("s", 5));
   flow.previous_frame = 3;
-  flow.image_width = 16;
-  flow.image_height = 16;
-  flow.step = 8;
-  flow.rows = 2;
-  flow.cols = 2;
-  flow.scale = 1.0f / 64;
-  flow.size = 8;
-  flow.data.assign(8, 0);
   EXPECT_THAT(validationError(flow), HasSubstr("previous_frame: expected 4 or -1"));
   flow.previous_frame = 4;
   EXPECT_EQ(validationError(flow), "");

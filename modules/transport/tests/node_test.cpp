@@ -11,6 +11,7 @@
 #include "odamot/image_t.hpp"
 #include "odamot/model_set_t.hpp"
 #include "odamot/transport.hpp"
+#include "odamot_test/messages.hpp"
 
 namespace odamot::transport {
 namespace {
@@ -27,46 +28,17 @@ TransportParams memqParams() {
   return p;
 }
 
-header_t header(const std::string& sequence, int frame) {
-  header_t h;
-  h.sequence = sequence;
-  h.frame = frame;
-  h.utime = frame * 100000;
-  return h;
-}
+using odamot::testing::frameHeader;
 
 features_t features(const std::string& sequence, int frame) {
-  features_t msg;
-  msg.header = header(sequence, frame);
-  msg.image_width = 32;
-  msg.image_height = 16;
-  msg.num_proposals = 1;
-  msg.boxes = {{1, 1, 4, 4}};
-  msg.objectness = {0.5f};
-  msg.component = {-1};
-  msg.feature_kind = "fhog";
-  msg.num_levels = 0;
-  return msg;
+  return odamot::testing::proposalFeatures(frameHeader(sequence, frame));
 }
 
-flow_t flow(const std::string& sequence, int frame) {
-  flow_t msg;
-  msg.header = header(sequence, frame);
-  msg.previous_frame = frame - 1;
-  msg.image_width = 32;
-  msg.image_height = 16;
-  msg.step = 16;
-  msg.rows = 1;
-  msg.cols = 2;
-  msg.scale = 1.0f / 64;
-  msg.size = 4;
-  msg.data = {1, 2, 3, 4};
-  return msg;
-}
+flow_t flow(const std::string& sequence, int frame) { return odamot::testing::smallFlow(frameHeader(sequence, frame)); }
 
 model_set_t models(const std::string& sequence, int frame) {
   model_set_t msg;
-  msg.header = header(sequence, frame);
+  msg.header = frameHeader(sequence, frame);
   msg.feature_kind = "fhog";
   msg.num_components = 0;
   msg.category_count = 0;
@@ -91,14 +63,7 @@ TEST(Node, BadMessagesAreCountedAndReportedAndTheNodeGoesOn) {
   node.publish(channels::kFeatures, features("0017", 0));
   const std::vector<uint8_t> garbage{0xde, 0xad, 0xbe, 0xef, 0, 1, 2, 3, 4, 5, 6, 7, 8};
   node.publishRaw(channels::kFeatures, garbage.data(), garbage.size());
-  image_t image;
-  image.header = header("0017", 1);
-  image.width = 1;
-  image.height = 1;
-  image.encoding = image_t::ENCODING_GRAY;
-  image.size = 1;
-  image.data = {0};
-  node.publish(channels::kFeatures, image);
+  node.publish(channels::kFeatures, odamot::testing::rawImage(frameHeader("0017", 1), 1, 1, 0));
   const std::vector<uint8_t> whole = encodeMessage(features("0017", 1));
   node.publishRaw(channels::kFeatures, whole.data(), whole.size() / 2);
   features_t nan = features("0017", 1);
@@ -182,7 +147,7 @@ TEST(FrameStage, HandsOverCompleteFramesInOrderAndFinishesAtTheEnd) {
   node.publish(channels::kFlow, flow("s", 0));
   node.publish(channels::kFlow, flow("s", 0));
   node.publish(channels::kModels, models("s", 0));
-  node.sendEndOfSequence(header("s", 1));
+  node.sendEndOfSequence(frameHeader("s", 1));
   EXPECT_EQ(node.run(), 0);
   EXPECT_THAT(seen, ElementsAre("0", "1m0"));
   EXPECT_EQ(node.state(), int8_t{module_status_t::STATE_FINISHED});
@@ -201,7 +166,7 @@ TEST(FrameStage, GivesUpIncompleteFramesAfterTheEndTimeout) {
   node.publish(channels::kFeatures, features("s", 0));
   node.publish(channels::kFlow, flow("s", 0));
   node.publish(channels::kFeatures, features("s", 1));  // FLOW(1) and MODELS(0) never come
-  node.sendEndOfSequence(header("s", 1));
+  node.sendEndOfSequence(frameHeader("s", 1));
   EXPECT_EQ(node.run(), 0);
   EXPECT_THAT(seen, ElementsAre(0));
   EXPECT_EQ(node.counters().frames_dropped, 1);
@@ -220,7 +185,7 @@ TEST(FrameStage, ProcessingErrorsAreCountedPerFrame) {
   for (int t = 0; t < 3; ++t) {
     node.publish(channels::kFeatures, features("s", t));
   }
-  node.sendEndOfSequence(header("s", 2));
+  node.sendEndOfSequence(frameHeader("s", 2));
   EXPECT_EQ(node.run(), 0);
   EXPECT_THAT(seen, ElementsAre(0, 2));
   EXPECT_EQ(node.counters().errors, 1);
@@ -233,8 +198,8 @@ TEST(Node, AcksCarryTheFrameAndTheSender) {
   node.onAck([&](const control_t& c) { acks.push_back(c.sender + ":" + std::to_string(c.header.frame)); });
   int ends = 0;
   node.onEndOfSequence([&](const header_t& last) { ends += last.frame; });
-  node.sendAck(header("s", 4));
-  node.sendEndOfSequence(header("s", 9));
+  node.sendAck(frameHeader("s", 4));
+  node.sendEndOfSequence(frameHeader("s", 9));
   spinUntil(node, [&] { return !acks.empty() && ends > 0; });
   EXPECT_THAT(acks, ElementsAre("learner:4"));
   EXPECT_EQ(ends, 9);

@@ -22,6 +22,12 @@ inline std::filesystem::path freshDir() {
   return dir;
 }
 
+// `name` in this test process's temporary folder (its own; the test main
+// removes it at exit), for tests that need several files side by side.
+inline std::string tempFile(const std::string& name) {
+  return (std::filesystem::path(::testing::TempDir()) / name).string();
+}
+
 // Writes `text` to `path` (creating its folder) byte for byte; returns the path.
 inline std::string writeText(const std::filesystem::path& path, const std::string& text) {
   if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "odamot/features_t.hpp"
+#include "odamot/flow_t.hpp"
 #include "odamot/header_t.hpp"
 #include "odamot/image_t.hpp"
 #include "odamot/track_list_t.hpp"
@@ -48,6 +49,22 @@ inline features_t proposalFeatures(const header_t& header, int width = 32, int h
   msg.component = {-1};
   msg.feature_kind = "fhog";
   msg.num_levels = 0;
+  return msg;
+}
+
+// FLOW of a 32 x 16 image from the frame before: a 1 x 2 grid of 16-pixel blocks.
+inline flow_t smallFlow(const header_t& header) {
+  flow_t msg;
+  msg.header = header;
+  msg.previous_frame = header.frame - 1;
+  msg.image_width = 32;
+  msg.image_height = 16;
+  msg.step = 16;
+  msg.rows = 1;
+  msg.cols = 2;
+  msg.scale = 1.0f / 64;
+  msg.size = 4;
+  msg.data = {1, 2, 3, 4};
   return msg;
 }
 
