@@ -2,8 +2,12 @@
 
 // Small hand-made sequences for the evaluator's tests.
 
+#include <functional>
 #include <string>
 
+#include <gtest/gtest.h>
+
+#include "odamot/common/error.hpp"
 #include "odamot/eval.hpp"
 #include "odamot_test/files.hpp"
 
@@ -26,6 +30,18 @@ inline void put(SequenceBoxes& s, int frame, int id, const std::string& type, do
 
 inline ClearMotCounts kittiCar(const SequenceBoxes& gt, const SequenceBoxes& results) {
   return kittiClearMot(gt, results, KittiClass::Car);
+}
+
+// Expects `load` to throw an InputError whose message holds `where` (file:line) and `what`.
+inline void expectError(const std::function<void()>& load, const std::string& where, const std::string& what) {
+  try {
+    load();
+    FAIL() << "expected an InputError at " << where;
+  } catch (const InputError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find(where), std::string::npos) << msg;
+    EXPECT_NE(msg.find(what), std::string::npos) << msg;
+  }
 }
 
 using odamot::testing::freshDir;

@@ -12,6 +12,7 @@
 namespace odamot::eval {
 namespace {
 
+using testing::expectError;
 using testing::freshDir;
 using testing::writeText;
 
@@ -20,17 +21,6 @@ const SequenceRange kRange{"0000", 0, 3};
 std::string row(int frame, int id, const std::string& type, const std::string& box, bool score = true) {
   return std::to_string(frame) + " " + std::to_string(id) + " " + type + " 0 0 -10 " + box +
          " -1 -1 -1 -1000 -1000 -1000 -10" + (score ? " 0.9" : "") + "\n";
-}
-
-void expectError(const std::function<void()>& load, const std::string& where, const std::string& what) {
-  try {
-    load();
-    FAIL() << "expected an InputError at " << where;
-  } catch (const InputError& e) {
-    const std::string msg = e.what();
-    EXPECT_NE(msg.find(where), std::string::npos) << msg;
-    EXPECT_NE(msg.find(what), std::string::npos) << msg;
-  }
 }
 
 TEST(KittiLoading, KeepsTheClassItsNeighbourAndDontCareBySubstring) {

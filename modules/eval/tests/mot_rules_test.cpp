@@ -13,6 +13,7 @@
 namespace odamot::eval {
 namespace {
 
+using testing::expectError;
 using testing::freshDir;
 using testing::writeText;
 
@@ -84,17 +85,6 @@ TEST(MotRules, TheAssignmentDecidesWhichBoxADistractorTakes) {
   EXPECT_EQ(c.tp, 1);
   EXPECT_EQ(c.fp, 0);
   EXPECT_EQ(clearOf(gt, results, Convention::Mot15).fp, 1);  // no preprocessing: 7 takes the pedestrian
-}
-
-void expectError(const std::function<void()>& load, const std::string& where, const std::string& what) {
-  try {
-    load();
-    FAIL() << "expected an InputError at " << where;
-  } catch (const InputError& e) {
-    const std::string msg = e.what();
-    EXPECT_NE(msg.find(where), std::string::npos) << msg;
-    EXPECT_NE(msg.find(what), std::string::npos) << msg;
-  }
 }
 
 TEST(MotRules, LoadsClassesAndMarksAndRefusesWhatTrackEvalRefuses) {

@@ -182,37 +182,21 @@ int Node::restartCount() {
 
 void Node::onIdle(std::function<void()> hook) { idle_hooks_.push_back(std::move(hook)); }
 
-void Node::sendAck(const header_t& frame) {
+void Node::sendControl(int8_t kind, const header_t& header) {
   control_t msg;
-  msg.header = frame;
-  msg.kind = control_t::KIND_ACK;
+  msg.header = header;
+  msg.kind = kind;
   msg.sender = name_;
   publish(channels::kControl, msg);
 }
 
-void Node::sendEndOfSequence(const header_t& last_frame) {
-  control_t msg;
-  msg.header = last_frame;
-  msg.kind = control_t::KIND_END_OF_SEQUENCE;
-  msg.sender = name_;
-  publish(channels::kControl, msg);
-}
+void Node::sendAck(const header_t& frame) { sendControl(control_t::KIND_ACK, frame); }
 
-void Node::sendFrameSkipped(const header_t& frame) {
-  control_t msg;
-  msg.header = frame;
-  msg.kind = control_t::KIND_FRAME_SKIPPED;
-  msg.sender = name_;
-  publish(channels::kControl, msg);
-}
+void Node::sendEndOfSequence(const header_t& last_frame) { sendControl(control_t::KIND_END_OF_SEQUENCE, last_frame); }
 
-void Node::sendResend(const header_t& frame) {
-  control_t msg;
-  msg.header = frame;
-  msg.kind = control_t::KIND_RESEND;
-  msg.sender = name_;
-  publish(channels::kControl, msg);
-}
+void Node::sendFrameSkipped(const header_t& frame) { sendControl(control_t::KIND_FRAME_SKIPPED, frame); }
+
+void Node::sendResend(const header_t& frame) { sendControl(control_t::KIND_RESEND, frame); }
 
 void Node::frameDone(const header_t& frame, double processing_ms, double input_lag_ms) {
   last_frame_ = frame;

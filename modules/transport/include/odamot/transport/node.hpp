@@ -149,6 +149,8 @@ class Node {
 
   void subscribeRaw(std::string_view base, int queue_capacity, const char* type_name, RawHandler handler);
   void subscribeControl();
+  // Publishes a control_t of `kind` from this node on CONTROL.
+  void sendControl(int8_t kind, const header_t& header);
   void checkSequence(const header_t& header);
   void onControl(const control_t& msg);
   // Runs `body`, turning any exception into a reported error about `channel`.
