@@ -6,8 +6,12 @@ namespace odamot {
 
 // A small deterministic generator (SplitMix64 seeding, xoshiro256** stream)
 // whose draws are identical on every platform and standard library, unlike
-// std::normal_distribution. Streams are derived from (seed, key...) so each
-// target and frame has its own, independent of processing order.
+// std::normal_distribution: integer arithmetic, and for normal() IEEE 754
+// double operations only (+, -, *, /, sqrt; its logarithm is a fixed
+// polynomial, no C library call). Reference draws are pinned in
+// modules/common/tests/random_test.cpp. Streams are derived from (seed,
+// key...) so each target and frame has its own, independent of processing
+// order.
 class Rng {
  public:
   explicit Rng(uint64_t seed);
@@ -19,7 +23,7 @@ class Rng {
   double uniform();
   // Uniform integer in [0, n); n > 0.
   uint64_t below(uint64_t n);
-  // Standard normal (Box-Muller, both halves used).
+  // Standard normal (Marsaglia's polar method, both halves used).
   double normal();
 
  private:
