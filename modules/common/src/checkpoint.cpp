@@ -77,54 +77,28 @@ void CheckpointWriter::raw(const void* data, std::size_t size) {
   payload_.insert(payload_.end(), p, p + size);
 }
 
-void CheckpointWriter::u8(uint8_t value) {
-  tag(kU8);
-  payload_.push_back(value);
-}
-
-void CheckpointWriter::i32(int32_t value) {
-  tag(kI32);
+template <class T>
+void CheckpointWriter::scalar(uint8_t t, T value) {
+  tag(t);
   appendLittleEndian(payload_, value);
 }
 
-void CheckpointWriter::i64(int64_t value) {
-  tag(kI64);
-  appendLittleEndian(payload_, value);
-}
-
-void CheckpointWriter::u64(uint64_t value) {
-  tag(kU64);
-  appendLittleEndian(payload_, value);
-}
-
-void CheckpointWriter::f64(double value) {
-  tag(kF64);
-  appendLittleEndian(payload_, value);
-}
-
-void CheckpointWriter::str(const std::string& value) {
-  tag(kString);
-  appendLittleEndian(payload_, static_cast<uint64_t>(value.size()));
-  raw(value.data(), value.size());
-}
-
-void CheckpointWriter::f64s(const double* values, std::size_t count) {
-  tag(kF64s);
+template <class T>
+void CheckpointWriter::array(uint8_t t, const T* values, std::size_t count) {
+  tag(t);
   appendLittleEndian(payload_, static_cast<uint64_t>(count));
-  raw(values, count * sizeof(double));
+  raw(values, count * sizeof(T));
 }
 
-void CheckpointWriter::i32s(const std::vector<int32_t>& values) {
-  tag(kI32s);
-  appendLittleEndian(payload_, static_cast<uint64_t>(values.size()));
-  raw(values.data(), values.size() * sizeof(int32_t));
-}
-
-void CheckpointWriter::bytes(const std::vector<uint8_t>& values) {
-  tag(kBytes);
-  appendLittleEndian(payload_, static_cast<uint64_t>(values.size()));
-  raw(values.data(), values.size());
-}
+void CheckpointWriter::u8(uint8_t value) { scalar(kU8, value); }
+void CheckpointWriter::i32(int32_t value) { scalar(kI32, value); }
+void CheckpointWriter::i64(int64_t value) { scalar(kI64, value); }
+void CheckpointWriter::u64(uint64_t value) { scalar(kU64, value); }
+void CheckpointWriter::f64(double value) { scalar(kF64, value); }
+void CheckpointWriter::str(const std::string& value) { array(kString, value.data(), value.size()); }
+void CheckpointWriter::f64s(const double* values, std::size_t count) { array(kF64s, values, count); }
+void CheckpointWriter::i32s(const std::vector<int32_t>& values) { array(kI32s, values.data(), values.size()); }
+void CheckpointWriter::bytes(const std::vector<uint8_t>& values) { array(kBytes, values.data(), values.size()); }
 
 CheckpointReader::CheckpointReader(std::vector<uint8_t> payload, std::string origin, std::size_t file_offset)
     : payload_(std::move(payload)), origin_(std::move(origin)), file_offset_(file_offset) {}
@@ -163,19 +137,32 @@ uint64_t CheckpointReader::count(std::size_t element_size, const char* field) {
   return n;
 }
 
-uint8_t CheckpointReader::u8(const char* field) {
-  expectTag(kU8, field);
-  uint8_t v = 0;
+template <class T>
+T CheckpointReader::scalar(uint8_t t, const char* field) {
+  expectTag(t, field);
+  T v{};
   raw(&v, sizeof v, field);
   return v;
 }
 
-int32_t CheckpointReader::i32(const char* field) {
-  expectTag(kI32, field);
-  int32_t v = 0;
-  raw(&v, sizeof v, field);
+template <class Container>
+Container CheckpointReader::array(uint8_t t, const char* field) {
+  expectTag(t, field);
+  using Element = typename Container::value_type;
+  Container v(count(sizeof(Element), field), Element{});
+  raw(v.data(), v.size() * sizeof(Element), field);
   return v;
 }
+
+uint8_t CheckpointReader::u8(const char* field) { return scalar<uint8_t>(kU8, field); }
+int32_t CheckpointReader::i32(const char* field) { return scalar<int32_t>(kI32, field); }
+int64_t CheckpointReader::i64(const char* field) { return scalar<int64_t>(kI64, field); }
+uint64_t CheckpointReader::u64(const char* field) { return scalar<uint64_t>(kU64, field); }
+double CheckpointReader::f64(const char* field) { return scalar<double>(kF64, field); }
+std::string CheckpointReader::str(const char* field) { return array<std::string>(kString, field); }
+std::vector<double> CheckpointReader::f64s(const char* field) { return array<std::vector<double>>(kF64s, field); }
+std::vector<int32_t> CheckpointReader::i32s(const char* field) { return array<std::vector<int32_t>>(kI32s, field); }
+std::vector<uint8_t> CheckpointReader::bytes(const char* field) { return array<std::vector<uint8_t>>(kBytes, field); }
 
 int32_t CheckpointReader::i32(const char* field, int32_t min, int32_t max) {
   const int32_t v = i32(field);
@@ -183,55 +170,6 @@ int32_t CheckpointReader::i32(const char* field, int32_t min, int32_t max) {
     pos_ -= sizeof(int32_t) + 1;
     fail(field, "expected " + std::to_string(min) + ".." + std::to_string(max) + ", got " + std::to_string(v));
   }
-  return v;
-}
-
-int64_t CheckpointReader::i64(const char* field) {
-  expectTag(kI64, field);
-  int64_t v = 0;
-  raw(&v, sizeof v, field);
-  return v;
-}
-
-uint64_t CheckpointReader::u64(const char* field) {
-  expectTag(kU64, field);
-  uint64_t v = 0;
-  raw(&v, sizeof v, field);
-  return v;
-}
-
-double CheckpointReader::f64(const char* field) {
-  expectTag(kF64, field);
-  double v = 0;
-  raw(&v, sizeof v, field);
-  return v;
-}
-
-std::string CheckpointReader::str(const char* field) {
-  expectTag(kString, field);
-  std::string v(count(1, field), '\0');
-  raw(v.data(), v.size(), field);
-  return v;
-}
-
-std::vector<double> CheckpointReader::f64s(const char* field) {
-  expectTag(kF64s, field);
-  std::vector<double> v(count(sizeof(double), field));
-  raw(v.data(), v.size() * sizeof(double), field);
-  return v;
-}
-
-std::vector<int32_t> CheckpointReader::i32s(const char* field) {
-  expectTag(kI32s, field);
-  std::vector<int32_t> v(count(sizeof(int32_t), field));
-  raw(v.data(), v.size() * sizeof(int32_t), field);
-  return v;
-}
-
-std::vector<uint8_t> CheckpointReader::bytes(const char* field) {
-  expectTag(kBytes, field);
-  std::vector<uint8_t> v(count(1, field));
-  raw(v.data(), v.size(), field);
   return v;
 }
 

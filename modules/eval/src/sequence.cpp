@@ -50,10 +50,4 @@ void SequenceBoxes::requireUniqueIds() const {
   }
 }
 
-std::size_t SequenceBoxes::numBoxes() const {
-  std::size_t n = 0;
-  for (const auto& f : frames) n += f.size();
-  return n;
-}
-
 }  // namespace odamot::eval

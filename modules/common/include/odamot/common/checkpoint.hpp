@@ -62,6 +62,11 @@ class CheckpointWriter {
  private:
   void tag(uint8_t t);
   void raw(const void* data, std::size_t size);
+  // A tagged value; a tagged u64 count and `count` elements.
+  template <class T>
+  void scalar(uint8_t t, T value);
+  template <class T>
+  void array(uint8_t t, const T* values, std::size_t count);
   std::vector<uint8_t> payload_;
 };
 
@@ -95,6 +100,11 @@ class CheckpointReader {
   void expectTag(uint8_t t, const char* field);
   void raw(void* out, std::size_t size, const char* field);
   uint64_t count(std::size_t element_size, const char* field);
+  // The read counterparts of CheckpointWriter::scalar and ::array.
+  template <class T>
+  T scalar(uint8_t t, const char* field);
+  template <class Container>
+  Container array(uint8_t t, const char* field);
 
   std::vector<uint8_t> payload_;
   std::string origin_;

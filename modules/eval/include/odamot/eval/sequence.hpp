@@ -50,8 +50,6 @@ struct SequenceBoxes {
   // Throws InputError naming source:record when an id appears twice in a frame
   // (a result file with a duplicate (frame, id) is invalid).
   void requireUniqueIds() const;
-
-  std::size_t numBoxes() const;
 };
 
 }  // namespace odamot::eval
