@@ -6,7 +6,7 @@
 // the class logits of an anchor are linear models w . f(cell) + b over one
 // cell (features::CnnPooler); ODAMOT's score of a component combines them
 // linearly, so that P = sigmoid(w . phi + b) as the paper's learner needs
-// (Eq. 1-3 act on w). Why the combination and the template below were chosen
+// (Eq. (1)-(3) act on w). Why the combination and the template below were chosen
 // is in docs/architecture.md ("ConvNet features").
 
 #include <array>
