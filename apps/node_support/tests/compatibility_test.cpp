@@ -30,9 +30,9 @@ TEST(Compatibility, FeaturesOfAnotherExtractorAreRefusedNamingBothHashes) {
 }
 
 TEST(Compatibility, ModelsThatDoNotFitTheTemplatesAreRefused) {
-  pipeline::ModelFrame frame = pipeline::initialModels(pipeline::PipelineParams{}, "0042");
-  frame.header = kHeader;
   const features::FhogExtractor extractor;
+  pipeline::ModelFrame frame = pipeline::initialModels(pipeline::PipelineParams{}, extractor, "0042");
+  frame.header = kHeader;
   requireCompatible(frame, extractor);
   pipeline::ModelFrame other_kind = frame;
   other_kind.models.category[0].feature_kind = "minifv";

@@ -12,6 +12,7 @@
 
 #include "node_test_frames.hpp"
 #include "odamot/features/fhog.hpp"
+#include "odamot/nodes/compatibility.hpp"
 #include "odamot/nodes/conversions.hpp"
 #include "odamot/pipeline/stages.hpp"
 #include "odamot/transport/message_codec.hpp"

@@ -4,7 +4,7 @@
 // profile: the same feature kind and parameters, models that fit its
 // templates.
 
-#include "odamot/features/pooler.hpp"
+#include "odamot/features/extractor.hpp"
 #include "odamot/pipeline/frames.hpp"
 
 namespace odamot::nodes {
