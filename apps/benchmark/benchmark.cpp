@@ -1,13 +1,13 @@
 #include "benchmark.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
 
 #include "odamot/common/error.hpp"
+#include "odamot/common/json_text.hpp"
 #include "odamot/io/kitti_labels.hpp"
 
 namespace odamot::tools {
@@ -44,31 +44,6 @@ BenchmarkSequence motSequence(const fs::path& dir) {
   const fs::path folder = dir.lexically_normal();
   return {(folder.has_filename() ? folder : folder.parent_path()).filename().string(), dir.string(),
           io::SourceKind::kMot, gt.string()};
-}
-
-std::string jsonString(const std::string& s) {
-  std::string out = "\"";
-  for (char ch : s) {
-    if (ch == '"' || ch == '\\') {
-      out += '\\';
-      out += ch;
-    } else if (static_cast<unsigned char>(ch) < 0x20) {
-      char esc[8];
-      std::snprintf(esc, sizeof esc, "\\u%04x", ch);
-      out += esc;
-    } else {
-      out += ch;
-    }
-  }
-  return out + "\"";
-}
-
-// Shortest text that reads back to the same double; null for NaN and infinities.
-std::string jsonNumber(double v) {
-  if (!std::isfinite(v)) return "null";
-  char buf[64];
-  const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
-  return ec == std::errc() ? std::string(buf, end) : "null";
 }
 
 // `text` with `indent` after every newline but a final one.

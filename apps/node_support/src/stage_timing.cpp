@@ -9,6 +9,7 @@
 #include <lcm/lcm-cpp.hpp>
 
 #include "odamot/common/error.hpp"
+#include "odamot/common/json_text.hpp"
 #include "odamot/features_t.hpp"
 #include "odamot/flow_t.hpp"
 #include "odamot/image_t.hpp"
@@ -164,22 +165,6 @@ std::string formatRunTiming(const RunTiming& timing) {
 }
 
 std::string runTimingJson(const RunTiming& timing) {
-  auto quoted = [](const std::string& text) {
-    std::string q = "\"";
-    for (char c : text) {
-      if (c == '"' || c == '\\') {
-        q += '\\';
-        q += c;
-      } else if (static_cast<unsigned char>(c) < 0x20) {
-        char esc[8];
-        std::snprintf(esc, sizeof esc, "\\u%04x", c);
-        q += esc;
-      } else {
-        q += c;
-      }
-    }
-    return q + "\"";
-  };
   char number[64];
   auto num = [&](double v) {
     std::snprintf(number, sizeof number, "%.3f", v);
@@ -188,14 +173,14 @@ std::string runTimingJson(const RunTiming& timing) {
   std::string out = "{\n  \"channels\": {";
   const char* sep = "";
   for (const auto& [channel, size] : timing.channels) {
-    out += sep + std::string("\n    ") + quoted(channel) + ": {\"frames\": " + std::to_string(size.frames) +
+    out += sep + std::string("\n    ") + jsonString(channel) + ": {\"frames\": " + std::to_string(size.frames) +
            ", \"mean_bytes\": " + num(size.mean_bytes) + ", \"max_bytes\": " + std::to_string(size.max_bytes) + "}";
     sep = ",";
   }
   out += "\n  },\n  \"stages\": {";
   sep = "";
   for (const StageLatency& s : timing.stages) {
-    out += sep + std::string("\n    ") + quoted(s.stage) + ": {\"frames\": " + std::to_string(s.frames) +
+    out += sep + std::string("\n    ") + jsonString(s.stage) + ": {\"frames\": " + std::to_string(s.frames) +
            ", \"mean_ms\": " + num(s.mean_ms) + ", \"p50_ms\": " + num(s.p50_ms) + ", \"p95_ms\": " + num(s.p95_ms) +
            ", \"max_ms\": " + num(s.max_ms) + "}";
     sep = ",";
@@ -203,10 +188,10 @@ std::string runTimingJson(const RunTiming& timing) {
   out += "\n  },\n  \"modules\": {";
   sep = "";
   for (const auto& [module, c] : timing.modules) {
-    out += sep + std::string("\n    ") + quoted(module) +
+    out += sep + std::string("\n    ") + jsonString(module) +
            ": {\"frames_processed\": " + std::to_string(c.frames_processed) +
            ", \"frames_dropped\": " + std::to_string(c.frames_dropped) + ", \"errors\": " + std::to_string(c.errors) +
-           ", \"last_error\": " + quoted(c.last_error) + "}";
+           ", \"last_error\": " + jsonString(c.last_error) + "}";
     sep = ",";
   }
   return out + "\n  }\n}\n";

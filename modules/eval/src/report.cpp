@@ -1,7 +1,6 @@
 #include "odamot/eval/report.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -12,6 +11,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "odamot/common/error.hpp"
+#include "odamot/common/json_text.hpp"
 
 namespace odamot::eval {
 namespace {
@@ -84,31 +84,6 @@ Fields figureFields(const Figures& f) {
           {"idf1", f.identity.idf1},
           {"idp", f.identity.idp},
           {"idr", f.identity.idr}};
-}
-
-// Shortest text that reads back to the same double; null for NaN and infinities.
-std::string jsonNumber(double v) {
-  if (!std::isfinite(v)) return "null";
-  char buf[64];
-  const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
-  return ec == std::errc() ? std::string(buf, end) : "null";
-}
-
-std::string jsonString(const std::string& s) {
-  std::string out = "\"";
-  for (char ch : s) {
-    if (ch == '"' || ch == '\\') {
-      out += '\\';
-      out += ch;
-    } else if (static_cast<unsigned char>(ch) < 0x20) {
-      char esc[8];
-      std::snprintf(esc, sizeof esc, "\\u%04x", ch);
-      out += esc;
-    } else {
-      out += ch;
-    }
-  }
-  return out + "\"";
 }
 
 std::string jsonObject(const Fields& fields, const std::string& indent) {

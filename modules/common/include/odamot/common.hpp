@@ -9,5 +9,6 @@
 #include "odamot/common/error.hpp"
 #include "odamot/common/fingerprint.hpp"
 #include "odamot/common/header.hpp"
+#include "odamot/common/json_text.hpp"
 #include "odamot/common/random.hpp"
 #include "odamot/common/sha256.hpp"
