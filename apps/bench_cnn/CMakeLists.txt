@@ -4,8 +4,6 @@
 # its FEATURES and MODELS message sizes (docs/benchmarks.md).
 if(ODAMOT_BUILD_BENCHMARKS)
   odamot_add_app(odamot-bench-cnn SOURCES bench_cnn.cpp
-    LIBS odamot::pipeline odamot::node_support benchmark::benchmark opencv_imgcodecs)
-  get_filename_component(_bench_cnn_shared "${ODAMOT_SHARED_DIR}" ABSOLUTE)
-  target_compile_definitions(odamot-bench-cnn PRIVATE ODAMOT_SHARED_DIR="${_bench_cnn_shared}"
-                                                      ODAMOT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+    LIBS odamot::pipeline odamot::node_support benchmark::benchmark opencv_imgcodecs odamot::shared_data)
+  target_compile_definitions(odamot-bench-cnn PRIVATE ODAMOT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 endif()

@@ -10,7 +10,6 @@
 // cv::setNumThreads. CPU time is the process's (every OpenCV thread), wall
 // time is per frame. Counters: the encoded FEATURES and MODELS sizes.
 
-#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -23,16 +22,14 @@
 #include "odamot/nodes/conversions.hpp"
 #include "odamot/pipeline/params.hpp"
 #include "odamot/pipeline/stages.hpp"
+#include "odamot_test/benchmark_support.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 using namespace odamot;
 
-fs::path sharedDir() {
-  if (const char* env = std::getenv("ODAMOT_SHARED")) return env;
-  return ODAMOT_SHARED_DIR;
-}
+using benchmarking::sharedDir;
 
 const fs::path kKittiFrame = "data/kitti_tracking/training/image_02/0017/000000.jpg";
 const fs::path kMotFrame = "data/mot15/TUD-Campus/img1/000001.jpg";
@@ -92,15 +89,11 @@ BENCHMARK(BM_CnnFeatureStage)->Apply(sizesAndThreads);
 }  // namespace
 
 int main(int argc, char** argv) {
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 2;
+  if (!benchmarking::initializeBenchmarks(argc, argv)) return 2;
   if (!fs::exists(sharedDir() / kKittiFrame) || !fs::exists(sharedDir() / kMotFrame)) {
     std::cout << "odamot-bench-cnn: skipped, no " << (sharedDir() / kKittiFrame) << " or " << (sharedDir() / kMotFrame)
               << " (set ODAMOT_SHARED)\n";
     return 0;
   }
-  cv::setNumThreads(1);
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
+  return benchmarking::runRegisteredBenchmarks();
 }

@@ -15,42 +15,17 @@ import argparse
 import json
 import pathlib
 import shutil
-import subprocess
 import sys
 
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "support" / "python"))
+from synthetic_runs import mot_layout, run, synthetic_car_detector  # noqa: E402
+
 MODES = ["odamot", "cit", "cft", "sort"]
-
-
-def run(cmd, expect=0):
-    result = subprocess.run([str(c) for c in cmd], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    if result.returncode != expect:
-        sys.exit(f"FAIL: exit {result.returncode}, expected {expect}: {' '.join(map(str, cmd))}\n"
-                 f"{result.stdout}\n{result.stderr}")
-    return result
 
 
 def percent(value):
     """A ratio as odamot-eval prints it: a percentage with 2 decimals, n/a when undefined (JSON null)."""
     return "n/a" if value is None else f"{100 * value:.2f}"
-
-
-def mot_layout(kitti_images, kitti_labels, out):
-    """The KITTI sequence as a MOTChallenge sequence: img1/000001.png.., gt/gt.txt, seqinfo.ini."""
-    (out / "img1").mkdir(parents=True)
-    (out / "gt").mkdir()
-    images = sorted(kitti_images.glob("*.png"))
-    for i, image in enumerate(images):
-        shutil.copy(image, out / "img1" / f"{i + 1:06d}.png")
-    rows = []
-    for line in kitti_labels.read_text().splitlines():
-        f = line.split()
-        if not f or f[2] != "Car":
-            continue
-        left, top, right, bottom = map(float, f[6:10])
-        rows.append(f"{int(f[0]) + 1},{f[1]},{left:.2f},{top:.2f},{right - left:.2f},{bottom - top:.2f},1,-1,-1,-1")
-    (out / "gt" / "gt.txt").write_text("\n".join(rows) + "\n")
-    (out / "seqinfo.ini").write_text(f"[Sequence]\nname={out.name}\nimDir=img1\nframeRate=10\n"
-                                     f"seqLength={len(images)}\nimWidth=480\nimHeight=160\nimExt=.png\n")
 
 
 def main():
@@ -70,14 +45,7 @@ def main():
         run([bench, *bad], expect=2)
     run([bench, "--help"])
 
-    run([args.bin / "odamot-synth", "--out", args.work / "source", "--style", "source", "--seed", "7", "--sequence",
-         "7", "--frames", "20", "--width", "480", "--height", "160"])
-    run([args.bin / "odamot-synth", "--out", args.work / "target", "--style", "target", "--seed", "8", "--sequence",
-         "8", "--frames", "14", "--width", "480", "--height", "160"])
-    model = args.work / "car.yaml"
-    run([args.bin / "odamot-pretrain", "train", "--source",
-         f"kitti:{args.work}/source/label_02/0007.txt:{args.work}/source/image_02/0007:Car", "--rows", "4", "--cols",
-         "10", "--rounds", "1", "--category", "car", "--out", model])
+    model = synthetic_car_detector(args.bin, args.work, target_frames=14)
     kitti = args.work / "target" / "image_02" / "0008"
     mot_root = args.work / "mot"
     mot_layout(kitti, args.work / "target" / "label_02" / "0008.txt", mot_root / "SYN-08")

@@ -2,8 +2,6 @@
 // survived; a required process that dies stops the whole set.
 // (The player's re-send after a lost message is tested at the player level,
 // tests/transport_player, against a node that withholds an ACK.)
-#include <dirent.h>
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -109,24 +107,6 @@ TEST(Faults, ANodeFedGarbageKeepsRunningAndCountsEveryBadMessage) {
   EXPECT_EQ(bus.statuses("tracker").back().errors, kBad);
   tracker.signal(SIGINT);
   EXPECT_EQ(tracker.waitExit(seconds(10)), 0);
-}
-
-// The pid of this test's odamot-<exe> started with `prefix` (a grandchild, via odamot-launch).
-std::optional<pid_t> findProcess(const std::string& exe, const std::string& prefix) {
-  DIR* proc = ::opendir("/proc");
-  std::optional<pid_t> found;
-  while (dirent* entry = proc ? ::readdir(proc) : nullptr) {
-    const std::string name = entry->d_name;
-    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
-    std::ifstream in("/proc/" + name + "/cmdline");
-    std::string cmdline(std::istreambuf_iterator<char>(in), {});
-    std::replace(cmdline.begin(), cmdline.end(), '\0', ' ');
-    if (cmdline.find("/" + exe + " ") != std::string::npos && cmdline.find(prefix) != std::string::npos) {
-      found = static_cast<pid_t>(std::stoi(name));
-    }
-  }
-  if (proc) ::closedir(proc);
-  return found;
 }
 
 TEST(Faults, KillingARequiredNodeMidRunStopsTheSetAndNamesIt) {

@@ -2,14 +2,12 @@
 // (restart: on-failure); the restarted node asks for what it lacks (CONTROL
 // RESEND) and the run completes with the uninterrupted run's result file,
 // byte for byte. Each node is killed at 3 frames drawn from a seeded RNG.
-#include <dirent.h>
 #include <signal.h>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <fstream>
 #include <set>
 #include <thread>
 
@@ -25,24 +23,6 @@ namespace {
 
 using std::chrono::milliseconds;
 using std::chrono::seconds;
-
-// The pid of this run's odamot-<exe> (a grandchild, via odamot-launch).
-std::optional<pid_t> findProcess(const std::string& exe, const std::string& prefix) {
-  DIR* proc = ::opendir("/proc");
-  std::optional<pid_t> found;
-  while (dirent* entry = proc ? ::readdir(proc) : nullptr) {
-    const std::string name = entry->d_name;
-    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
-    std::ifstream in("/proc/" + name + "/cmdline");
-    std::string cmdline(std::istreambuf_iterator<char>(in), {});
-    std::replace(cmdline.begin(), cmdline.end(), '\0', ' ');
-    if (cmdline.find("/" + exe + " ") != std::string::npos && cmdline.find(prefix) != std::string::npos) {
-      found = static_cast<pid_t>(std::stoi(name));
-    }
-  }
-  if (proc) ::closedir(proc);
-  return found;
-}
 
 // 3 distinct frames in [1, frames - 2], from the seed.
 std::vector<int> killFrames(uint64_t seed, int frames) {

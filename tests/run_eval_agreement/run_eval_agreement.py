@@ -13,38 +13,10 @@ import argparse
 import json
 import pathlib
 import shutil
-import subprocess
 import sys
 
-
-def run(cmd):
-    result = subprocess.run([str(c) for c in cmd], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    if result.returncode != 0:
-        sys.exit(f"FAIL: command failed ({result.returncode}): {' '.join(map(str, cmd))}\n{result.stdout}")
-    return result.stdout
-
-
-def mot_layout(kitti_images, kitti_labels, out):
-    """The synthetic KITTI sequence as a MOTChallenge sequence: img1/000001.png.., gt/gt.txt, seqinfo.ini."""
-    if out.exists():
-        shutil.rmtree(out)
-    (out / "img1").mkdir(parents=True)
-    (out / "gt").mkdir()
-    images = sorted(kitti_images.glob("*.png"))
-    for i, image in enumerate(images):
-        shutil.copy(image, out / "img1" / f"{i + 1:06d}.png")
-    rows = []
-    for line in kitti_labels.read_text().splitlines():
-        f = line.split()
-        if not f or f[2] != "Car":
-            continue
-        frame, track = int(f[0]), int(f[1])
-        left, top, right, bottom = map(float, f[6:10])
-        rows.append(f"{frame + 1},{track},{left:.2f},{top:.2f},{right - left:.2f},{bottom - top:.2f},1,-1,-1,-1")
-    (out / "gt" / "gt.txt").write_text("\n".join(rows) + "\n")
-    (out / "seqinfo.ini").write_text(f"[Sequence]\nname={out.name}\nimDir=img1\nframeRate=10\n"
-                                     f"seqLength={len(images)}\nimWidth=480\nimHeight=160\nimExt=.png\n")
-    return out / "gt" / "gt.txt"
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "support" / "python"))
+from synthetic_runs import mot_layout, run, synthetic_car_detector  # noqa: E402
 
 
 def check(args, label, source, gt, sequence, category, run_args, max_frames):
@@ -77,14 +49,7 @@ def main():
     args.work.mkdir(parents=True)
 
     # A car detector that fires on the synthetic sequence (as tests/run_determinism does).
-    run([args.bin / "odamot-synth", "--out", args.work / "source", "--style", "source", "--seed", "7", "--sequence",
-         "7", "--frames", "20", "--width", "480", "--height", "160"])
-    run([args.bin / "odamot-synth", "--out", args.work / "target", "--style", "target", "--seed", "8", "--sequence",
-         "8", "--frames", "25", "--width", "480", "--height", "160"])
-    model = args.work / "car.yaml"
-    run([args.bin / "odamot-pretrain", "train", "--source",
-         f"kitti:{args.work}/source/label_02/0007.txt:{args.work}/source/image_02/0007:Car", "--rows", "4", "--cols",
-         "10", "--rounds", "1", "--category", "car", "--out", model])
+    model = synthetic_car_detector(args.bin, args.work, target_frames=25)
     car = ["--config", args.config_dir / "fast.yaml", "--mode", "odamot", "--set", f"detector.model={model}",
            "--set", "detector.category=car"]
     kitti_images = args.work / "target" / "image_02" / "0008"

@@ -3,8 +3,6 @@
 
 #include "odamot/detector/head_import.hpp"
 
-#include <opencv2/dnn.hpp>
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -21,45 +19,6 @@ using ::testing::HasSubstr;
 const features::CnnExtractor& extractor() {
   static const features::CnnExtractor e(testing::yoloFastestParams());
   return e;
-}
-
-// A YOLO output row of OpenCV's region layer: the box and the probabilities.
-struct YoloRow {
-  int level = 0;
-  int anchor = 0;
-  int row = 0, col = 0;
-  Box box;
-  double objectness = 0;
-  double person = 0;  // objectness * sigmoid(person logit), 0 below the layer's threshold
-};
-
-std::vector<YoloRow> openCvYolo(const cv::Mat& image) {
-  const std::string dir = testing::yoloFastestDir().string();
-  cv::dnn::Net net = cv::dnn::readNetFromDarknet(dir + "/yolo-fastest-1.1.cfg", dir + "/yolo-fastest-1.1.weights");
-  const features::CnnInputGeometry g = extractor().pooler().inputGeometry(image.cols, image.rows);
-  cv::Mat canvas(g.height, g.width, CV_8UC3, cv::Scalar::all(128));
-  image.copyTo(canvas(cv::Rect(0, 0, image.cols, image.rows)));
-  net.setInput(cv::dnn::blobFromImage(canvas, 1.0 / 255, cv::Size(), cv::Scalar(), true, false));
-  std::vector<cv::Mat> outs;
-  net.forward(outs, std::vector<std::string>{"yolo_130", "yolo_121"});  // stride 16, then 32
-  std::vector<YoloRow> rows;
-  for (int level = 0; level < 2; ++level) {
-    const int stride = level == 0 ? 16 : 32, cols = g.width / stride;
-    for (int i = 0; i < outs[level].rows; ++i) {
-      const float* r = outs[level].ptr<float>(i);
-      YoloRow y;
-      y.level = level;
-      y.anchor = i % 3;
-      y.col = (i / 3) % cols;
-      y.row = (i / 3) / cols;
-      const double w = r[2] * g.width, h = r[3] * g.height;
-      y.box = {r[0] * g.width - w / 2, r[1] * g.height - h / 2, w, h};
-      y.objectness = r[4];
-      y.person = r[5];
-      rows.push_back(y);
-    }
-  }
-  return rows;
 }
 
 TEST(HeadImport, OneComponentPerLevelAndAnchorWithTheHeadAtTheMiddleSample) {
@@ -94,14 +53,14 @@ TEST(HeadImport, ScoresOfTheDecodedMapReproduceOpenCvsYoloOutput) {
 
   int compared = 0, people = 0;
   double worst_objectness = 0, worst_person = 0;
-  for (const YoloRow& y : openCvYolo(image)) {
+  for (const testing::YoloReferenceRow& y : testing::openCvYoloRows(extractor(), image)) {
     if (y.objectness < 0.05) continue;
     // The box centre lies in the cell that scored it, so pooling the box's
     // centre cell on the box's level reads that cell.
     const float cell = decoded.levels[y.level].cell_size;
     ASSERT_EQ(static_cast<int>(y.box.cx() / cell), y.col);
     ASSERT_EQ(static_cast<int>(y.box.cy() / cell), y.row);
-    const int c = 3 * y.level + y.anchor;
+    const int c = y.component();
     const ScoreMatrix s = scoreWindows(extractor(), decoded, {y.box}, {&obj.components[c], &cls.components[c]});
     const double p_obj = sigmoid(s(0, 0)), p_person = p_obj * sigmoid(s(0, 1));
     worst_objectness = std::max(worst_objectness, std::abs(p_obj - y.objectness));

@@ -2,8 +2,6 @@
 
 #include "odamot/proposals/head_proposals.hpp"
 
-#include <opencv2/dnn.hpp>
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -27,22 +25,9 @@ struct Reference {
 
 // OpenCV's own decoding (its region layers), in image pixels, clipped.
 std::vector<Reference> openCvBoxes(const cv::Mat& image) {
-  const std::string dir = testing::yoloFastestDir().string();
-  cv::dnn::Net net = cv::dnn::readNetFromDarknet(dir + "/yolo-fastest-1.1.cfg", dir + "/yolo-fastest-1.1.weights");
-  const features::CnnInputGeometry g = extractor().pooler().inputGeometry(image.cols, image.rows);
-  cv::Mat canvas(g.height, g.width, CV_8UC3, cv::Scalar::all(128));
-  image.copyTo(canvas(cv::Rect(0, 0, image.cols, image.rows)));
-  net.setInput(cv::dnn::blobFromImage(canvas, 1.0 / 255, cv::Size(), cv::Scalar(), true, false));
-  std::vector<cv::Mat> outs;
-  net.forward(outs, std::vector<std::string>{"yolo_130", "yolo_121"});
   std::vector<Reference> refs;
-  for (int level = 0; level < 2; ++level) {
-    for (int i = 0; i < outs[level].rows; ++i) {
-      const float* r = outs[level].ptr<float>(i);
-      const double w = r[2] * g.width, h = r[3] * g.height;
-      refs.push_back({clip({r[0] * g.width - w / 2, r[1] * g.height - h / 2, w, h}, image.cols, image.rows), r[4], r[5],
-                      3 * level + i % 3});
-    }
+  for (const testing::YoloReferenceRow& y : testing::openCvYoloRows(extractor(), image)) {
+    refs.push_back({clip(y.box, image.cols, image.rows), y.objectness, y.person, y.component()});
   }
   return refs;
 }

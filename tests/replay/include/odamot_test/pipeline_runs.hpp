@@ -4,11 +4,17 @@
 // detector that fires on it, a profile using them, odamot-launch runs of the
 // real process set over real udpm, and per-frame digests of recorded logs.
 
+#include <dirent.h>
+#include <sys/types.h>
+
+#include <algorithm>
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -145,6 +151,25 @@ std::map<int, uint64_t> digestsPerFrame(const std::string& log, const std::strin
     EXPECT_TRUE(first || it->second == d) << channel << ": two different messages for frame " << frame;
   }
   return out;
+}
+
+// The pid of this test's odamot-<exe> run with `prefix` on its command line
+// (a grandchild, started by odamot-launch), found in /proc.
+inline std::optional<pid_t> findProcess(const std::string& exe, const std::string& prefix) {
+  DIR* proc = ::opendir("/proc");
+  std::optional<pid_t> found;
+  while (dirent* entry = proc ? ::readdir(proc) : nullptr) {
+    const std::string name = entry->d_name;
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream in("/proc/" + name + "/cmdline");
+    std::string cmdline(std::istreambuf_iterator<char>(in), {});
+    std::replace(cmdline.begin(), cmdline.end(), '\0', ' ');
+    if (cmdline.find("/" + exe + " ") != std::string::npos && cmdline.find(prefix) != std::string::npos) {
+      found = static_cast<pid_t>(std::stoi(name));
+    }
+  }
+  if (proc) ::closedir(proc);
+  return found;
 }
 
 inline std::string readFile(const fs::path& path) {
