@@ -94,12 +94,7 @@ std::vector<pipeline::Mode> parseModes(const std::string& list) {
   return modes;
 }
 
-Options parse(int argc, char** argv) {
-  const CommandLine cl(commandLineSpec(), argc, argv);
-  if (cl.help()) {
-    std::cout << commandLineSpec().usage();
-    std::exit(0);
-  }
+Options parse(const CommandLine& cl) {
   Options o;
   o.configs = cl.all("config");
   if (o.configs.empty()) o.configs = {(tools::repositoryRoot() / "config" / "fast.yaml").string()};
@@ -296,17 +291,4 @@ int run(const Options& o) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  Options options;
-  try {
-    options = parse(argc, argv);
-  } catch (const UsageError& e) {
-    return reportUsageError(commandLineSpec(), e);
-  }
-  try {
-    return run(options);
-  } catch (const std::exception& e) {
-    std::cerr << "odamot-benchmark: " << e.what() << "\n";
-    return 1;
-  }
-}
+int main(int argc, char** argv) { return runTool(commandLineSpec(), argc, argv, parse, run); }

@@ -150,21 +150,13 @@ int launch(const LaunchOptions& o, const char* argv0) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  LaunchOptions options;
-  try {
-    const odamot::CommandLine cl(commandLineSpec(), argc, argv);
-    if (cl.help()) {
-      std::cout << commandLineSpec().usage();
-      return 0;
+  return odamot::runTool(commandLineSpec(), argc, argv, parseOptions, [&](const LaunchOptions& options) {
+    try {
+      return launch(options, argv[0]);
+    } catch (const ConfigError& e) {
+      // A profile that does not match its params is a bad input, as a bad option is.
+      std::cerr << "odamot-launch: " << e.what() << "\n";
+      return 2;
     }
-    options = parseOptions(cl);
-  } catch (const odamot::UsageError& e) {
-    return odamot::reportUsageError(commandLineSpec(), e);
-  }
-  try {
-    return launch(options, argv[0]);
-  } catch (const std::exception& e) {
-    std::cerr << "odamot-launch: " << e.what() << "\n";
-    return dynamic_cast<const ConfigError*>(&e) != nullptr ? 2 : 1;
-  }
+  });
 }

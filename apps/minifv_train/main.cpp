@@ -63,12 +63,7 @@ const odamot::CommandLineSpec& commandLineSpec() {
   return spec;
 }
 
-Options parse(int argc, char** argv) {
-  const odamot::CommandLine cl(commandLineSpec(), argc, argv);
-  if (cl.help()) {
-    std::cout << commandLineSpec().usage();
-    std::exit(0);
-  }
+Options parse(const odamot::CommandLine& cl) {
   Options o;
   o.output = cl.required("output");
   o.components = cl.integerAtLeast("components", 1);
@@ -112,48 +107,40 @@ std::vector<fs::path> imageFiles(const std::vector<std::string>& inputs) {
   return files;
 }
 
+// Samples dense descriptors of the images, fits the model and saves it.
+int train(const Options& o) {
+  const std::vector<fs::path> files = imageFiles(o.inputs);
+  const int d = o.descriptor.dimension();
+  DescriptorRows kept(0, d);
+  kept.resize(std::min<long long>(o.max_descriptors, 1 << 20), d);
+  long long seen = 0, stored = 0;
+  odamot::Rng rng(o.seed);
+  for (const auto& file : files) {
+    const cv::Mat image = cv::imread(file.string(), cv::IMREAD_COLOR);
+    if (image.empty()) throw odamot::InputError(file.string(), 0, "cannot read the image (missing or corrupt)");
+    const DescriptorRows rows = computeDenseDescriptors(image, o.step, o.descriptor).values;
+    for (Eigen::Index i = 0; i < rows.rows(); ++i, ++seen) {
+      // Reservoir sampling (Vitter's algorithm R): every descriptor is kept
+      // with the same probability.
+      long long slot = seen;
+      if (seen >= o.max_descriptors) {
+        slot = static_cast<long long>(rng.below(static_cast<uint64_t>(seen) + 1));
+        if (slot >= o.max_descriptors) continue;
+      }
+      if (slot >= kept.rows()) kept.conservativeResize(std::min<long long>(o.max_descriptors, 2 * kept.rows()), d);
+      kept.row(slot) = rows.row(i);
+      stored = std::max(stored, slot + 1);
+    }
+  }
+  kept.conservativeResize(stored, d);
+  const MiniFvModel model = MiniFvModel::fit(kept, o.descriptor, o.components);
+  model.save(o.output);
+  std::cout << "odamot-minifv-train: " << files.size() << " images, " << seen << " descriptors (" << stored
+            << " used), " << d << " -> " << o.components << " dimensions, explained variance "
+            << model.explained_variance << "; wrote " << o.output << "\n";
+  return 0;
+}
+
 }  // namespace
 
-int main(int argc, char** argv) {
-  Options o;
-  try {
-    o = parse(argc, argv);
-  } catch (const odamot::UsageError& e) {
-    return odamot::reportUsageError(commandLineSpec(), e);
-  }
-  try {
-    const std::vector<fs::path> files = imageFiles(o.inputs);
-    const int d = o.descriptor.dimension();
-    DescriptorRows kept(0, d);
-    kept.resize(std::min<long long>(o.max_descriptors, 1 << 20), d);
-    long long seen = 0, stored = 0;
-    odamot::Rng rng(o.seed);
-    for (const auto& file : files) {
-      const cv::Mat image = cv::imread(file.string(), cv::IMREAD_COLOR);
-      if (image.empty()) throw odamot::InputError(file.string(), 0, "cannot read the image (missing or corrupt)");
-      const DescriptorRows rows = computeDenseDescriptors(image, o.step, o.descriptor).values;
-      for (Eigen::Index i = 0; i < rows.rows(); ++i, ++seen) {
-        // Reservoir sampling (Vitter's algorithm R): every descriptor is kept
-        // with the same probability.
-        long long slot = seen;
-        if (seen >= o.max_descriptors) {
-          slot = static_cast<long long>(rng.below(static_cast<uint64_t>(seen) + 1));
-          if (slot >= o.max_descriptors) continue;
-        }
-        if (slot >= kept.rows()) kept.conservativeResize(std::min<long long>(o.max_descriptors, 2 * kept.rows()), d);
-        kept.row(slot) = rows.row(i);
-        stored = std::max(stored, slot + 1);
-      }
-    }
-    kept.conservativeResize(stored, d);
-    const MiniFvModel model = MiniFvModel::fit(kept, o.descriptor, o.components);
-    model.save(o.output);
-    std::cout << "odamot-minifv-train: " << files.size() << " images, " << seen << " descriptors (" << stored
-              << " used), " << d << " -> " << o.components << " dimensions, explained variance "
-              << model.explained_variance << "; wrote " << o.output << "\n";
-    return 0;
-  } catch (const std::exception& e) {
-    std::cerr << "odamot-minifv-train: " << e.what() << "\n";
-    return 1;
-  }
-}
+int main(int argc, char** argv) { return odamot::runTool(commandLineSpec(), argc, argv, parse, train); }

@@ -80,34 +80,40 @@ struct Options {
   int loop = 1;
 };
 
+// The sections of a --config file, before the options that override them.
+// Throws ConfigError naming the file, the key and what was expected.
+Options configFileOptions(const std::string& file) {
+  Options o;
+  const auto root = odamot::ConfigSection::loadFile(file);
+  o.player = odamot::player::PlayerParams::fromConfig(root.section("player", true));
+  o.transport = odamot::transport::TransportParams::fromConfig(root.section("transport", true));
+  o.sequence = odamot::io::SequenceSourceParams::fromConfig(root.section("source", true));
+  o.encoding = odamot::nodes::ImageEncodingParams::fromConfig(root.section("encoding", true));
+  return o;
+}
+
+// --mode: lockstep, realtime, or window=K with 1 <= K <= 10^6.
+void setMode(const std::string& mode, odamot::player::PlayerParams& player) {
+  if (mode.rfind("window=", 0) != 0) {
+    player.mode = mode;
+    return;
+  }
+  player.mode = "window";
+  const std::string k = mode.substr(7);
+  char* end = nullptr;
+  const long window = std::strtol(k.c_str(), &end, 10);
+  if (k.empty() || *end != '\0' || window < 1 || window > 1000000) {
+    throw odamot::UsageError("--mode window=K: expected an integer K >= 1, got '" + k + "'");
+  }
+  player.window = static_cast<int>(window);
+}
+
 // Throws UsageError for a bad option, ConfigError for a bad --config file.
 Options parse(const odamot::CommandLine& cl) {
-  Options o;
-  // The config file first, so that options override it.
-  if (cl.has("config")) {
-    const auto root = odamot::ConfigSection::loadFile(cl.get("config"));
-    o.player = odamot::player::PlayerParams::fromConfig(root.section("player", true));
-    o.transport = odamot::transport::TransportParams::fromConfig(root.section("transport", true));
-    o.sequence = odamot::io::SequenceSourceParams::fromConfig(root.section("source", true));
-    o.encoding = odamot::nodes::ImageEncodingParams::fromConfig(root.section("encoding", true));
-  }
+  Options o = cl.has("config") ? configFileOptions(cl.get("config")) : Options{};
   o.source = cl.required("source");
   if (cl.flag("quiet")) o.player.progress = false;
-  if (cl.has("mode")) {
-    const std::string mode = cl.get("mode");
-    if (mode.rfind("window=", 0) == 0) {
-      o.player.mode = "window";
-      const std::string k = mode.substr(7);
-      char* end = nullptr;
-      const long window = std::strtol(k.c_str(), &end, 10);
-      if (k.empty() || *end != '\0' || window < 1 || window > 1000000) {
-        throw odamot::UsageError("--mode window=K: expected an integer K >= 1, got '" + k + "'");
-      }
-      o.player.window = static_cast<int>(window);
-    } else {
-      o.player.mode = mode;
-    }
-  }
+  if (cl.has("mode")) setMode(cl.get("mode"), o.player);
   if (cl.has("speed")) o.player.speed = cl.real("speed");
   if (cl.has("ack-from")) o.player.ack_from = cl.get("ack-from");
   if (cl.has("ack-timeout-ms")) o.player.ack_timeout_ms = cl.integer("ack-timeout-ms");

@@ -341,22 +341,4 @@ int run(const RecallOptions& o) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  RecallOptions options;
-  try {
-    const odamot::CommandLine cl(commandLineSpec(), argc, argv);
-    if (cl.help()) {
-      std::cout << commandLineSpec().usage();
-      return 0;
-    }
-    options = parseOptions(cl);
-  } catch (const odamot::UsageError& e) {
-    return odamot::reportUsageError(commandLineSpec(), e);
-  }
-  try {
-    return run(options);
-  } catch (const std::exception& e) {
-    std::cerr << "odamot-proposal-recall: " << e.what() << "\n";
-    return 1;
-  }
-}
+int main(int argc, char** argv) { return odamot::runTool(commandLineSpec(), argc, argv, parseOptions, run); }

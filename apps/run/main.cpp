@@ -60,12 +60,7 @@ const odamot::CommandLineSpec& commandLineSpec() {
   return spec;
 }
 
-Options parse(int argc, char** argv) {
-  const odamot::CommandLine cl(commandLineSpec(), argc, argv);
-  if (cl.help()) {
-    std::cout << commandLineSpec().usage();
-    std::exit(0);
-  }
+Options parse(const odamot::CommandLine& cl) {
   Options o;
   o.config = cl.get("config");
   o.source = cl.required("source");
@@ -135,55 +130,47 @@ class DamageReporter : public odamot::io::SequenceSource {
   std::unique_ptr<odamot::io::SequenceSource> source_;
 };
 
+// Runs the pipeline on the source, writes the result file and scores it.
+int runSequence(const Options& opt) {
+  using namespace odamot;
+  pipeline::PipelineParams params = pipeline::PipelineParams::load(opt.config, opt.overrides);
+  if (!opt.mode.empty()) params.setMode(pipeline::parseMode(opt.mode));
+  cv::setNumThreads(params.runtime.opencv_threads);
+
+  io::SequenceSourceParams source_params;
+  source_params.max_frames = opt.max_frames;
+  source_params.corrupt_frames = opt.corrupt_frames;
+  const io::SourceKind kind = io::detectSourceKind(opt.source);
+  auto source = std::make_unique<DamageReporter>(io::openSequence(opt.source, source_params));
+  std::filesystem::create_directories(opt.out);
+  const std::string result_file = (std::filesystem::path(opt.out) / (source->name() + ".txt")).string();
+
+  pipeline::SequentialPipeline pipe(params);
+  Progress progress(source->frameCount());
+  std::vector<io::KittiObject> kitti_rows;
+  std::vector<io::MotObject> mot_rows;
+  const std::string type = pipeline::kittiTypeName(params.detector.category);
+  int done = 0;
+  pipe.run(*source, [&](const pipeline::FeatureFrame&, const pipeline::TrackFrame& tracks,
+                        const pipeline::ModelFrame& models) {
+    if (kind == io::SourceKind::kMot) {
+      pipeline::appendMotResults(tracks, mot_rows);
+    } else {
+      pipeline::appendKittiResults(tracks, type, kitti_rows);
+    }
+    progress.update(++done, static_cast<int>(models.models.targets.size()));
+  });
+  progress.finish();
+  if (kind == io::SourceKind::kMot) {
+    io::writeMotResults(result_file, mot_rows);
+  } else {
+    io::writeKittiResults(result_file, kitti_rows);
+  }
+  std::cout << "odamot-run: " << pipeline::modeName(params.mode) << " on " << source->name() << ", " << done
+            << " frames at " << progress.fps(done) << " frames/s; results in " << result_file << "\n";
+  return tools::evaluateRun(opt.source, kind, result_file, source->name(), params, opt.max_frames, opt.out);
+}
+
 }  // namespace
 
-int main(int argc, char** argv) {
-  using namespace odamot;
-  Options opt;
-  try {
-    opt = parse(argc, argv);
-  } catch (const UsageError& e) {
-    return reportUsageError(commandLineSpec(), e);
-  }
-  try {
-    pipeline::PipelineParams params = pipeline::PipelineParams::load(opt.config, opt.overrides);
-    if (!opt.mode.empty()) params.setMode(pipeline::parseMode(opt.mode));
-    cv::setNumThreads(params.runtime.opencv_threads);
-
-    io::SequenceSourceParams source_params;
-    source_params.max_frames = opt.max_frames;
-    source_params.corrupt_frames = opt.corrupt_frames;
-    const io::SourceKind kind = io::detectSourceKind(opt.source);
-    auto source = std::make_unique<DamageReporter>(io::openSequence(opt.source, source_params));
-    std::filesystem::create_directories(opt.out);
-    const std::string result_file = (std::filesystem::path(opt.out) / (source->name() + ".txt")).string();
-
-    pipeline::SequentialPipeline pipe(params);
-    Progress progress(source->frameCount());
-    std::vector<io::KittiObject> kitti_rows;
-    std::vector<io::MotObject> mot_rows;
-    const std::string type = pipeline::kittiTypeName(params.detector.category);
-    int done = 0;
-    pipe.run(*source, [&](const pipeline::FeatureFrame&, const pipeline::TrackFrame& tracks,
-                          const pipeline::ModelFrame& models) {
-      if (kind == io::SourceKind::kMot) {
-        pipeline::appendMotResults(tracks, mot_rows);
-      } else {
-        pipeline::appendKittiResults(tracks, type, kitti_rows);
-      }
-      progress.update(++done, static_cast<int>(models.models.targets.size()));
-    });
-    progress.finish();
-    if (kind == io::SourceKind::kMot) {
-      io::writeMotResults(result_file, mot_rows);
-    } else {
-      io::writeKittiResults(result_file, kitti_rows);
-    }
-    std::cout << "odamot-run: " << pipeline::modeName(params.mode) << " on " << source->name() << ", " << done
-              << " frames at " << progress.fps(done) << " frames/s; results in " << result_file << "\n";
-    return tools::evaluateRun(opt.source, kind, result_file, source->name(), params, opt.max_frames, opt.out);
-  } catch (const std::exception& e) {
-    std::cerr << "odamot-run: " << e.what() << "\n";
-    return 1;
-  }
-}
+int main(int argc, char** argv) { return odamot::runTool(commandLineSpec(), argc, argv, parse, runSequence); }

@@ -1,10 +1,13 @@
 #pragma once
 
 #include <cstdint>
+#include <exception>
+#include <iostream>
 #include <map>
 #include <set>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace odamot {
@@ -108,5 +111,31 @@ std::string numberText(double value);
 // What main() does with a UsageError: prints "<tool>: <what>" and a pointer to
 // --help on stderr, and returns the exit code 2.
 int reportUsageError(const CommandLineSpec& spec, const std::exception& error);
+
+// The main() of a tool in two halves: `read_options(cl)` turns the command
+// line parsed by `spec` into the tool's options (--help prints the usage and
+// returns 0 before it is called; a UsageError returns 2, reportUsageError),
+// then `run(options)` returns the exit code; an exception from it is printed
+// as "<tool>: <what>" and returns 1.
+template <class ReadOptions, class Run>
+int runTool(const CommandLineSpec& spec, int argc, char** argv, ReadOptions read_options, Run run) {
+  decltype(read_options(std::declval<const CommandLine&>())) options;
+  try {
+    const CommandLine cl(spec, argc, argv);
+    if (cl.help()) {
+      std::cout << spec.usage();
+      return 0;
+    }
+    options = read_options(cl);
+  } catch (const UsageError& e) {
+    return reportUsageError(spec, e);
+  }
+  try {
+    return run(options);
+  } catch (const std::exception& e) {
+    std::cerr << spec.tool() << ": " << e.what() << "\n";
+    return 1;
+  }
+}
 
 }  // namespace odamot

@@ -67,8 +67,6 @@ class FrameStage {
     resuming_ = true;
     node_.template subscribe<module_status_t>(channels::kStatus, [](const module_status_t&) {});
   }
-  // A frame was processed since the start (or the restart).
-  bool processedAny() const { return last_processed_.has_value(); }
 
   // Called with frame t when an input of t arrives again after t was
   // processed: a lockstep re-send, which means the stage's output or ACK of t

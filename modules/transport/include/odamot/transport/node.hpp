@@ -138,7 +138,6 @@ class Node {
   // Spins until finished, failed, stopped or signalled. Returns the process
   // exit code: 1 if FAILED, else 0.
   int run();
-  void requestStop() { stop_ = true; }
   bool stopping() const;
 
   lcm::LCM& lcm() { return *lcm_; }
