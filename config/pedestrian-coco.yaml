@@ -26,6 +26,13 @@ features:
     # (KITTI 1224x370 -> 1248x384; 640x480 and 768x576 unchanged).
     input_width: 0
     input_height: 0
+    # The depthwise and 1x1 convolutions (all layers but the first) on the
+    # project's own kernels ("own": 2x faster than OpenCV 4.6's layers for the
+    # whole forward pass, each output summed in a fixed order, so the map is
+    # the same for any thread count and SIMD width) or on OpenCV's
+    # ("opencv"). The maps differ by float rounding (about 1e-5 of the
+    # largest value, far below the int16 step); docs/benchmarks.md.
+    convolutions: own
   proposals:
     # The boxes the heads decode, ranked by YOLO's person score.
     method: yolo_heads

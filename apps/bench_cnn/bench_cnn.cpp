@@ -1,7 +1,8 @@
 // The ConvNet profile's features stage (config/pedestrian-coco.yaml), per frame:
 //   odamot-bench-cnn [--benchmark_filter=...]
 // BM_CnnMap is the network alone (features::CnnExtractor::computeMap: the
-// forward pass up to the heads' input maps); BM_CnnFeatureStage the whole
+// forward pass up to the heads' input maps), with the profile's convolutions
+// and with OpenCV's (argument convolutions 1); BM_CnnFeatureStage the whole
 // stage as the features process runs it (map, head proposals, int16
 // quantisation and the decoded map, pipeline::FeatureStage::process). Frame
 // 0 of KITTI 0017 (1224x370, input 1248x384) and frame 1 of TUD-Campus
@@ -52,10 +53,22 @@ const std::shared_ptr<const features::FeatureExtractor>& extractor() {
   return e;
 }
 
+// The profile's network with OpenCV's own convolution layers
+// (features.cnn.convolutions: opencv), to compare side by side.
+const std::shared_ptr<const features::FeatureExtractor>& openCvExtractor() {
+  static const auto e = [] {
+    pipeline::FeatureStageParams p = profile().features;
+    p.cnn.convolutions = "opencv";
+    return pipeline::createExtractor(p);
+  }();
+  return e;
+}
+
 void BM_CnnMap(benchmark::State& state) {
   const cv::Mat& image = frame(static_cast<int>(state.range(0)));
+  const auto& network = state.range(2) == 0 ? extractor() : openCvExtractor();
   cv::setNumThreads(static_cast<int>(state.range(1)));
-  for (auto _ : state) benchmark::DoNotOptimize(extractor()->computeMap(image));
+  for (auto _ : state) benchmark::DoNotOptimize(network->computeMap(image));
   cv::setNumThreads(1);
 }
 
@@ -83,7 +96,18 @@ void sizesAndThreads(benchmark::internal::Benchmark* b) {
   b->MeasureProcessCPUTime()->UseRealTime()->MinTime(3.0)->Unit(benchmark::kMillisecond);
 }
 
-BENCHMARK(BM_CnnMap)->Apply(sizesAndThreads);
+// Arg convolutions: 0 = the profile's (own), 1 = OpenCV's layers.
+void sizesThreadsAndConvolutions(benchmark::internal::Benchmark* b) {
+  b->ArgNames({"frame", "threads", "convolutions"});
+  for (const int f : {0, 1}) {
+    for (const int t : {1, 2}) {
+      for (const int c : {0, 1}) b->Args({f, t, c});
+    }
+  }
+  b->MeasureProcessCPUTime()->UseRealTime()->MinTime(3.0)->Unit(benchmark::kMillisecond);
+}
+
+BENCHMARK(BM_CnnMap)->Apply(sizesThreadsAndConvolutions);
 BENCHMARK(BM_CnnFeatureStage)->Apply(sizesAndThreads);
 
 }  // namespace

@@ -21,7 +21,7 @@ grace_period_s: 5
 
 variables:
   # The variables of this profile.
-  names: [config, mode, source, max_frames, speed, loop, encoding, model_snapshot_every]
+  names: [config, mode, source, max_frames, speed, loop, encoding, model_snapshot_every, features_threads]
   # The pipeline profile every node reads.
   config: ${root}/config/fast.yaml
   # Tracker variant odamot, cit, cft or sort; "": the profile's own `mode`.
@@ -42,6 +42,11 @@ variables:
   # The learner publishes MODELS(t) also on MODEL_SNAPSHOTS every this many
   # frames (0: never); that low-rate channel, not MODELS, is what is recorded.
   model_snapshot_every: "100"
+  # OpenCV threads of the features process (its runtime.opencv_threads; the
+  # other processes keep the profile's): the network is most of a frame's
+  # work, and the cnn map is bitwise the same for any thread count, so 2 on
+  # an otherwise idle 2-core machine changes timing only.
+  features_threads: "1"
 
 logger:
   # Record the output channels into ${run_dir}/outputs.lcmlog.
@@ -58,7 +63,8 @@ start_order: [features, flow, tracker, learner, player]
 processes:
   features:
     # Executable and arguments; a bare name is looked up in ${bin}, then PATH.
-    command: [odamot-features, --config, "${config}", --lcm-url, "${url}", --prefix, "${prefix}", --delivery, newest, --mode, "${mode}"]
+    command: [odamot-features, --config, "${config}", --lcm-url, "${url}", --prefix, "${prefix}", --delivery, newest, --mode, "${mode}",
+              --set, "runtime.opencv_threads=${features_threads}"]
     # Its module name on STATUS: started when its heartbeat is seen.
     heartbeat: features
     # The run fails if a required process dies (and is not restarted).

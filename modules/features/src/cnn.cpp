@@ -8,6 +8,7 @@
 #include <opencv2/dnn.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "cnn_convolutions.hpp"
 #include "odamot/common/error.hpp"
 #include "odamot/common/fingerprint.hpp"
 
@@ -31,6 +32,7 @@ CnnParams CnnParams::fromConfig(const ConfigSection& s) {
   p.digests = s.resolvePath(p.digests);
   s.read("input_width", p.input_width, Range<int>{0, 8192});
   s.read("input_height", p.input_height, Range<int>{0, 8192});
+  s.read("convolutions", p.convolutions, {"own", "opencv"});
   if ((p.input_width == 0) != (p.input_height == 0)) {
     throw ConfigError(s.where("input_width") +
                       ": input_width and input_height are both 0 (the frame's size) or both set");
@@ -51,6 +53,7 @@ CnnPooler::CnnPooler(const CnnParams& params)
   f.add(static_cast<int32_t>(params_.input_width));
   f.add(static_cast<int32_t>(params_.input_height));
   f.add(static_cast<int32_t>(kPadValue));
+  f.add(params_.convolutions.data(), params_.convolutions.size());
   hash_ = f.value();
 }
 
@@ -147,7 +150,8 @@ struct CnnExtractor::Network {
 CnnExtractor::CnnExtractor(const CnnParams& params) : pooler_(params), network_(std::make_unique<Network>()) {
   const DarknetModel& model = pooler_.model();
   try {
-    network_->net = cv::dnn::readNetFromDarknet(params.cfg, params.weights);
+    network_->net = params.convolutions == "own" ? detail::readDarknetWithOwnConvolutions(params.cfg, params.weights)
+                                                 : cv::dnn::readNetFromDarknet(params.cfg, params.weights);
   } catch (const cv::Exception& e) {
     throw InputError(params.cfg, 0, std::string("OpenCV DNN cannot load the network: ") + e.what());
   }

@@ -72,6 +72,30 @@ TEST(Cnn, TheHeadsAreExactlyLinearInTheMap) {
   }
 }
 
+TEST(Cnn, OwnConvolutionsGiveOpenCvsMapUpToRounding) {
+  ASSERT_EQ(extractor().pooler().params().convolutions, "own");
+  CnnParams params = testing::yoloFastestParams();
+  params.convolutions = "opencv";
+  const CnnExtractor opencv(params);
+  EXPECT_NE(opencv.paramsHash(), extractor().paramsHash());
+  const FeatureMap own = extractor().computeMap(frame());
+  const FeatureMap theirs = opencv.computeMap(frame());
+  ASSERT_EQ(own.levels.size(), theirs.levels.size());
+  for (size_t l = 0; l < own.levels.size(); ++l) {
+    ASSERT_EQ(own.levels[l].data.size(), theirs.levels[l].data.size());
+    float worst = 0, largest = 0;
+    for (size_t i = 0; i < own.levels[l].data.size(); ++i) {
+      worst = std::max(worst, std::abs(own.levels[l].data[i] - theirs.levels[l].data[i]));
+      largest = std::max(largest, std::abs(theirs.levels[l].data[i]));
+    }
+    // Over about a hundred layers the two orders of summation drift apart
+    // by float rounding only: far below the int16 step of the map (largest / 32767).
+    EXPECT_LT(worst, largest * 1e-5f) << "level " << l;
+    EXPECT_GT(largest, 1.0f) << "level " << l;
+    RecordProperty("max_map_difference_level_" + std::to_string(l), std::to_string(worst));
+  }
+}
+
 TEST(Cnn, LevelsHaveTheHeadsStridesAndChannels) {
   const FeatureMap map = extractor().computeMap(frame());
   EXPECT_EQ(map.kind, "cnn");

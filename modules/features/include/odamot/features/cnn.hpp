@@ -37,8 +37,14 @@ struct CnnParams {
   // min(input_width / width, input_height / height) and padded (letterbox).
   int input_width = 0;
   int input_height = 0;
+  // Who computes the depthwise and 1x1 convolutions (all but the first
+  // layer): "own" (features/src/cnn_convolutions.hpp: the forward pass about
+  // 2x faster than with OpenCV 4.6's layers, each output's sum in a fixed
+  // order) or "opencv" (its layers). The two maps differ by float rounding.
+  std::string convolutions = "own";
 
-  // Keys: cfg, weights, names (required), digests, input_width, input_height.
+  // Keys: cfg, weights, names (required), digests, input_width, input_height,
+  // convolutions.
   static CnnParams fromConfig(const ConfigSection& section);
 };
 

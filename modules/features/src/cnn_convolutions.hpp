@@ -1,0 +1,27 @@
+#pragma once
+
+// The cnn extractor's own convolution kernels inside OpenCV DNN (private to
+// the features module). OpenCV 4.6 runs Yolo-Fastest's depthwise convolutions
+// on a generic path (5x5 at a third of a GFLOP/s) and its small 1x1
+// convolutions (4 to 224 channels) far below what the CPU does; together they
+// were about 90 % of the forward pass (docs/benchmarks.md, "Where the ConvNet
+// profile spends its time"). These layers compute the same convolutions, with
+// the following batch normalisation and leaky/linear activation folded in as
+// OpenCV folds them, and add every product in a fixed order per output value
+// (bias, then channel by channel and tap by tap, no fused multiply-add), so
+// the map is bitwise the same for any thread count and any SIMD width.
+// Other convolutions (the first, 3x3 over RGB at stride 2) stay OpenCV's.
+
+#include <string>
+
+#include <opencv2/dnn.hpp>
+
+namespace odamot::features::detail {
+
+// cv::dnn::readNetFromDarknet with the depthwise and the 1x1 (stride 1, no
+// padding) convolutions replaced by the kernels above. Every layer is
+// created before returning, so the replacement is registered only while this
+// runs: another network read later in the process gets OpenCV's layers.
+cv::dnn::Net readDarknetWithOwnConvolutions(const std::string& cfg, const std::string& weights);
+
+}  // namespace odamot::features::detail
