@@ -8,10 +8,12 @@ namespace {
 
 // Walks an LCM payload as the generated decoder will (big-endian fields,
 // strings as an int32 length with the NUL, then the bytes) and checks every
-// array count against the bytes left. The generated code resizes its vectors
-// to a count before it reads a byte of the array, so a garbage count of 2^31
-// with a valid fingerprint would allocate gigabytes (found by fuzzing:
-// fuzz/corpus/lcm_messages/); checked here, it is a MessageError.
+// array count and string length against the bytes left. The generated code
+// resizes its vectors to a count before it reads a byte of the array, so a
+// garbage count of 2^31 with a valid fingerprint would allocate gigabytes; it
+// checks a string's length only from above, so a negative one overflows
+// `length - 1` and copies gigabytes (both found by fuzzing:
+// fuzz/corpus/lcm_messages/). Checked here, either is a MessageError.
 class Cursor {
  public:
   Cursor(const void* data, std::size_t size, const char* type)
@@ -120,9 +122,18 @@ void checkArrayCounts(const char* type_name, const void* data, std::size_t size)
     c.skip(8, "category_count");
     const int32_t targets = c.count("num_targets", 24);
     for (int32_t i = 0; i < targets; ++i) linearModel(c);
+  } else if (type == "module_status_t") {
+    header(c);
+    c.string("module");
+    c.skip(53, "wall_utime..corrupt_frames");
+    c.string("last_error");
+  } else if (type == "control_t") {
+    header(c);
+    c.skip(1, "kind");
+    c.string("sender");
+  } else if (type == "header_t") {
+    header(c);
   }
-  // header_t, module_status_t, control_t: strings only, which the generated
-  // code checks against the bytes left before it copies them.
 }
 
 }  // namespace odamot::transport::detail

@@ -10,6 +10,7 @@
 #include "odamot/flow_t.hpp"
 #include "odamot/image_t.hpp"
 #include "odamot/model_set_t.hpp"
+#include "odamot/module_status_t.hpp"
 #include "odamot/track_list_t.hpp"
 #include "odamot/transport/message_codec.hpp"
 #include "odamot/transport/validate.hpp"
@@ -116,6 +117,25 @@ TEST(MessageCodec, ACountBeyondThePayloadIsRefusedBeforeAnythingIsAllocated) {
                 HasSubstr("features_t payload"))
         << cut;
   }
+}
+
+TEST(MessageCodec, ANegativeStringLengthIsRefusedBeforeItIsCopied) {
+  // The generated decoder checks a string's length only from above; -2^31
+  // overflowed `length - 1` and copied gigabytes (fuzzing found it:
+  // fuzz/corpus/lcm_messages/status-string-length-negative-crash).
+  module_status_t status;
+  status.header.sequence = "vtest";
+  status.module = "tracker";
+  status.last_error = "";
+  std::vector<uint8_t> bytes = encodeMessage(status);
+  // last_error's length is the payload's last int32 but its one NUL byte.
+  const std::size_t at = bytes.size() - 1 - 4;
+  ASSERT_EQ(bytes[at + 3], 1);
+  bytes[at] = 0x80;
+  bytes[at + 1] = bytes[at + 2] = bytes[at + 3] = 0x00;
+  EXPECT_THAT(decodeError<module_status_t>(bytes), HasSubstr("field last_error: string length -2147483648"));
+  bytes[at] = 0;
+  EXPECT_THAT(decodeError<module_status_t>(bytes), HasSubstr("field last_error: string length 0"));
 }
 
 TEST(Validate, AcceptsWellFormedMessages) {
