@@ -109,16 +109,29 @@ void Launcher::startAndWait(const ProcessSpec& spec) {
   process.markUp();
 }
 
+void Launcher::say(const std::string& line) const {
+  // On a terminal the live status line has no newline yet.
+  std::fprintf(stderr, "%sodamot-launch: %s\n", live_status_ && ::isatty(STDERR_FILENO) ? "\n" : "", line.c_str());
+}
+
 std::optional<std::string> Launcher::onExit(ManagedProcess& process, const process::ExitStatus& status) {
   const std::string what = "process '" + process.name() + "' " + status.describe();
   if (status.succeeded()) return std::nullopt;
   const ProcessSpec& spec = process.spec();
+  // Dead after its FINISHED status, a node has sent all its outputs; started
+  // again, it would wait for frames nobody sends any more.
+  if (!spec.heartbeat.empty() && board_->reportsFinished(spec.heartbeat)) {
+    say(what + " after it had finished the sequence; not restarted");
+    finished_then_died_.insert(&process);
+    return std::nullopt;
+  }
   if (spec.restart == "on-failure" && !stopping_ && !transport::shutdownRequested()) {
     if (process.restarts() < spec.max_restarts) {
       const double delay = spec.restart_backoff_s * static_cast<double>(1 << std::min(process.restarts(), 16));
-      std::fprintf(stderr, "%sodamot-launch: %s; restarting it (%d of %d) in %.1f s\n",
-                   live_status_ && ::isatty(STDERR_FILENO) ? "\n" : "", what.c_str(), process.restarts() + 1,
-                   spec.max_restarts, delay);
+      char backoff[32];
+      std::snprintf(backoff, sizeof backoff, "%.1f", delay);
+      say(what + "; restarting it (" + std::to_string(process.restarts() + 1) + " of " +
+          std::to_string(spec.max_restarts) + ") in " + backoff + " s");
       restarts_.emplace_back(&process, monotonicMicros() + micros(delay));
       return std::nullopt;
     }
@@ -128,7 +141,7 @@ std::optional<std::string> Launcher::onExit(ManagedProcess& process, const proce
     }
   }
   if (process.spec().required) return "required " + what + "; see " + process.logPath();
-  std::fprintf(stderr, "%sodamot-launch: %s\n", live_status_ && ::isatty(STDERR_FILENO) ? "\n" : "", what.c_str());
+  say(what);
   return std::nullopt;
 }
 
@@ -166,9 +179,8 @@ void Launcher::restartDue() {
     ManagedProcess& process = *it->first;
     it = restarts_.erase(it);
     process.restart();
-    std::fprintf(stderr, "%sodamot-launch: process '%s' restarted (%d of %d)\n",
-                 live_status_ && ::isatty(STDERR_FILENO) ? "\n" : "", process.name().c_str(), process.restarts(),
-                 process.spec().max_restarts);
+    say("process '" + process.name() + "' restarted (" + std::to_string(process.restarts()) + " of " +
+        std::to_string(process.spec().max_restarts) + ")");
   }
 }
 
@@ -196,7 +208,8 @@ bool Launcher::complete() const {
   for (const auto& p : processes_) {
     if (!p->spec().required || p->role() == ProcessRole::kRecorder) continue;
     any = true;
-    if (p->state() != ProcessState::kExited || !p->exitStatus()->succeeded()) return false;
+    if (p->state() != ProcessState::kExited) return false;
+    if (!p->exitStatus()->succeeded() && finished_then_died_.count(p.get()) == 0) return false;
   }
   return any;
 }

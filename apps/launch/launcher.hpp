@@ -3,6 +3,7 @@
 #include <fstream>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -54,7 +55,8 @@ class Launcher {
   // failure of the run (a required process died), if any.
   std::optional<std::string> pump(int timeout_ms);
   // Decides what an exit means: the failure of the run, a restart (the
-  // process's restart policy), or nothing.
+  // process's restart policy; never after the node's FINISHED status), or
+  // nothing.
   std::optional<std::string> onExit(ManagedProcess& process, const process::ExitStatus& status);
   // Starts the processes whose restart is due.
   void restartDue();
@@ -62,6 +64,8 @@ class Launcher {
   void stopAll();
   void stop(const std::vector<ManagedProcess*>& processes);
   void printStatus(bool force);
+  // "odamot-launch: <line>" on stderr.
+  void say(const std::string& line) const;
   // One line per live process into memory.tsv, once a second.
   void sampleMemory();
   std::vector<const ManagedProcess*> processes() const;
@@ -78,6 +82,8 @@ class Launcher {
   bool live_status_;
   std::unique_ptr<transport::Node> node_;
   std::unique_ptr<StatusBoard> board_;
+  // Processes that died after their FINISHED status: done, not failed.
+  std::set<const ManagedProcess*> finished_then_died_;
   // In start order.
   std::vector<std::unique_ptr<ManagedProcess>> processes_;
   // Processes waiting for their restart, and when it is due (monotonic us).

@@ -28,6 +28,11 @@ bool StatusBoard::reportsRunning(const std::string& module) const {
   return it != modules_.end() && it->second.last.state >= module_status_t::STATE_RUNNING;
 }
 
+bool StatusBoard::reportsFinished(const std::string& module) const {
+  const auto it = modules_.find(module);
+  return it != modules_.end() && it->second.last.state == module_status_t::STATE_FINISHED;
+}
+
 int64_t StatusBoard::framesProcessed(const std::string& module) const {
   const auto it = modules_.find(module);
   return it == modules_.end() ? 0 : it->second.last.frames_processed;

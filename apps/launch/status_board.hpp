@@ -20,6 +20,8 @@ class StatusBoard {
 
   // `module` has reported RUNNING (or a later state) on STATUS.
   bool reportsRunning(const std::string& module) const;
+  // `module` has reported FINISHED: every frame's output has gone out.
+  bool reportsFinished(const std::string& module) const;
   // The frames `module` last reported processed (0 before its first status).
   int64_t framesProcessed(const std::string& module) const;
 

@@ -71,13 +71,14 @@ processes:
               --set, "runtime.opencv_threads=${features_threads}"]
     # Its module name on STATUS: started when its heartbeat is seen.
     heartbeat: features
-    # The run fails if a required process dies (and is not restarted).
+    # The run fails if a required process dies unfinished (and is not restarted).
     required: true
-    # never, or on-failure: a process that dies is started again (at most
-    # max_restarts times, after restart_backoff_s, doubled each time) and
-    # resumes (docs/operations.md, "Restart and resume"). Features and flow
-    # keep no state across frames; the tracker and the learner do not
-    # checkpoint their state yet, so a restarted one could not go on exactly.
+    # never, or on-failure: a process that dies before its FINISHED status is
+    # started again (at most max_restarts times, after restart_backoff_s,
+    # doubled each time) and resumes (docs/operations.md, "Restart and
+    # resume"). Features and flow keep no state across frames; the tracker
+    # and the learner do not checkpoint their state yet, so a restarted one
+    # could not go on exactly.
     restart: on-failure
     max_restarts: 3
     restart_backoff_s: 0.5

@@ -184,5 +184,42 @@ TEST(Faults, AProcessThatIgnoresSigintIsKilledAfterTheGracePeriod) {
   EXPECT_THAT(readFile(run.run_dir / "failing.log"), HasSubstr("failing err| giving up"));
 }
 
+// A process that says FINISHED on STATUS and then dies has done its work:
+// started again, it would wait for frames nobody sends. One that dies
+// unfinished is restarted. Both are real processes on the run's bus (Python
+// with the generated message types): "finisher" finishes, then dies;
+// "crasher" dies unfinished, and finishes once restarted.
+TEST(Faults, ANodeKilledAfterItsFinishedStatusIsNotRestarted) {
+  const fs::path script = scratchDir() / "finish_then_die.py";
+  std::ofstream(script) << "import os, signal, sys, time\n"
+                        << "import lcm\n"
+                        << "from odamot import module_status_t\n"
+                        << "url, prefix, module, when = sys.argv[1:5]\n"
+                        << "finishes = when == 'always' or 'ODAMOT_RESTART' in os.environ\n"
+                        << "bus = lcm.LCM(url)\n"
+                        << "for state in [1] * 10 + [2 if finishes else 1] * 5:\n"
+                        << "    s = module_status_t()\n"
+                        << "    s.header.sequence = 'synthetic'\n"
+                        << "    s.module = module\n"
+                        << "    s.state = state\n"
+                        << "    bus.publish(prefix + 'STATUS', s.encode())\n"
+                        << "    time.sleep(0.05)\n"
+                        << "os.kill(os.getpid(), signal.SIGKILL)\n";
+  auto process = [&](const std::string& name, const std::string& finishes) {
+    return "  " + name + ":\n    command: [" + venvTool("python") + ", " + script.string() +
+           ", \"${url}\", \"${prefix}\", " + name + ", " + finishes + "]\n    heartbeat: " + name +
+           "\n    restart: on-failure\n    max_restarts: 1\n    restart_backoff_s: 0.1\n";
+  };
+  const fs::path profile = scratchDir() / "finish_then_die.yaml";
+  std::ofstream(profile) << "logger:\n  enabled: false\nstart_order: [finisher, crasher]\nprocesses:\n"
+                         << process("finisher", "always") << process("crasher", "when_restarted");
+  const LaunchRun run = launch(profile.string(), "finish_then_die", {}, {}, seconds(60));
+  const std::string summary = run.summary();
+  ASSERT_TRUE(run.exit_code.has_value()) << "odamot-launch did not end: " << summary;
+  EXPECT_EQ(*run.exit_code, 0) << summary;
+  EXPECT_THAT(summary, HasSubstr("process finisher: was killed by signal 9 (Killed)\n"));
+  EXPECT_THAT(summary, HasSubstr("process crasher: was killed by signal 9 (Killed) (restarted 1 times)\n"));
+}
+
 }  // namespace
 }  // namespace odamot::testing

@@ -89,8 +89,18 @@ std::string resultsOf(const LaunchRun& run, const std::string& category) {
   return readFile(out / (recorded.sequence + ".txt"));
 }
 
-void expectResumedRunsEqualTheUninterruptedOne(const std::string& tag, const std::string& profile,
+// `profile` with a STATUS heartbeat every 20 ms, so that the test sees each
+// frame a node finishes (a lockstep frame takes far longer) and kills it after
+// that frame, not after a later one or after its FINISHED status.
+std::string withFastHeartbeat(const std::string& profile) {
+  const std::string path = profile + ".fast_heartbeat.yaml";
+  std::ofstream(path) << readFile(profile) << "transport:\n  heartbeat_period_s: 0.02\n";
+  return path;
+}
+
+void expectResumedRunsEqualTheUninterruptedOne(const std::string& tag, const std::string& base_profile,
                                                const std::string& source, int frames, const std::string& category) {
+  const std::string profile = withFastHeartbeat(base_profile);
   const LaunchRun reference =
       launch("lockstep", tag + "_ref",
              {{"config", profile}, {"source", source}, {"max_frames", std::to_string(frames)}}, {}, seconds(300));
