@@ -69,10 +69,14 @@ flow:
 tracker:
   # The SORT-style baseline (--mode sort): constant velocity, Hungarian on
   # IoU >= 0.3, 3 hits to confirm, 3 frames of coasting (the defaults), on the
-  # heads' person detections with P >= 0.5 after NMS at 0.5. The threshold
-  # was tuned on the first 60 frames of KITTI 0017 (0.3: 48.91, 0.5: 49.35,
-  # 0.7: 39.35 % MOTA), not on TUD-Campus (docs/results.md).
-  sort_detection_threshold: 0.5
+  # heads' person boxes with YOLO's own score sigmoid(objectness) *
+  # sigmoid(class logit) >= 0.6 after NMS at 0.5: what a user would run on
+  # this detector. Tuned on KITTI 0017 (KITTI rules; 0.5: 60.78, 0.6: 62.21,
+  # 0.7: 59.35 % MOTA) and reported on TUD-Campus; tuned the other way round
+  # it would be 0.7 (docs/results.md). Scored by the fitted category P
+  # ("category") it had 48.47 % on TUD-Campus (at 0.5).
+  sort_detection_score: proposal
+  sort_detection_threshold: 0.6
   sort_detection_nms_iou: 0.5
   # ODAMOT, CIT and CFT: the departures from the paper for a detector that
   # scores a box by its centre cell (docs/architecture.md §3b), all tuned on

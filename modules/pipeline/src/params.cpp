@@ -66,6 +66,7 @@ TrackerStageParams TrackerStageParams::fromConfig(const ConfigSection& s) {
   TrackerStageParams p;
   p.odamot = tracking::TrackerParams::fromConfig(s.section("odamot", true));
   p.sort = tracking::SortParams::fromConfig(s.section("sort", true));
+  s.read("sort_detection_score", p.sort_detection_score, {"category", "proposal"});
   s.read("sort_detection_threshold", p.sort_detection_threshold, Range<double>{0.0, 1.0});
   s.read("sort_detection_nms_iou", p.sort_detection_nms_iou, Range<double>{0.0, 1.0});
   s.finish();

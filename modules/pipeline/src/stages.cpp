@@ -1,5 +1,6 @@
 #include "odamot/pipeline/stages.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "odamot/common/error.hpp"
@@ -54,6 +55,16 @@ ModelFrame modelFrameOf(const learning::MultiTaskLearner& learner, const FrameHe
     out.category_counts.push_back(learner.categoryCount(static_cast<int>(c)));
   }
   return out;
+}
+
+// Each proposal's own score as the SORT baseline's detection probability.
+std::vector<tracking::CategoryScore> proposalScores(const FeatureFrame& features) {
+  std::vector<tracking::CategoryScore> scores;
+  scores.reserve(features.proposals.size());
+  for (const proposals::Proposal& p : features.proposals) {
+    scores.push_back({p.objectness, std::max(p.component, 0)});
+  }
+  return scores;
 }
 
 }  // namespace
@@ -161,9 +172,10 @@ TrackFrame TrackerStage::process(const FeatureFrame& features, const FlowFrame& 
   const std::vector<Box> boxes = features.proposalBoxes();
   const std::vector<int> components = features.proposalComponents();
   if (mode_ == Mode::kSort) {
-    const std::vector<tracking::Detection> detections =
-        tracking::detectionsAbove(boxes, scorer.scoreCategory(boxes, components), params_.sort_detection_threshold,
-                                  params_.sort_detection_nms_iou);
+    const std::vector<tracking::Detection> detections = tracking::detectionsAbove(
+        boxes,
+        params_.sort_detection_score == "proposal" ? proposalScores(features) : scorer.scoreCategory(boxes, components),
+        params_.sort_detection_threshold, params_.sort_detection_nms_iou);
     out.tracks = sort_.update(detections);
     roundToWirePrecision(out);
     return out;

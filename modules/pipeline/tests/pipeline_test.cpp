@@ -79,8 +79,8 @@ struct Recorded {
   int frames = 0;
 };
 
-Recorded runOnce(Mode mode) {
-  PipelineParams params = PipelineParams::load(fastProfile());
+Recorded runOnce(Mode mode, const std::vector<std::string>& overrides = {}) {
+  PipelineParams params = PipelineParams::load(fastProfile(), overrides);
   params.setMode(mode);
   SequentialPipeline pipe(params);
   auto source = io::openSequence(syntheticSequence().image_dir);
@@ -106,6 +106,27 @@ TEST(SequentialPipeline, RunsEveryStageAndIsDeterministic) {
   EXPECT_NE(a.category.front(), a.category.back());
   const Recorded cft = runOnce(Mode::kCft);
   EXPECT_EQ(cft.category.front(), cft.category.back());
+}
+
+std::size_t boxesTracked(const Recorded& r) {
+  std::size_t n = 0;
+  for (const auto& f : r.tracks) n += f.size();
+  return n;
+}
+
+TEST(SequentialPipeline, TheSortBaselineThresholdsTheScoreItIsTold) {
+  // At threshold 0 every proposal passes by its category P (a probability),
+  // but only those whose own score (a dense window's raw filter response) is
+  // positive pass by their proposal score.
+  const std::vector<std::string> fast_sort{"tracker.sort.min_hits=1", "tracker.sort_detection_threshold=0.0"};
+  std::vector<std::string> by_proposal = fast_sort;
+  by_proposal.push_back("tracker.sort_detection_score=proposal");
+  const Recorded category = runOnce(Mode::kSort, fast_sort);
+  const Recorded proposal = runOnce(Mode::kSort, by_proposal);
+  EXPECT_GT(boxesTracked(proposal), 0u);
+  EXPECT_GT(boxesTracked(category), boxesTracked(proposal));
+  EXPECT_THAT([] { PipelineParams::load(fastProfile(), {"tracker.sort_detection_score=yolo"}); },
+              ::testing::ThrowsMessage<ConfigError>(::testing::HasSubstr("sort_detection_score")));
 }
 
 TEST(PipelineParams, ModesSetTheLearnerSwitches) {

@@ -55,7 +55,12 @@ struct FeatureStageParams {
 struct TrackerStageParams {
   tracking::TrackerParams odamot;
   tracking::SortParams sort;
-  // SORT-style baseline: the generic detector's detections on the proposals.
+  // SORT-style baseline: the generic detector's detections on the proposals,
+  // scored by "category" (P of the category model at the box, the linear
+  // detector the other modes start from) or "proposal" (the proposal method's
+  // own score: YOLO's sigmoid(objectness) * sigmoid(class logit) for
+  // yolo_heads, which is what a user would threshold).
+  std::string sort_detection_score = "category";
   double sort_detection_threshold = 0.6;
   double sort_detection_nms_iou = 0.3;
 
