@@ -151,15 +151,15 @@ int runSequence(const Options& opt) {
   std::vector<io::MotObject> mot_rows;
   const std::string type = pipeline::kittiTypeName(params.detector.category);
   int done = 0;
-  pipe.run(*source, [&](const pipeline::FeatureFrame&, const pipeline::TrackFrame& tracks,
-                        const pipeline::ModelFrame& models) {
-    if (kind == io::SourceKind::kMot) {
-      pipeline::appendMotResults(tracks, mot_rows);
-    } else {
-      pipeline::appendKittiResults(tracks, type, kitti_rows);
-    }
-    progress.update(++done, static_cast<int>(models.models.targets.size()));
-  });
+  pipe.run(*source,
+           [&](const pipeline::FeatureFrame&, const pipeline::TrackFrame& tracks, const pipeline::ModelFrame& models) {
+             if (kind == io::SourceKind::kMot) {
+               pipeline::appendMotResults(tracks, mot_rows);
+             } else {
+               pipeline::appendKittiResults(tracks, type, kitti_rows);
+             }
+             progress.update(++done, static_cast<int>(models.models.targets.size()));
+           });
   progress.finish();
   if (kind == io::SourceKind::kMot) {
     io::writeMotResults(result_file, mot_rows);
