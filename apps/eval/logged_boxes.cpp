@@ -23,7 +23,7 @@ LoggedBoxes readLoggedBoxes(const std::string& path, const std::string& channel,
     eval::SequenceBoxes boxes(*range, path);
     for (const auto& [frame, list] : frames) {
       if (frame >= range->end_frame) {
-        throw InputError(path, 0,
+        throw InputError(list.file, 0,
                          "event " + std::to_string(list.event) + " on " + channel + ": frame " + std::to_string(frame) +
                              " is beyond the end of sequence " + sequence + " (" + std::to_string(range->numFrames()) +
                              " frames, " + std::to_string(range->first_frame) + " .. " +

@@ -69,6 +69,9 @@ LaunchConfig LaunchConfig::load(const std::string& path, const std::map<std::str
   const ConfigSection logger = root.section("logger", true);
   logger.read("enabled", c.logger.enabled);
   logger.read("channels", c.logger.channels);
+  logger.read("restart", c.logger.restart, {"never", "on-failure"});
+  logger.read("max_restarts", c.logger.max_restarts, Range<int>{0, 1000});
+  logger.read("restart_backoff_s", c.logger.restart_backoff_s, Range<double>{0.0, 600.0});
   logger.finish();
 
   std::vector<std::string> order;

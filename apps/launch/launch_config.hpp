@@ -61,6 +61,12 @@ struct LoggerSpec {
   std::vector<std::string> channels{std::string(transport::channels::kTracks),
                                     std::string(transport::channels::kStatus),
                                     std::string(transport::channels::kModelSnapshots)};
+  // never, or on-failure: a killed lcm-logger is started again into the next
+  // part of the recording, outputs.part<N>.lcmlog (transport::logParts), and
+  // summary.txt names the TRACKS frames no part holds.
+  std::string restart = "never";
+  int max_restarts = 3;
+  double restart_backoff_s = 0.5;
 };
 
 struct LaunchConfig {

@@ -7,10 +7,17 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <iterator>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
+#include <lcm/lcm-cpp.hpp>
+
+#include "odamot/track_list_t.hpp"
 #include "odamot/transport/channels.hpp"
+#include "odamot/transport/log_parts.hpp"
+#include "odamot/transport/message_codec.hpp"
 #include "odamot/transport/shutdown.hpp"
 
 namespace odamot::launch {
@@ -27,6 +34,37 @@ std::string channelRegex(const std::string& prefix, const std::vector<std::strin
 
 int64_t micros(double seconds) { return static_cast<int64_t>(seconds * 1e6); }
 
+// The frames of the track lists on `channel` in the parts of a recording.
+std::set<int> recordedFrames(const std::vector<std::string>& parts, const std::string& channel) {
+  std::set<int> frames;
+  for (const std::string& part : parts) {
+    lcm::LogFile log(part, "r");
+    if (!log.good()) continue;
+    while (const lcm::LogEvent* event = log.readNextEvent()) {
+      if (event->channel != channel) continue;
+      try {
+        frames.insert(
+            transport::decodeMessage<track_list_t>(event->data, static_cast<std::size_t>(event->datalen)).header.frame);
+      } catch (const std::exception&) {
+        // Not a track list: it counts as missing.
+      }
+    }
+  }
+  return frames;
+}
+
+// "3, 7-9": frames as ranges.
+std::string frameRanges(const std::set<int>& frames) {
+  std::string out;
+  for (auto it = frames.begin(); it != frames.end();) {
+    const int first = *it;
+    int last = first;
+    while (++it != frames.end() && *it == last + 1) ++last;
+    out += (out.empty() ? "" : ", ") + std::to_string(first) + (last > first ? "-" + std::to_string(last) : "");
+  }
+  return out;
+}
+
 }  // namespace
 
 Launcher::Launcher(LaunchConfig config, std::string run_dir, std::string bin_dir, std::string logger_exe,
@@ -41,6 +79,13 @@ Launcher::Launcher(LaunchConfig config, std::string run_dir, std::string bin_dir
   params.channel_prefix = config_.channel_prefix;
   node_ = std::make_unique<transport::Node>("launcher", params);
   board_ = std::make_unique<StatusBoard>(*node_);
+  // The frames the pipeline output, to name those a restarted recorder missed.
+  const auto& recorded = config_.logger.channels;
+  if (config_.logger.enabled &&
+      std::find(recorded.begin(), recorded.end(), transport::channels::kTracks) != recorded.end()) {
+    node_->subscribe<track_list_t>(transport::channels::kTracks,
+                                   [this](const track_list_t& m) { tracks_seen_.insert(m.header.frame); });
+  }
 }
 
 // Every process still alive is killed and reaped with its ChildProcess.
@@ -48,7 +93,7 @@ Launcher::~Launcher() = default;
 
 std::string Launcher::path(const std::string& file) const { return (fs::path(run_dir_) / file).string(); }
 
-std::string Launcher::recording() const { return path("outputs.lcmlog"); }
+std::string Launcher::recording(int part) const { return transport::logPartPath(path("outputs.lcmlog"), part); }
 
 std::string Launcher::resolveExecutable(const std::string& name) const {
   if (name.find('/') != std::string::npos) return name;
@@ -64,13 +109,16 @@ std::string Launcher::resolveExecutable(const std::string& name) const {
   throw std::runtime_error("cannot find executable '" + name + "' in " + bin_dir_ + " or on PATH");
 }
 
-ProcessSpec Launcher::recorderSpec() const {
+ProcessSpec Launcher::recorderSpec(int part) const {
   ProcessSpec spec;
   spec.name = "lcm-logger";
   spec.command = {
-      logger_exe_, "-l",       config_.url, "-c", channelRegex(config_.channel_prefix, config_.logger.channels),
-      "-f",        recording()};
+      logger_exe_, "-l",           config_.url, "-c", channelRegex(config_.channel_prefix, config_.logger.channels),
+      "-f",        recording(part)};
   spec.role = ProcessRole::kRecorder;
+  spec.restart = config_.logger.restart;
+  spec.max_restarts = config_.logger.max_restarts;
+  spec.restart_backoff_s = config_.logger.restart_backoff_s;
   return spec;
 }
 
@@ -80,7 +128,7 @@ bool Launcher::isUp(const ManagedProcess& process) const {
       return board_->reportsRunning(process.spec().heartbeat);
     case ProcessRole::kRecorder:
       // lcm-logger has no heartbeat: it is up once it has created its file.
-      return fs::exists(recording());
+      return fs::exists(recording(process.restarts()));
     case ProcessRole::kTool:
       return true;
   }
@@ -178,8 +226,17 @@ void Launcher::restartDue() {
     }
     ManagedProcess& process = *it->first;
     it = restarts_.erase(it);
-    process.restart();
-    say("process '" + process.name() + "' restarted (" + std::to_string(process.restarts()) + " of " +
+    std::string into;
+    if (process.role() == ProcessRole::kRecorder) {
+      // A new part: what the logger recorded before it died stays as it is.
+      std::vector<std::string> argv = recorderSpec(process.restarts() + 1).command;
+      argv[0] = resolveExecutable(argv[0]);
+      into = " into " + argv.back();
+      process.restart(std::move(argv));
+    } else {
+      process.restart();
+    }
+    say("process '" + process.name() + "' restarted" + into + " (" + std::to_string(process.restarts()) + " of " +
         std::to_string(process.spec().max_restarts) + ")");
   }
 }
@@ -247,6 +304,24 @@ void Launcher::stopAll() {
   stop(recorders);
 }
 
+std::vector<std::string> Launcher::recordingNotes() const {
+  const auto recorder = std::find_if(processes_.begin(), processes_.end(),
+                                     [](const auto& p) { return p->role() == ProcessRole::kRecorder; });
+  if (recorder == processes_.end() || (*recorder)->restarts() == 0) return {};
+  const std::vector<std::string> parts = transport::logParts(recording());
+  std::string files;
+  for (const std::string& part : parts) files += " " + fs::path(part).filename().string();
+  std::set<int> missing;
+  const std::set<int> recorded = recordedFrames(parts, node_->channel(transport::channels::kTracks));
+  std::set_difference(tracks_seen_.begin(), tracks_seen_.end(), recorded.begin(), recorded.end(),
+                      std::inserter(missing, missing.end()));
+  const std::string frames = missing.empty() ? "none" : frameRanges(missing);
+  std::fprintf(stderr, "odamot-launch: the recording is in %zu parts; TRACKS frames missing from it: %s\n",
+               parts.size(), frames.c_str());
+  return {"recording: " + std::to_string(parts.size()) + " parts:" + files,
+          "recording: TRACKS frames missing (published while lcm-logger was down): " + frames};
+}
+
 std::vector<const ManagedProcess*> Launcher::processes() const {
   std::vector<const ManagedProcess*> out;
   for (const auto& p : processes_) out.push_back(p.get());
@@ -280,7 +355,8 @@ LaunchResult Launcher::run() {
   }
   stopAll();
   printStatus(true);
-  board_->writeSummary(path("summary.txt"), result.exit_code == 0 ? "ok" : "FAILED: " + result.message, processes());
+  board_->writeSummary(path("summary.txt"), result.exit_code == 0 ? "ok" : "FAILED: " + result.message, processes(),
+                       recordingNotes());
   return result;
 }
 

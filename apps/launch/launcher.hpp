@@ -45,8 +45,9 @@ class Launcher {
   LaunchResult run();
 
  private:
-  // The lcm-logger process of config_.logger (role kRecorder).
-  ProcessSpec recorderSpec() const;
+  // The lcm-logger process of config_.logger (role kRecorder), recording
+  // into part `part` (0 at the start, N after the Nth restart).
+  ProcessSpec recorderSpec(int part = 0) const;
   // Starts `spec` and waits until it is up (isUp), has ended, or
   // start_timeout_s has passed (an error naming it).
   void startAndWait(const ProcessSpec& spec);
@@ -72,8 +73,12 @@ class Launcher {
   std::string resolveExecutable(const std::string& name) const;
   // <run dir>/`file`.
   std::string path(const std::string& file) const;
-  // What the recorder writes: <run dir>/outputs.lcmlog.
-  std::string recording() const;
+  // What the recorder writes: <run dir>/outputs.lcmlog, and after its Nth
+  // restart <run dir>/outputs.part<N>.lcmlog.
+  std::string recording(int part = 0) const;
+  // For summary.txt after a restart of the recorder: its parts, and the
+  // TRACKS frames the launcher saw that no part holds.
+  std::vector<std::string> recordingNotes() const;
 
   LaunchConfig config_;
   std::string run_dir_;
@@ -88,6 +93,8 @@ class Launcher {
   std::vector<std::unique_ptr<ManagedProcess>> processes_;
   // Processes waiting for their restart, and when it is due (monotonic us).
   std::vector<std::pair<ManagedProcess*, int64_t>> restarts_;
+  // The frames of every TRACKS message the launcher saw.
+  std::set<int> tracks_seen_;
   bool stopping_ = false;
   int64_t last_status_us_ = 0;
   int64_t start_us_ = 0;

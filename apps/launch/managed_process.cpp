@@ -33,10 +33,10 @@ void ManagedProcess::start(std::vector<std::string> argv) {
   logLine("launch", child_->commandLine());
 }
 
-void ManagedProcess::restart() {
+void ManagedProcess::restart(std::vector<std::string> argv) {
   if (state_ != ProcessState::kExited) throw std::runtime_error("'" + name() + "' has not exited: no restart");
   ++restarts_;
-  start(argv_);
+  start(argv.empty() ? argv_ : std::move(argv));
 }
 
 void ManagedProcess::markUp() {

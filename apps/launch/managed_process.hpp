@@ -51,8 +51,9 @@ class ManagedProcess {
   // std::runtime_error if it cannot start or is alive already.
   void start(std::vector<std::string> argv);
   // Starts the exited process again (as start(), with ODAMOT_RESTART=<n> added
-  // to its environment, n = 1, 2, ...) and counts it.
-  void restart();
+  // to its environment, n = 1, 2, ...) and counts it; with `argv`, that
+  // command instead of the last one (the recorder's next log part).
+  void restart(std::vector<std::string> argv = {});
   // Restarts so far.
   int restarts() const { return restarts_; }
   void markUp();

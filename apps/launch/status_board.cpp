@@ -62,7 +62,8 @@ std::string StatusBoard::statusLine(int64_t elapsed_s, const std::vector<const M
 }
 
 void StatusBoard::writeSummary(const std::string& path, const std::string& result,
-                               const std::vector<const ManagedProcess*>& processes) const {
+                               const std::vector<const ManagedProcess*>& processes,
+                               const std::vector<std::string>& notes) const {
   std::ofstream out(path);
   out << "result: " << result << "\n";
   out << "module frames_processed frames_dropped errors corrupt_frames last_frame processing_ms input_lag_ms "
@@ -82,6 +83,7 @@ void StatusBoard::writeSummary(const std::string& path, const std::string& resul
     const process::ResourceUsage& u = *p->usage();
     out << "resources " << p->name() << ' ' << u.user_s << ' ' << u.system_s << ' ' << u.peak_rss_kb << "\n";
   }
+  for (const std::string& note : notes) out << note << "\n";
 }
 
 }  // namespace odamot::launch

@@ -31,10 +31,11 @@ class StatusBoard {
   std::string statusLine(int64_t elapsed_s, const std::vector<const ManagedProcess*>& processes) const;
 
   // summary.txt: the run's result, every module's last status, every
-  // process's exit, and what each process used:
+  // process's exit, what each process used:
   //   resources <process> <cpu user s> <cpu system s> <peak rss kB>
+  // then `notes` (one line each).
   void writeSummary(const std::string& path, const std::string& result,
-                    const std::vector<const ManagedProcess*>& processes) const;
+                    const std::vector<const ManagedProcess*>& processes, const std::vector<std::string>& notes) const;
 
  private:
   struct ModuleView {

@@ -12,6 +12,12 @@
 // it skipped has none. It waits for the MODELS of the last frame it tracked
 // (which are MODELS(t-1) when it keeps up, so the output equals lockstep's),
 // then uses the newest models before t.
+//
+// With --state-dir the tracker checkpoints its state after each frame, before
+// it publishes the frame's outputs: the stage's (targets, particles, ...), the
+// schedule's position, and TRACKS(t) and SAMPLES(t) themselves, so that a
+// restarted tracker (odamot-launch, restart: on-failure) publishes them again
+// and goes on at t + 1 exactly as if it had not died.
 #include <map>
 #include <optional>
 
@@ -33,8 +39,9 @@ class TrackerNode {
         stage_(setup.pipeline, pipeline::createPooler(setup.pipeline.features)),
         initial_(pipeline::initialModels(setup.pipeline, stage_.pooler())) {}
 
-  // FEATURES(t), FLOW(t) and the models of t-1 (null: the initial models).
-  void process(const features_t& features, const flow_t& flow, const model_set_t* models) {
+  // Tracks FEATURES(t) with FLOW(t) and the models of t-1 (null: the initial
+  // models); the outputs are published by republish(t).
+  void track(const features_t& features, const flow_t& flow, const model_set_t* models) {
     const pipeline::FeatureFrame f = nodes::toFeatureFrame(features);
     nodes::requireCompatible(f, stage_.pooler());
     std::optional<pipeline::ModelFrame> received;
@@ -44,7 +51,6 @@ class TrackerNode {
     }
     const pipeline::TrackFrame out = stage_.process(f, nodes::toFlowFrame(flow), received ? *received : initial_);
     last_ = {nodes::toTrackList(out), nodes::toSampleSet(out)};
-    republish(out.header.frame);
   }
 
   void republish(int frame) {
@@ -53,12 +59,52 @@ class TrackerNode {
     node_.publish(channels::kSamples, last_->second);
   }
 
+  // The state after the last frame: the stage's, and that frame's outputs.
+  void saveState(CheckpointWriter& out) const {
+    stage_.saveState(out);
+    out.bytes(transport::encodeMessage(last_->first));
+    out.bytes(transport::encodeMessage(last_->second));
+  }
+  void restoreState(CheckpointReader& in, const header_t& frame) {
+    stage_.restoreState(in);
+    track_list_t tracks = decodeOutput<track_list_t>(in, "TRACKS of the frame", frame);
+    sample_set_t samples = decodeOutput<sample_set_t>(in, "SAMPLES of the frame", frame);
+    last_ = {std::move(tracks), std::move(samples)};
+  }
+
  private:
+  template <class Msg>
+  static Msg decodeOutput(CheckpointReader& in, const char* field, const header_t& frame) {
+    const std::vector<uint8_t> bytes = in.bytes(field);
+    Msg msg;
+    try {
+      msg = transport::decodeMessage<Msg>(bytes.data(), bytes.size());
+      transport::validate(msg);
+    } catch (const std::exception& e) {
+      in.fail(field, e.what());
+    }
+    if (msg.header.frame != frame.frame || msg.header.sequence != frame.sequence) {
+      in.fail(field,
+              "of frame " + std::to_string(msg.header.frame) + ", the checkpoint's is " + std::to_string(frame.frame));
+    }
+    return msg;
+  }
+
   transport::Node& node_;
   pipeline::TrackerStage stage_;
   pipeline::ModelFrame initial_;
   std::optional<std::pair<track_list_t, sample_set_t>> last_;
 };
+
+// Checkpoints after each frame (with --state-dir) and, after a restart,
+// resumes from the checkpoint; returns the frame resumed after, if any.
+template <class Stage>
+std::optional<int> keepState(Stage& frames, TrackerNode& tracker, const nodes::NodeSetup& setup) {
+  frames.keepState(nodes::stageCheckpoint(
+      setup, "tracker", [&](CheckpointWriter& out) { tracker.saveState(out); },
+      [&](CheckpointReader& in, const header_t& frame) { tracker.restoreState(in, frame); }));
+  return nodes::resumeIfRestarted(frames, setup, "tracker");
+}
 
 int runInOrder(transport::Node& node, const nodes::NodeSetup& setup) {
   TrackerNode tracker(node, setup);
@@ -75,13 +121,16 @@ int runInOrder(transport::Node& node, const nodes::NodeSetup& setup) {
                    const auto before = earlier.lower_bound(frame.frame);
                    if (before != earlier.begin()) used = &std::prev(before)->second;
                  }
-                 tracker.process(*features, *flow, used);
+                 tracker.track(*features, *flow, used);
+                 frames.saveCheckpoint(features->header);
+                 tracker.republish(frame.frame);
                });
   frames.tapInput<2>([&](const model_set_t& m) {
     earlier[m.header.frame] = m;
     while (earlier.size() > 4) earlier.erase(earlier.begin());
   });
   frames.onRepeat([&](int frame) { tracker.republish(frame); });
+  keepState(frames, tracker, setup);
   return node.run();
 }
 
@@ -112,10 +161,16 @@ int runNewest(transport::Node& node, const nodes::NodeSetup& setup) {
                  }
                  const auto before = models.lower_bound(frame.frame);
                  const auto& [features, flow] = frame.inputs;
-                 tracker.process(*features, *flow, before == models.begin() ? nullptr : &std::prev(before)->second);
+                 tracker.track(*features, *flow, before == models.begin() ? nullptr : &std::prev(before)->second);
                  last_tracked = frame.frame;
+                 frames.saveCheckpoint(features->header);
+                 tracker.republish(frame.frame);
                });
   frames.onRepeat([&](int frame) { tracker.republish(frame); });
+  if (const std::optional<int> resumed = keepState(frames, tracker, setup);
+      resumed && *resumed >= setup.inputs.first_frame) {
+    last_tracked = *resumed;
+  }
   return node.run();
 }
 

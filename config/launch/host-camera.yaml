@@ -50,6 +50,8 @@ processes:
     heartbeat: features
     # The run fails if a required process dies.
     required: true
+    # on-failure: started again when it dies (docs/operations.md, "Restart and resume").
+    restart: on-failure
   player:
     # Starts once the four stages (two of them on the other host) report
     # RUNNING, ends when they report FINISHED.

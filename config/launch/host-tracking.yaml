@@ -35,6 +35,14 @@ logger:
   # Channels recorded (without the prefix): the tracks, the statuses and the
   # models every model_snapshot_every frames (MODELS with --log-channels).
   channels: [TRACKS, STATUS, MODEL_SNAPSHOTS]
+  # never, or on-failure: a killed lcm-logger is started again (at most
+  # max_restarts times, after restart_backoff_s, doubled each time) into the
+  # next part of the recording, ${run_dir}/outputs.part<N>.lcmlog; the readers
+  # (odamot-eval --log, odamot-log-results) read the parts as one log, and
+  # summary.txt names the TRACKS frames published while it was down.
+  restart: on-failure
+  max_restarts: 3
+  restart_backoff_s: 0.5
 
 # Processes are started in this order, each once its heartbeat is seen.
 start_order: [flow, tracker, learner]
@@ -47,12 +55,18 @@ processes:
     heartbeat: flow
     # The run fails if a required process dies.
     required: true
+    # on-failure: started again when it dies (docs/operations.md, "Restart and
+    # resume"); the tracker and the learner take up their state from
+    # ${run_dir}/state (--state-dir).
+    restart: on-failure
   tracker:
-    command: [odamot-tracker, --config, "${config}", --lcm-url, "${url}", --prefix, "${prefix}", --delivery, in_order, --mode, "${mode}"]
+    command: [odamot-tracker, --config, "${config}", --lcm-url, "${url}", --prefix, "${prefix}", --delivery, in_order, --mode, "${mode}", --state-dir, "${run_dir}/state"]
     heartbeat: tracker
     required: true
+    restart: on-failure
   learner:
-    command: [odamot-learner, --config, "${config}", --lcm-url, "${url}", --prefix, "${prefix}", --delivery, in_order, --mode, "${mode}",
+    command: [odamot-learner, --config, "${config}", --lcm-url, "${url}", --prefix, "${prefix}", --delivery, in_order, --mode, "${mode}", --state-dir, "${run_dir}/state",
               --set, "recording.model_snapshot_every=${model_snapshot_every}"]
     heartbeat: learner
     required: true
+    restart: on-failure

@@ -60,6 +60,14 @@ logger:
   # frames. MODELS (every frame) would be nearly all of the log: record it
   # with --log-channels when needed.
   channels: [TRACKS, STATUS, MODEL_SNAPSHOTS]
+  # never, or on-failure: a killed lcm-logger is started again (at most
+  # max_restarts times, after restart_backoff_s, doubled each time) into the
+  # next part of the recording, ${run_dir}/outputs.part<N>.lcmlog; the readers
+  # (odamot-eval --log, odamot-log-results) read the parts as one log, and
+  # summary.txt names the TRACKS frames published while it was down.
+  restart: on-failure
+  max_restarts: 3
+  restart_backoff_s: 0.5
 
 # Processes are started in this order, each once its heartbeat is seen.
 start_order: [features, flow, tracker, learner, player]
@@ -75,10 +83,10 @@ processes:
     required: true
     # never, or on-failure: a process that dies before its FINISHED status is
     # started again (at most max_restarts times, after restart_backoff_s,
-    # doubled each time) and resumes (docs/operations.md, "Restart and
-    # resume"). Features and flow keep no state across frames; the tracker
-    # and the learner do not checkpoint their state yet, so a restarted one
-    # could not go on exactly.
+    # doubled each time) and resumes exactly (docs/operations.md, "Restart and
+    # resume"): features and flow keep no state across frames; the tracker and
+    # the learner write theirs to ${run_dir}/state after each frame
+    # (--state-dir) and take it up.
     restart: on-failure
     max_restarts: 3
     restart_backoff_s: 0.5
@@ -90,16 +98,20 @@ processes:
     max_restarts: 3
     restart_backoff_s: 0.5
   tracker:
-    command: [odamot-tracker, --config, "${config}", --lcm-url, "${url}", --prefix, "${prefix}", --delivery, in_order, --mode, "${mode}"]
+    command: [odamot-tracker, --config, "${config}", --lcm-url, "${url}", --prefix, "${prefix}", --delivery, in_order, --mode, "${mode}", --state-dir, "${run_dir}/state"]
     heartbeat: tracker
     required: true
-    restart: never
+    restart: on-failure
+    max_restarts: 3
+    restart_backoff_s: 0.5
   learner:
-    command: [odamot-learner, --config, "${config}", --lcm-url, "${url}", --prefix, "${prefix}", --delivery, in_order, --mode, "${mode}",
+    command: [odamot-learner, --config, "${config}", --lcm-url, "${url}", --prefix, "${prefix}", --delivery, in_order, --mode, "${mode}", --state-dir, "${run_dir}/state",
               --set, "recording.model_snapshot_every=${model_snapshot_every}"]
     heartbeat: learner
     required: true
-    restart: never
+    restart: on-failure
+    max_restarts: 3
+    restart_backoff_s: 0.5
   player:
     # Starts once the four stages report RUNNING, ends when they report FINISHED.
     command: [odamot-player, --source, "${source}", --mode, "${pacing}", --ack-timeout-ms, "${ack_timeout_ms}", --max-frames, "${max_frames}",

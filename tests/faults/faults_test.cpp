@@ -109,15 +109,29 @@ TEST(Faults, ANodeFedGarbageKeepsRunningAndCountsEveryBadMessage) {
   EXPECT_EQ(tracker.waitExit(seconds(10)), 0);
 }
 
+// The shipped real-rate profile with every `restart: on-failure` made `restart: never`.
+std::string realtimeProfileWithoutRestarts() {
+  std::string text = readFile(fs::path(ODAMOT_SOURCE_DIR) / "config/launch/realtime.yaml");
+  int replaced = 0;
+  for (std::size_t at; (at = text.find("restart: on-failure")) != std::string::npos; ++replaced) {
+    text.replace(at, std::string("restart: on-failure").size(), "restart: never");
+  }
+  EXPECT_GE(replaced, 4) << "config/launch/realtime.yaml no longer restarts the four stages";
+  const fs::path file = scratchDir() / "realtime_never_restart.yaml";
+  std::ofstream(file) << text;
+  return file.string();
+}
+
 TEST(Faults, KillingARequiredNodeMidRunStopsTheSetAndNamesIt) {
   const std::string run_name = "kill";
   const std::string prefix = uniqueChannelPrefix() + run_name + "_";
   Bus bus(prefix);
   const SyntheticInputs& in = syntheticInputs();
-  // Real rate at a fifth of the speed: 5 s of input, time to kill mid-run.
-  ChildProcess launcher({binPath("odamot-launch"), "realtime", "--logs", scratchDir().string(), "--run-id", run_name,
-                         "--url", uniqueTestUrl(), "--prefix", prefix, "--no-status", "--set", "config=" + in.profile,
-                         "--set", "source=" + in.sequence_dir, "--set", "speed=0.2"});
+  // Real rate at a fifth of the speed: 5 s of input, time to kill mid-run;
+  // a profile whose processes are not restarted (restart: never).
+  ChildProcess launcher({binPath("odamot-launch"), realtimeProfileWithoutRestarts(), "--logs", scratchDir().string(),
+                         "--run-id", run_name, "--url", uniqueTestUrl(), "--prefix", prefix, "--no-status", "--set",
+                         "config=" + in.profile, "--set", "source=" + in.sequence_dir, "--set", "speed=0.2"});
   ASSERT_TRUE(bus.spinUntil(
       [&] { return !bus.statuses("tracker").empty() && bus.statuses("tracker").back().frames_processed >= 1; },
       seconds(60)));

@@ -58,12 +58,21 @@ TEST(LaunchConfig, RestartPolicyIsReadAndCheckedPerProcess) {
   const std::string path = std::string(ODAMOT_SOURCE_DIR) + "/config/launch/lockstep.yaml";
   const LaunchConfig shipped = LaunchConfig::load(path, {}, kBuiltins);
   std::map<std::string, std::string> policy;
-  for (const ProcessSpec& p : shipped.processes) policy[p.name] = p.restart;
-  // Only the stages without state across frames resume exactly after a restart.
-  EXPECT_EQ(policy["features"], "on-failure");
-  EXPECT_EQ(policy["flow"], "on-failure");
-  EXPECT_EQ(policy["tracker"], "never");
-  EXPECT_EQ(policy["learner"], "never");
+  for (const ProcessSpec& p : shipped.processes) {
+    policy[p.name] = p.restart;
+    // The stages with state across frames resume from their checkpoints.
+    if (p.name == "tracker" || p.name == "learner") {
+      EXPECT_THAT(p.command, ::testing::Contains("--state-dir")) << p.name;
+    }
+  }
+  for (const char* stage : {"features", "flow", "tracker", "learner"}) EXPECT_EQ(policy[stage], "on-failure") << stage;
+  // lcm-logger is restarted into a new log part.
+  EXPECT_EQ(shipped.logger.restart, "on-failure");
+  EXPECT_EQ(shipped.logger.max_restarts, 3);
+  const std::string bad_logger = writeFile(
+      "bad_logger.yaml", "logger:\n  restart: sometimes\nstart_order: [a]\nprocesses:\n  a:\n    command: [x]\n");
+  EXPECT_THAT([&] { LaunchConfig::load(bad_logger, {}, kBuiltins); },
+              ::testing::ThrowsMessage<ConfigError>(HasSubstr("logger.restart")));
   const std::string own = writeFile("restart.yaml",
                                     "start_order: [a]\nprocesses:\n  a:\n    command: [x]\n"
                                     "    restart: on-failure\n    max_restarts: 5\n    restart_backoff_s: 2\n");

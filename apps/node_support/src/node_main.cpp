@@ -1,12 +1,46 @@
 #include "odamot/nodes/node_main.hpp"
 
+#include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <iterator>
 
 #include <opencv2/core.hpp>
 
 #include "odamot/common/config.hpp"
+#include "odamot/common/fingerprint.hpp"
 
 namespace odamot::nodes {
+namespace {
+
+uint64_t profileFingerprint(const std::string& file, const std::vector<std::string>& overrides,
+                            const std::string& mode) {
+  std::ifstream in(file, std::ios::binary);
+  const std::string bytes(std::istreambuf_iterator<char>(in), {});
+  Fingerprint f;
+  auto add = [&f](const std::string& part) {
+    f.add(part.size());
+    f.add(part.data(), part.size());
+  };
+  add(bytes);
+  add(mode);
+  for (const std::string& o : overrides) add(o);
+  return f.value();
+}
+
+}  // namespace
+
+transport::StageCheckpoint stageCheckpoint(const NodeSetup& setup, const std::string& name,
+                                           std::function<void(CheckpointWriter&)> save,
+                                           std::function<void(CheckpointReader&, const header_t&)> restore) {
+  transport::StageCheckpoint c;
+  if (!setup.state_dir.empty()) c.path = (std::filesystem::path(setup.state_dir) / (name + ".ckpt")).string();
+  c.kind = name;
+  c.profile_fingerprint = setup.profile_fingerprint;
+  c.save = std::move(save);
+  c.restore = std::move(restore);
+  return c;
+}
 
 RecordingParams RecordingParams::fromConfig(const ConfigSection& section) {
   RecordingParams p;
@@ -27,6 +61,10 @@ CommandLineSpec nodeCommandLine(const std::string& name, const std::string& what
               "in_order (lockstep, windowed: every frame) or newest (real rate: skip to the newest complete frame)", "",
               "inputs.delivery")
       .option("mode", "M", "tracker variant odamot, cit, cft or sort (as odamot-run --mode)", "", "the profile's")
+      .option("state-dir", "DIR",
+              "write the node's state after each frame to DIR/<node>.ckpt (tracker, learner), and resume from it when "
+              "restarted (ODAMOT_RESTART=<n>, set by odamot-launch)",
+              "", "no checkpoint")
       .repeated("set", "KEY=VALUE", "override one profile key, e.g. --set tracker.odamot.seed=2");
   return spec;
 }
@@ -44,6 +82,8 @@ NodeSetup loadNodeSetup(const CommandLine& options) {
       throw UsageError(std::string("--mode: ") + e.what());
     }
   }
+  setup.state_dir = options.get("state-dir");
+  setup.profile_fingerprint = profileFingerprint(setup.config_file, overrides, mode);
   const ConfigSection root = ConfigSection::loadFile(setup.config_file, overrides);
   // The node's own sections first: they count as read when the pipeline's
   // loader checks the file for unknown keys.

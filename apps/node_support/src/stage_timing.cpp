@@ -18,6 +18,7 @@
 #include "odamot/sample_set_t.hpp"
 #include "odamot/track_list_t.hpp"
 #include "odamot/transport/channels.hpp"
+#include "odamot/transport/log_parts.hpp"
 #include "odamot/transport/message_codec.hpp"
 
 namespace odamot::nodes {
@@ -84,47 +85,50 @@ constexpr const char* kImagePublished = "player STATUS";
 }  // namespace
 
 RunTiming measureRunTiming(const std::string& log, const std::string& prefix) {
-  if (!std::filesystem::is_regular_file(log)) throw InputError(log, 0, "no such LCM log file");
-  lcm::LogFile file(log, "r");
-  if (!file.good()) throw InputError(log, 0, "cannot open as an LCM log");
   Arrivals arrivals;
   RunTiming timing;
   auto base = [&](const std::string& channel) -> std::optional<std::string> {
     if (channel.compare(0, prefix.size(), prefix) != 0) return std::nullopt;
     return channel.substr(prefix.size());
   };
-  while (const lcm::LogEvent* e = file.readNextEvent()) {
-    const auto name = base(e->channel);
-    if (!name) continue;
-    std::optional<int> frame;
-    if (*name == channels::kImage)
-      frame = frameOf<image_t>(*e);
-    else if (*name == channels::kFeatures)
-      frame = frameOf<features_t>(*e);
-    else if (*name == channels::kFlow)
-      frame = frameOf<flow_t>(*e);
-    else if (*name == channels::kTracks)
-      frame = frameOf<track_list_t>(*e);
-    else if (*name == channels::kSamples)
-      frame = frameOf<sample_set_t>(*e);
-    else if (*name == channels::kModels)
-      frame = frameOf<model_set_t>(*e);
-    else if (*name == channels::kStatus) {
-      try {
-        const auto s = transport::decodeMessage<module_status_t>(e->data, static_cast<std::size_t>(e->datalen));
-        timing.modules[s.module] = {s.frames_processed, s.frames_dropped, s.errors, s.last_error};
-        // The first status naming frame t is the one sent with it.
-        if (s.module == "player" && s.header.frame >= 0) {
-          arrivals[kImagePublished].emplace(s.header.frame, s.wall_utime);
+  // The parts of a log that restarts of lcm-logger wrote, as one log.
+  for (const std::string& part : transport::logParts(log)) {
+    if (!std::filesystem::is_regular_file(part)) throw InputError(part, 0, "no such LCM log file");
+    lcm::LogFile file(part, "r");
+    if (!file.good()) throw InputError(part, 0, "cannot open as an LCM log");
+    while (const lcm::LogEvent* e = file.readNextEvent()) {
+      const auto name = base(e->channel);
+      if (!name) continue;
+      std::optional<int> frame;
+      if (*name == channels::kImage)
+        frame = frameOf<image_t>(*e);
+      else if (*name == channels::kFeatures)
+        frame = frameOf<features_t>(*e);
+      else if (*name == channels::kFlow)
+        frame = frameOf<flow_t>(*e);
+      else if (*name == channels::kTracks)
+        frame = frameOf<track_list_t>(*e);
+      else if (*name == channels::kSamples)
+        frame = frameOf<sample_set_t>(*e);
+      else if (*name == channels::kModels)
+        frame = frameOf<model_set_t>(*e);
+      else if (*name == channels::kStatus) {
+        try {
+          const auto s = transport::decodeMessage<module_status_t>(e->data, static_cast<std::size_t>(e->datalen));
+          timing.modules[s.module] = {s.frames_processed, s.frames_dropped, s.errors, s.last_error};
+          // The first status naming frame t is the one sent with it.
+          if (s.module == "player" && s.header.frame >= 0) {
+            arrivals[kImagePublished].emplace(s.header.frame, s.wall_utime);
+          }
+        } catch (const std::exception&) {
         }
-      } catch (const std::exception&) {
       }
-    }
-    if (frame && arrivals[*name].emplace(*frame, e->timestamp).second) {
-      ChannelSize& size = timing.channels[*name];
-      ++size.frames;
-      size.mean_bytes += e->datalen;
-      size.max_bytes = std::max<long long>(size.max_bytes, e->datalen);
+      if (frame && arrivals[*name].emplace(*frame, e->timestamp).second) {
+        ChannelSize& size = timing.channels[*name];
+        ++size.frames;
+        size.mean_bytes += e->datalen;
+        size.max_bytes = std::max<long long>(size.max_bytes, e->datalen);
+      }
     }
   }
   for (auto& [channel, size] : timing.channels) size.mean_bytes /= size.frames;

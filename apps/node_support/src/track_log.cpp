@@ -10,6 +10,7 @@
 #include "odamot/common/error.hpp"
 #include "odamot/nodes/conversions.hpp"
 #include "odamot/pipeline/results.hpp"
+#include "odamot/transport/log_parts.hpp"
 #include "odamot/transport/message_codec.hpp"
 #include "odamot/transport/validate.hpp"
 
@@ -41,17 +42,22 @@ std::vector<uint8_t> payload(const lcm::LogEvent& event) {
 
 }  // namespace
 
-TrackLog readTrackLog(const std::string& path, const std::string& channel) {
+namespace {
+
+// What readTrackLog keeps across the parts of a log.
+struct TrackLogReading {
+  TrackLog log;
+  std::set<std::string> channels;
+  // The bytes of each (sequence, frame)'s first list, to tell re-sends from conflicts.
+  std::map<std::pair<std::string, int>, std::vector<uint8_t>> first_payloads;
+};
+
+void readTrackLogPart(const std::string& path, int part, const std::string& channel, TrackLogReading& reading) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path, 0, "no such LCM log file");
   const auto file_bytes = static_cast<int64_t>(std::filesystem::file_size(path, ec));
   lcm::LogFile log(path, "r");
   if (!log.good()) throw InputError(path, 0, "cannot open as an LCM log");
-
-  TrackLog out;
-  std::set<std::string> channels;
-  // The bytes of each (sequence, frame)'s first list, to tell re-sends from conflicts.
-  std::map<std::pair<std::string, int>, std::vector<uint8_t>> first_payloads;
   // Where the last complete event ended. LCM's reader stops silently at a
   // truncated event (and, before LCM 1.4, skips bytes that are not an event),
   // so both are checked here.
@@ -67,7 +73,7 @@ TrackLog readTrackLog(const std::string& path, const std::string& channel) {
     }
     end_of_events = end;
     last_event = where;
-    channels.insert(event->channel);
+    reading.channels.insert(event->channel);
     if (event->channel != channel) continue;
     track_list_t msg;
     try {
@@ -75,21 +81,22 @@ TrackLog readTrackLog(const std::string& path, const std::string& channel) {
     } catch (const std::exception& e) {
       throw InputError(path, 0, where + ": " + e.what());
     }
-    std::map<int, LoggedTrackList>& frames = out.sequences[msg.header.sequence];
-    const auto [it, first] = frames.emplace(msg.header.frame, LoggedTrackList{event->eventnum, msg});
+    std::map<int, LoggedTrackList>& frames = reading.log.sequences[msg.header.sequence];
+    const auto [it, first] = frames.emplace(msg.header.frame, LoggedTrackList{event->eventnum, part, path, msg});
     if (first) {
-      first_payloads.emplace(std::make_pair(msg.header.sequence, msg.header.frame), payload(*event));
+      reading.first_payloads.emplace(std::make_pair(msg.header.sequence, msg.header.frame), payload(*event));
       continue;
     }
-    if (first_payloads.at({msg.header.sequence, msg.header.frame}) != payload(*event)) {
+    if (reading.first_payloads.at({msg.header.sequence, msg.header.frame}) != payload(*event)) {
       throw InputError(path, 0,
                        where + ": a second, different track list for sequence " + msg.header.sequence + " frame " +
                            std::to_string(msg.header.frame) + " (the first is event " +
-                           std::to_string(it->second.event) + ")");
+                           std::to_string(it->second.event) + " of " + it->second.file + ")");
     }
-    ++out.repeats;
+    ++reading.log.repeats;
   }
-  if (channels.empty()) {
+  if (end_of_events == 0 && file_bytes == 0 && part > 0) return;  // a part its logger died in before the first event
+  if (end_of_events == 0) {
     throw InputError(path, 0, "no event in the log (empty, not an lcm-logger log, or corrupt from its start)");
   }
   if (end_of_events != file_bytes) {
@@ -97,10 +104,24 @@ TrackLog readTrackLog(const std::string& path, const std::string& channel) {
                      "the " + std::to_string(file_bytes - end_of_events) + " bytes after " + last_event +
                          " are not a complete LCM event (a truncated or corrupt log)");
   }
-  if (out.sequences.empty()) {
-    throw InputError(path, 0, "no event on channel '" + channel + "'; channels in the log: " + joined(channels));
+}
+
+}  // namespace
+
+TrackLog readTrackLog(const std::string& path, const std::string& channel) {
+  TrackLogReading reading;
+  const std::vector<std::string> parts = transport::logParts(path);
+  for (std::size_t part = 0; part < parts.size(); ++part) {
+    readTrackLogPart(parts[part], static_cast<int>(part), channel, reading);
   }
-  return out;
+  reading.log.parts = static_cast<int>(parts.size());
+  if (reading.log.sequences.empty()) {
+    throw InputError(path, 0,
+                     "no event on channel '" + channel + "'; channels in the log" +
+                         (parts.size() > 1 ? " (" + std::to_string(parts.size()) + " parts)" : std::string()) + ": " +
+                         joined(reading.channels));
+  }
+  return std::move(reading.log);
 }
 
 RecordedTracks readRecordedTracks(const std::string& path, const std::string& channel) {

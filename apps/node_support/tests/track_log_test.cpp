@@ -2,6 +2,7 @@
 // message, the rule for lockstep re-sends, and logs that are not whole.
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -75,7 +76,36 @@ TEST(TrackLog, ADifferentSecondListForAFrameIsAnErrorNamingBothEvents) {
                                    logEntry("TRACKS", trackList("0007", 1, {track(1, 11, 20, 30, 40)}))});
   EXPECT_EQ(readError(log), log.string() +
                                 ": event 1 on TRACKS: a second, different track list for sequence 0007 frame 1 (the "
-                                "first is event 0)");
+                                "first is event 0 of " +
+                                log.string() + ")");
+}
+
+TEST(TrackLog, ThePartsOfARestartedLoggerAreReadAsOneLog) {
+  const fs::path dir = freshDir();
+  const std::string first = (dir / "outputs.lcmlog").string();
+  const LogEntry frame1 = logEntry("TRACKS", trackList("0007", 1, {track(1, 10, 20, 30, 40)}));
+  writeLcmLog(first, {logEntry("TRACKS", trackList("0007", 0, {})), frame1});
+  // The restarted logger's part: a re-send of frame 1, then frame 3 (frame 2 was missed).
+  writeLcmLog((dir / "outputs.part1.lcmlog").string(), {frame1, logEntry("TRACKS", trackList("0007", 3, {}))});
+  // A logger killed again before it recorded anything.
+  std::ofstream((dir / "outputs.part2.lcmlog").string());
+  // Not a part: part 3 is missing.
+  writeLcmLog((dir / "outputs.part4.lcmlog").string(), {logEntry("TRACKS", trackList("0007", 9, {}))});
+  const TrackLog read = readTrackLog(first, "TRACKS");
+  EXPECT_EQ(read.parts, 3);
+  EXPECT_EQ(read.repeats, 1);
+  const auto& frames = read.sequences.at("0007");
+  ASSERT_EQ(frames.size(), 3u);
+  EXPECT_EQ(frames.at(1).part, 0);
+  EXPECT_EQ(frames.at(3).part, 1);
+  EXPECT_EQ(frames.at(3).file, (dir / "outputs.part1.lcmlog").string());
+  EXPECT_EQ(frames.count(9), 0u);
+
+  // A conflicting list in a later part names both files.
+  writeLcmLog((dir / "outputs.part1.lcmlog").string(),
+              {logEntry("TRACKS", trackList("0007", 1, {track(1, 99, 20, 30, 40)}))});
+  EXPECT_THAT(readError(first), ::testing::AllOf(HasSubstr((dir / "outputs.part1.lcmlog").string() + ": event 0"),
+                                                 HasSubstr("the first is event 1 of " + first)));
 }
 
 TEST(TrackLog, TheSameFrameOfAnotherSequenceIsNoConflict) {

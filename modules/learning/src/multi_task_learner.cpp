@@ -33,6 +33,20 @@ void checkDescriptors(const features::DescriptorMatrix& m, int dim, int target_i
   }
 }
 
+// A model of `like`'s kind and geometry with the weights and bias read from `in`.
+LinearModel restoreModel(CheckpointReader& in, const LinearModel& like, const char* what) {
+  const std::vector<double> weights = in.f64s(what);
+  if (weights.size() != static_cast<std::size_t>(like.weights.size())) {
+    in.fail(what, std::to_string(weights.size()) + " weights, the profile's models have " +
+                      std::to_string(like.weights.size()));
+  }
+  LinearModel model = like;
+  model.weights = Eigen::Map<const Eigen::VectorXd>(weights.data(), static_cast<Eigen::Index>(weights.size()));
+  model.bias = in.f64("bias");
+  if (!model.weights.allFinite() || !std::isfinite(model.bias)) in.fail(what, "non-finite weights");
+  return model;
+}
+
 }  // namespace
 
 LinearModel updateCategoryMean(const LinearModel& previous, double previous_count,
@@ -177,11 +191,11 @@ void MultiTaskLearner::update(const std::vector<TargetSamples>& frame_samples) {
     const int dim = static_cast<int>(category_[s.component].weights.size());
     checkDescriptors(s.positives, dim, s.target_id, "positives");
     checkDescriptors(s.negatives, dim, s.target_id, "negatives");
-    if (s.is_new) {
-      if (targets_.count(s.target_id)) {
-        throw std::invalid_argument("MultiTaskLearner: target " + std::to_string(s.target_id) +
-                                    " is announced as new but already exists");
-      }
+    if (s.is_new && targets_.count(s.target_id)) {
+      throw std::invalid_argument("MultiTaskLearner: target " + std::to_string(s.target_id) +
+                                  " is announced as new but already exists");
+    }
+    if (s.is_new || (params_.adopt_unannounced_targets && !targets_.count(s.target_id))) {
       targets_.emplace(s.target_id, initialTargetModel(s.component));
       target_component_[s.target_id] = s.component;
     } else if (!targets_.count(s.target_id)) {
@@ -216,6 +230,53 @@ void MultiTaskLearner::update(const std::vector<TargetSamples>& frame_samples) {
     }
   }
   ++frames_;
+}
+
+void MultiTaskLearner::saveState(CheckpointWriter& out) const {
+  out.str("learning::MultiTaskLearner");
+  out.i32(frames_);
+  out.u64(category_.size());
+  for (std::size_t c = 0; c < category_.size(); ++c) {
+    out.f64s(category_[c].weights.data(), static_cast<std::size_t>(category_[c].weights.size()));
+    out.f64(category_[c].bias);
+    out.f64(category_count_[c]);
+  }
+  out.u64(targets_.size());
+  for (const auto& [id, model] : targets_) {
+    out.i32(id);
+    out.i32(target_component_.at(id));
+    out.f64s(model.weights.data(), static_cast<std::size_t>(model.weights.size()));
+    out.f64(model.bias);
+  }
+}
+
+void MultiTaskLearner::restoreState(CheckpointReader& in) {
+  if (in.str("section") != "learning::MultiTaskLearner") in.fail("section", "expected the learner's state");
+  const int frames = in.i32("frames updated", 0, 1 << 30);
+  if (in.u64("category components") != category_.size()) {
+    in.fail("category components", "the profile's category model has " + std::to_string(category_.size()));
+  }
+  std::vector<LinearModel> category;
+  std::vector<double> counts;
+  for (const LinearModel& c : category_) {
+    category.push_back(restoreModel(in, c, "category weights"));
+    counts.push_back(in.f64("category count"));
+    if (!(counts.back() >= 0) || !std::isfinite(counts.back())) in.fail("category count", "not a finite count >= 0");
+  }
+  std::map<int, LinearModel> targets;
+  std::map<int, int> components;
+  const uint64_t target_count = in.u64("targets");
+  for (uint64_t k = 0; k < target_count; ++k) {
+    const int id = in.i32("target id", targets.empty() ? 0 : targets.rbegin()->first + 1, 1 << 30);
+    const int component = in.i32("target component", 0, static_cast<int>(category_.size()) - 1);
+    targets.emplace(id, restoreModel(in, category_[component], "target weights"));
+    components[id] = component;
+  }
+  frames_ = frames;
+  category_ = std::move(category);
+  category_count_ = std::move(counts);
+  targets_ = std::move(targets);
+  target_component_ = std::move(components);
 }
 
 }  // namespace odamot::learning

@@ -1,6 +1,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <map>
+
 #include "odamot/common/random.hpp"
 #include "odamot/learning/multi_task_learner.hpp"
 
@@ -302,6 +304,93 @@ TEST(MultiTaskLearner, FoldsTheCalibrationOfImportedModels) {
   const auto x = randomRows(rng, 1, 0.5f);
   const double s = calibrated.score(x.row(0));
   EXPECT_NEAR(folded.probability(folded.score(x.row(0))), calibrated.probability(s), 1e-12);
+}
+
+// Frame f of a two-component script: targets appear, learn and end.
+std::vector<TargetSamples> scriptFrame(int f) {
+  Rng rng = Rng::forStream(21, static_cast<uint64_t>(f));
+  std::vector<TargetSamples> frame;
+  for (int id = 1; id <= 4; ++id) {
+    const int first = 2 * (id - 1), last = first + 5;
+    if (f < first || f > last) continue;
+    TargetSamples s = samplesFor(id, rng, f == first, id % 2);
+    s.has_ended = f == last;
+    frame.push_back(std::move(s));
+  }
+  return frame;
+}
+
+TEST(MultiTaskLearner, RestoredAfterAnyFrameGoesOnExactlyAsTheUninterruptedOne) {
+  LinearModel second = categoryModel();
+  second.weights.reverseInPlace();
+  auto run = [&](int restart_after) {
+    MultiTaskLearner learner(fastParams(), {categoryModel(), second});
+    std::vector<std::pair<std::vector<LinearModel>, std::map<int, LinearModel>>> out;
+    for (int f = 0; f < 12; ++f) {
+      learner.update(scriptFrame(f));
+      out.emplace_back(learner.categoryModels(), learner.targetModels());
+      if (f == restart_after) {
+        CheckpointWriter saved;
+        learner.saveState(saved);
+        MultiTaskLearner restored(fastParams(), {categoryModel(), second});
+        CheckpointReader in(saved.payload(), "learner state");
+        restored.restoreState(in);
+        in.finish();
+        EXPECT_EQ(restored.categoryCount(1), learner.categoryCount(1));
+        learner = restored;
+      }
+    }
+    return out;
+  };
+  const auto uninterrupted = run(-1);
+  for (int after = 0; after < 11; ++after) {
+    const auto resumed = run(after);
+    for (int f = 0; f < 12; ++f) {
+      for (int c = 0; c < 2; ++c) {
+        EXPECT_EQ(resumed[f].first[c].weights, uninterrupted[f].first[c].weights) << "after " << after << " f " << f;
+        EXPECT_EQ(resumed[f].first[c].bias, uninterrupted[f].first[c].bias) << "after " << after << " f " << f;
+      }
+      ASSERT_EQ(resumed[f].second.size(), uninterrupted[f].second.size()) << "after " << after << " f " << f;
+      for (const auto& [id, model] : uninterrupted[f].second) {
+        EXPECT_EQ(resumed[f].second.at(id).weights, model.weights) << "target " << id << " after " << after;
+        EXPECT_EQ(resumed[f].second.at(id).bias, model.bias) << "target " << id << " after " << after;
+      }
+    }
+  }
+}
+
+TEST(MultiTaskLearner, AStateThatDoesNotFitTheProfileIsACheckpointError) {
+  // scriptFrame's targets use components 0 and 1.
+  MultiTaskLearner learner(fastParams(), {categoryModel(), categoryModel()});
+  for (int f = 0; f < 3; ++f) learner.update(scriptFrame(f));
+  CheckpointWriter saved;
+  learner.saveState(saved);
+  LinearModel wider = categoryModel();
+  wider.weights = Eigen::VectorXd::Ones(kDim + 1);
+  MultiTaskLearner other(fastParams(), {wider, wider});
+  CheckpointReader in(saved.payload(), "learner.ckpt");
+  EXPECT_THAT([&] { other.restoreState(in); }, ::testing::ThrowsMessage<CheckpointError>(::testing::AllOf(
+                                                   ::testing::HasSubstr("learner.ckpt"),
+                                                   ::testing::HasSubstr("6 weights, the profile's models have 7"))));
+  for (std::size_t size = 0; size < saved.payload().size(); size += 5) {
+    CheckpointReader cut(std::vector<uint8_t>(saved.payload().begin(), saved.payload().begin() + size), "cut");
+    MultiTaskLearner target(fastParams(), {categoryModel(), categoryModel()});
+    EXPECT_THROW(target.restoreState(cut), CheckpointError) << size << " bytes";
+  }
+}
+
+TEST(MultiTaskLearner, AtRealRateAnUnannouncedTargetIsTakenUpAsIfNew) {
+  LearnerParams p = fastParams();
+  Rng rng(5);
+  MultiTaskLearner strict(p, {categoryModel()});
+  EXPECT_THROW(strict.update({samplesFor(7, rng)}), std::invalid_argument);
+  p.adopt_unannounced_targets = true;
+  MultiTaskLearner adopting(p, {categoryModel()});
+  MultiTaskLearner announced(p, {categoryModel()});
+  Rng a(5), b(5);
+  adopting.update({samplesFor(7, a)});
+  announced.update({samplesFor(7, b, true)});
+  EXPECT_EQ(adopting.targetModels().at(7).weights, announced.targetModels().at(7).weights);
 }
 
 TEST(LearnerParams, ReadsItsSection) {

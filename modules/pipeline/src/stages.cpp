@@ -193,6 +193,16 @@ TrackFrame TrackerStage::process(const FeatureFrame& features, const FlowFrame& 
   return out;
 }
 
+void TrackerStage::saveState(CheckpointWriter& out) const {
+  tracker_.saveState(out);
+  sort_.saveState(out);
+}
+
+void TrackerStage::restoreState(CheckpointReader& in) {
+  tracker_.restoreState(in);
+  sort_.restoreState(in);
+}
+
 LearnerStage::LearnerStage(const PipelineParams& params, std::shared_ptr<const features::FeaturePooler> pooler)
     : pooler_(std::move(pooler)), learner_(params.learner, loadGenericDetector(params.detector, *pooler_).components) {}
 
@@ -202,6 +212,8 @@ ModelFrame initialModels(const PipelineParams& params, const features::FeaturePo
   const learning::MultiTaskLearner learner(params.learner, loadGenericDetector(params.detector, pooler).components);
   return modelFrameOf(learner, {0, sequence, -1});
 }
+
+ModelFrame LearnerStage::currentModels(const FrameHeader& header) const { return modelFrameOf(learner_, header); }
 
 ModelFrame LearnerStage::process(const FeatureFrame& features, const TrackFrame& tracks) {
   std::vector<learning::TargetSamples> samples;
@@ -221,7 +233,7 @@ ModelFrame LearnerStage::process(const FeatureFrame& features, const TrackFrame&
     samples.push_back(std::move(t));
   }
   learner_.update(samples);
-  return modelFrameOf(learner_, features.header);
+  return currentModels(features.header);
 }
 
 }  // namespace odamot::pipeline

@@ -122,4 +122,39 @@ Box ParticleFilter::estimate() const {
   return {x, y, w, h};
 }
 
+void ParticleFilter::saveState(CheckpointWriter& out) const {
+  out.u64(seed_);
+  out.i32(target_id_);
+  out.i32(successful_updates_);
+  std::vector<double> boxes;
+  boxes.reserve(particles_.size() * 4);
+  for (const Box& p : particles_) boxes.insert(boxes.end(), {p.x, p.y, p.w, p.h});
+  out.f64s(boxes);
+  out.f64s(weights_);
+}
+
+ParticleFilter ParticleFilter::restoreState(const ParticleFilterParams& params, CheckpointReader& in) {
+  const uint64_t seed = in.u64("particle filter seed");
+  const int target_id = in.i32("particle filter target id", 0, 1 << 30);
+  ParticleFilter filter(params, seed, target_id);
+  filter.successful_updates_ = in.i32("successful updates", 0, 1 << 30);
+  const std::vector<double> boxes = in.f64s("particles");
+  filter.weights_ = in.f64s("particle weights");
+  if (filter.weights_.size() != static_cast<std::size_t>(params.num_particles) ||
+      boxes.size() != 4 * filter.weights_.size()) {
+    in.fail("particle weights", std::to_string(boxes.size()) + " particle coordinates and " +
+                                    std::to_string(filter.weights_.size()) + " weights, expected " +
+                                    std::to_string(params.num_particles) + " particles (tracker.particle_filter)");
+  }
+  for (std::size_t i = 0; i < filter.weights_.size(); ++i) {
+    const Box b{boxes[4 * i], boxes[4 * i + 1], boxes[4 * i + 2], boxes[4 * i + 3]};
+    if (!b.isValid() || !std::isfinite(filter.weights_[i]) || filter.weights_[i] < 0) {
+      in.fail("particles", "particle " + std::to_string(i) + " of target " + std::to_string(target_id) +
+                               " is not a valid box with a finite non-negative weight");
+    }
+    filter.particles_.push_back(b);
+  }
+  return filter;
+}
+
 }  // namespace odamot::tracking

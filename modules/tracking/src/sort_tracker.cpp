@@ -96,4 +96,46 @@ std::vector<TrackedObject> SortTracker::update(const std::vector<Detection>& det
   return out;
 }
 
+void SortTracker::saveState(CheckpointWriter& out) const {
+  out.str("tracking::SortTracker");
+  out.i32(next_id_);
+  out.i32(frame_);
+  out.u64(tracks_.size());
+  for (const Track& t : tracks_) {
+    out.i32(t.id);
+    out.f64s(t.x.data(), t.x.size());
+    out.f64s(t.P.data(), t.P.size());
+    out.i32(t.hits);
+    out.i32(t.misses);
+    out.f64(t.score);
+  }
+}
+
+void SortTracker::restoreState(CheckpointReader& in) {
+  if (in.str("section") != "tracking::SortTracker") in.fail("section", "expected the SORT tracker's state");
+  const int next_id = in.i32("next track id", 1, 1 << 30);
+  const int frame = in.i32("frames", 0, 1 << 30);
+  std::vector<Track> tracks;
+  const uint64_t count = in.u64("tracks");
+  for (uint64_t k = 0; k < count; ++k) {
+    Track t;
+    t.id = in.i32("track id", 1, next_id - 1);
+    const std::vector<double> x = in.f64s("track state");
+    const std::vector<double> p = in.f64s("track covariance");
+    if (x.size() != static_cast<std::size_t>(t.x.size()) || p.size() != static_cast<std::size_t>(t.P.size())) {
+      in.fail("track covariance", "expected an 8-vector and an 8 x 8 matrix");
+    }
+    std::copy(x.begin(), x.end(), t.x.data());
+    std::copy(p.begin(), p.end(), t.P.data());
+    if (!t.x.allFinite() || !t.P.allFinite()) in.fail("track covariance", "a non-finite Kalman state");
+    t.hits = in.i32("track hits", 0, 1 << 30);
+    t.misses = in.i32("track misses", 0, 1 << 30);
+    t.score = in.f64("track score");
+    tracks.push_back(t);
+  }
+  next_id_ = next_id;
+  frame_ = frame;
+  tracks_ = std::move(tracks);
+}
+
 }  // namespace odamot::tracking

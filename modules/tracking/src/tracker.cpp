@@ -13,6 +13,21 @@ namespace {
 
 double centreDistance(const Box& a, const Box& b) { return std::hypot(a.cx() - b.cx(), a.cy() - b.cy()); }
 
+void saveBox(CheckpointWriter& out, const Box& b) {
+  const double values[4] = {b.x, b.y, b.w, b.h};
+  out.f64s(values, 4);
+}
+
+Box restoreBox(CheckpointReader& in, const char* field) {
+  const std::vector<double> v = in.f64s(field);
+  if (v.size() != 4) in.fail(field, "expected the 4 numbers of a box, got " + std::to_string(v.size()));
+  const Box b{v[0], v[1], v[2], v[3]};
+  if (!std::isfinite(b.x) || !std::isfinite(b.y) || !std::isfinite(b.w) || !std::isfinite(b.h)) {
+    in.fail(field, "a box with a non-finite coordinate");
+  }
+  return b;
+}
+
 }  // namespace
 
 TrackerParams TrackerParams::fromConfig(const ConfigSection& s) {
@@ -339,6 +354,59 @@ std::vector<Box> Tracker::mineNegatives(const Target& target, const FrameInput& 
     if (other != box && iou(other, box) < params_.negative_max_iou) negatives.push_back(other);
   }
   return negatives;
+}
+
+void Tracker::saveState(CheckpointWriter& out) const {
+  out.str("tracking::Tracker");
+  out.i32(next_id_);
+  out.u64(overlap_frames_.size());
+  for (const auto& [pair, frames] : overlap_frames_) {
+    out.i32(pair.first);
+    out.i32(pair.second);
+    out.i32(frames);
+  }
+  out.u64(targets_.size());
+  for (const auto& t : targets_) {
+    out.i32(t->id);
+    out.i32(t->component);
+    out.u8(static_cast<uint8_t>(t->state));
+    saveBox(out, t->box);
+    out.f64(t->score);
+    out.i32(t->lost_frames);
+    out.u8(t->is_new ? 1 : 0);
+    t->filter.saveState(out);
+  }
+}
+
+void Tracker::restoreState(CheckpointReader& in) {
+  if (in.str("section") != "tracking::Tracker") in.fail("section", "expected the tracker's state");
+  const int next_id = in.i32("next target id", 1, 1 << 30);
+  std::map<std::pair<int, int>, int> overlaps;
+  const uint64_t overlap_count = in.u64("overlapping pairs");
+  for (uint64_t k = 0; k < overlap_count; ++k) {
+    const int a = in.i32("overlapping target", 1, next_id - 1);
+    const int b = in.i32("overlapping target", 1, next_id - 1);
+    overlaps[{a, b}] = in.i32("overlap frames", 0, 1 << 30);
+  }
+  std::vector<std::unique_ptr<Target>> targets;
+  const uint64_t target_count = in.u64("targets");
+  for (uint64_t k = 0; k < target_count; ++k) {
+    const int id = in.i32("target id", targets.empty() ? 1 : targets.back()->id + 1, next_id - 1);
+    const int component = in.i32("target component", 0, 1 << 20);
+    const uint8_t state = in.u8("target state");
+    if (state > static_cast<uint8_t>(TrackState::kEnded))
+      in.fail("target state", "unknown state " + std::to_string(state));
+    const Box box = restoreBox(in, "target box");
+    const double score = in.f64("target score");
+    const int lost_frames = in.i32("target lost frames", 0, 1 << 30);
+    const bool is_new = in.u8("target is new") != 0;
+    ParticleFilter filter = ParticleFilter::restoreState(params_.particle_filter, in);
+    targets.push_back(std::unique_ptr<Target>(
+        new Target{id, component, std::move(filter), static_cast<TrackState>(state), box, score, lost_frames, is_new}));
+  }
+  next_id_ = next_id;
+  overlap_frames_ = std::move(overlaps);
+  targets_ = std::move(targets);
 }
 
 }  // namespace odamot::tracking

@@ -50,5 +50,35 @@ TEST(SortTracker, ConfirmsAfterMinHits) {
   EXPECT_EQ(tracker.update(two).size(), 2u);
 }
 
+TEST(SortTracker, RestoredAfterAnyFrameGoesOnExactlyAsTheUninterruptedOne) {
+  SortParams p;
+  p.max_age = 2;
+  auto detections = [](int f) {
+    std::vector<Detection> d{{Box{10.0 + 4 * f, 50, 30, 60}, 0.9}};
+    if (f % 4 != 1) d.push_back({Box{300.0 - 3 * f, 40, 40, 80}, 0.8});  // missed now and then
+    if (f >= 6) d.push_back({Box{150, 20.0 + f, 25, 50}, 0.7});          // a newcomer
+    return d;
+  };
+  auto run = [&](int restart_after) {
+    SortTracker tracker(p);
+    std::vector<std::vector<TrackedObject>> out;
+    for (int f = 0; f < 14; ++f) {
+      out.push_back(tracker.update(detections(f)));
+      if (f == restart_after) {
+        CheckpointWriter saved;
+        tracker.saveState(saved);
+        SortTracker restored(p);
+        CheckpointReader in(saved.payload(), "sort state");
+        restored.restoreState(in);
+        in.finish();
+        tracker = restored;
+      }
+    }
+    return out;
+  };
+  const auto uninterrupted = run(-1);
+  for (int after = 0; after < 13; ++after) EXPECT_EQ(run(after), uninterrupted) << "restored after frame " << after;
+}
+
 }  // namespace
 }  // namespace odamot::tracking

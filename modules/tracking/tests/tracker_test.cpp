@@ -2,6 +2,7 @@
 #include <cmath>
 #include <set>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "odamot/common/random.hpp"
@@ -79,9 +80,12 @@ struct ScriptRun {
   }
 };
 
-// Objects move right 4 px/frame; `hidden(frame, index)` hides an object from the detector.
+// Objects move right 4 px/frame; `hidden(frame, index)` hides an object from
+// the detector. After frame `restart_after` (if >= 0) the tracker is replaced
+// by a new one that restores the old one's saved state, as a restarted
+// process does from its checkpoint.
 template <class Hidden>
-ScriptRun runScript(TrackerParams params, std::vector<Box> objects, int frames, Hidden hidden) {
+ScriptRun runScript(TrackerParams params, std::vector<Box> objects, int frames, Hidden hidden, int restart_after = -1) {
   Tracker tracker(params);
   OverlapScorer scorer;
   const auto flow = uniformFlow(4, 0);
@@ -96,8 +100,89 @@ ScriptRun runScript(TrackerParams params, std::vector<Box> objects, int frames, 
     }
     FrameInput in{f, 640, 240, proposalsFor(scorer.visible, f), f > 0 ? &flow : nullptr, {}};
     run.frames.push_back(tracker.update(in, scorer));
+    if (f == restart_after) {
+      CheckpointWriter saved;
+      tracker.saveState(saved);
+      Tracker restarted(params);
+      CheckpointReader reader(saved.payload(), "tracker state");
+      restarted.restoreState(reader);
+      reader.finish();
+      tracker = std::move(restarted);
+    }
   }
   return run;
+}
+
+void expectSameFrames(const ScriptRun& a, const ScriptRun& b, const std::string& what) {
+  ASSERT_EQ(a.frames.size(), b.frames.size());
+  for (std::size_t f = 0; f < a.frames.size(); ++f) {
+    EXPECT_EQ(a.frames[f].tracks, b.frames[f].tracks) << what << ", frame " << f;
+    ASSERT_EQ(a.frames[f].samples.size(), b.frames[f].samples.size()) << what << ", frame " << f;
+    for (std::size_t k = 0; k < a.frames[f].samples.size(); ++k) {
+      const SampleBoxes &x = a.frames[f].samples[k], &y = b.frames[f].samples[k];
+      EXPECT_EQ(x.target_id, y.target_id) << what << ", frame " << f;
+      EXPECT_EQ(x.is_new, y.is_new) << what << ", frame " << f;
+      EXPECT_EQ(x.has_ended, y.has_ended) << what << ", frame " << f;
+      EXPECT_EQ(x.component, y.component) << what << ", frame " << f;
+      EXPECT_EQ(x.positives, y.positives) << what << ", frame " << f;
+      EXPECT_EQ(x.negatives, y.negatives) << what << ", frame " << f;
+    }
+  }
+}
+
+// A tracker restored from its saved state after any frame goes on exactly as
+// the uninterrupted one: through losses, re-finds, ends and merges (two
+// scripts), so a state the checkpoint forgets shows up here.
+TEST(Tracker, RestoredAfterAnyFrameGoesOnExactlyAsTheUninterruptedOne) {
+  const std::vector<Box> objects{{20, 40, 40, 80}, {300, 60, 50, 100}, {450, 30, 40, 90}};
+  // Object 0 is hidden in frames 5-6 (lost, re-found), object 1 from frame 9 on (ended).
+  auto hidden = [](int f, int i) { return (i == 0 && (f == 5 || f == 6)) || (i == 1 && f >= 9) || (i == 2 && f < 3); };
+  TrackerParams duplicates;  // jittered copies of an object start tracks of their own, which merge
+  duplicates.new_target_max_iou = 1.0;
+  duplicates.detection_nms_iou = 1.0;
+  for (const TrackerParams& params : {TrackerParams{}, duplicates}) {
+    const ScriptRun uninterrupted = runScript(params, objects, 18, hidden);
+    for (int after = 0; after < 17; ++after) {
+      expectSameFrames(uninterrupted, runScript(params, objects, 18, hidden, after),
+                       "restored after frame " + std::to_string(after));
+    }
+  }
+}
+
+TEST(Tracker, ARestoredStateSavesToTheSameBytesAndABadOneIsACheckpointError) {
+  Tracker tracker(TrackerParams{});
+  OverlapScorer scorer;
+  scorer.visible = {{100, 40, 40, 80}, {300, 60, 50, 100}};
+  const auto flow = uniformFlow(0, 0);
+  for (int f = 0; f < 3; ++f)
+    tracker.update({f, 640, 240, proposalsFor(scorer.visible, f), f ? &flow : nullptr}, scorer);
+  CheckpointWriter saved;
+  tracker.saveState(saved);
+  Tracker restored(TrackerParams{});
+  CheckpointReader in(saved.payload(), "state");
+  restored.restoreState(in);
+  CheckpointWriter again;
+  restored.saveState(again);
+  EXPECT_EQ(again.payload(), saved.payload());
+
+  // Cut short anywhere: an error naming the field, never a crash.
+  for (std::size_t size = 0; size < saved.payload().size(); size += 7) {
+    std::vector<uint8_t> cut(saved.payload().begin(), saved.payload().begin() + static_cast<std::ptrdiff_t>(size));
+    CheckpointReader reader(cut, "cut state");
+    Tracker target(TrackerParams{});
+    EXPECT_THROW(target.restoreState(reader), CheckpointError) << size << " bytes";
+  }
+  // Particles of another profile.
+  TrackerParams fewer;
+  fewer.particle_filter.num_particles = 10;
+  Tracker other(fewer);
+  CheckpointReader reader(saved.payload(), "state");
+  try {
+    other.restoreState(reader);
+    ADD_FAILURE() << "a state of 100 particles restored into a tracker of 10";
+  } catch (const CheckpointError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("expected 10 particles"));
+  }
 }
 
 TEST(Tracker, KeepsStableIdsAndFollowsTheObjects) {

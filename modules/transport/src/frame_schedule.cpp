@@ -193,6 +193,50 @@ void FrameSchedule::skip(int frame, const std::string& reason) {
 
 void FrameSchedule::flush() { flushing_ = true; }
 
+void FrameSchedule::saveState(CheckpointWriter& out) const {
+  out.str("transport::FrameSchedule");
+  std::vector<int32_t> offsets;
+  for (const FrameInput& input : inputs_) offsets.push_back(input.frame_offset);
+  out.i32s(offsets);
+  out.i32(next_);
+  out.u8(last_ ? 1 : 0);
+  out.i32(last_.value_or(0));
+  out.u64(skipped_.size());
+  for (const auto& [frame, reason] : skipped_) {
+    out.i32(frame);
+    out.str(reason);
+  }
+  out.i64(duplicates_);
+  out.i64(stale_);
+  out.i64(dropped_);
+}
+
+void FrameSchedule::restoreState(CheckpointReader& in) {
+  if (!pending_.empty()) throw std::logic_error("FrameSchedule::restoreState: inputs were offered already");
+  if (in.str("section") != "transport::FrameSchedule") in.fail("section", "expected the frame schedule's state");
+  std::vector<int32_t> offsets;
+  for (const FrameInput& input : inputs_) offsets.push_back(input.frame_offset);
+  if (in.i32s("input frame offsets") != offsets) {
+    in.fail("input frame offsets", "the state of a stage with other inputs");
+  }
+  next_ = in.i32("next frame", params_.first_frame, 1 << 30);
+  const bool has_last = in.u8("end announced") != 0;
+  const int last = in.i32("last frame", 0, 1 << 30);
+  last_ = has_last ? std::optional<int>(last) : std::nullopt;
+  skipped_.clear();
+  const uint64_t skipped = in.u64("skipped frames");
+  for (uint64_t k = 0; k < skipped; ++k) {
+    const int frame = in.i32("skipped frame", 0, 1 << 30);
+    skipped_[frame] = in.str("skip reason");
+  }
+  duplicates_ = in.i64("duplicates");
+  stale_ = in.i64("stale");
+  dropped_ = in.i64("dropped");
+  adopt_first_ = false;
+  flushing_ = false;
+  gaps_.clear();
+}
+
 bool FrameSchedule::finished() const { return last_ && next_ > *last_; }
 
 }  // namespace odamot::transport

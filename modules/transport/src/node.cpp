@@ -114,6 +114,13 @@ void Node::checkSequence(const header_t& header) {
   }
 }
 
+void Node::resumeAfter(const header_t& last_frame, const NodeCounters& counters) {
+  checkSequence(last_frame);
+  sequence_ = last_frame.sequence;
+  last_frame_ = last_frame;
+  counters_ = counters;
+}
+
 void Node::publishRaw(std::string_view base, const void* data, std::size_t size) {
   const std::string full = channel(base);
   if (lcm_->publish(full, data, static_cast<unsigned int>(size)) != 0) {

@@ -232,6 +232,32 @@ TEST(FrameBuffer, StartsAtTheConfiguredFirstFrame) {
   EXPECT_THAT(feed(buffer, {{0, 10}, {1, 10}}), ElementsAre("10:F10|W10|-"));
 }
 
+TEST(FrameBuffer, ARestoredScheduleGoesOnAfterItsFrameWithItsSkipsAndCounters) {
+  TrackerBuffer before(kTrackerInputs, {});
+  feed(before, allInputs(3));
+  before.skip(4, "corrupt");
+  offerMessage(before, {0, 1});  // a stale duplicate, counted
+  CheckpointWriter saved;
+  before.schedule().saveState(saved);
+
+  TrackerBuffer after(kTrackerInputs, {});
+  CheckpointReader in(saved.payload(), "schedule");
+  after.schedule().restoreState(in);
+  in.finish();
+  EXPECT_EQ(after.schedule().nextFrame(), 3);
+  EXPECT_EQ(after.schedule().stale(), before.schedule().stale());
+  // Re-sent inputs of the frames before are stale; frame 3 needs MODELS(2),
+  // frame 4 is given up, frame 5 does not wait for MODELS(4).
+  EXPECT_EQ(offerMessage(after, {0, 2}), Offer::kStale);
+  EXPECT_THAT(feed(after, {{0, 3}, {1, 3}, {2, 2}, {0, 5}, {1, 5}}), ElementsAre("3:F3|W3|M2", "5:F5|W5|-"));
+  EXPECT_EQ(after.schedule().dropped(), 1);
+
+  // The schedule of a stage with other inputs is refused.
+  FrameBuffer<std::string> single({{{"IMAGE", 0}}}, {});
+  CheckpointReader again(saved.payload(), "schedule");
+  EXPECT_THROW(single.schedule().restoreState(again), CheckpointError);
+}
+
 TEST(FrameBufferParams, ReadsConfigStrictly) {
   const auto p = FrameBufferParams::fromConfig(
       ConfigSection::loadString("inputs:\n  delivery: newest\n  max_pending: 8\n").section("inputs"));

@@ -6,6 +6,7 @@
 #include "odamot/transport/frame_buffer.hpp"
 #include "odamot/transport/frame_schedule.hpp"
 #include "odamot/transport/frame_stage.hpp"
+#include "odamot/transport/log_parts.hpp"
 #include "odamot/transport/message_codec.hpp"
 #include "odamot/transport/node.hpp"
 #include "odamot/transport/shutdown.hpp"

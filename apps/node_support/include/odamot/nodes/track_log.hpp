@@ -17,7 +17,9 @@ namespace odamot::nodes {
 
 // The track list of one frame, as first recorded.
 struct LoggedTrackList {
-  int64_t event = 0;  // lcm-logger's event number
+  int64_t event = 0;  // lcm-logger's event number in its part
+  int part = 0;       // the log part (transport::logParts), 0 for the first file
+  std::string file;   // the part's file
   track_list_t message;
 };
 
@@ -28,9 +30,13 @@ struct TrackLog {
   std::map<std::string, std::map<int, LoggedTrackList>> sequences;
   // Identical copies of a frame's list that were skipped (lockstep re-sends).
   int repeats = 0;
+  // Files read: 1, or more for a log that lcm-logger restarts wrote in parts.
+  int parts = 1;
 };
 
-// Reads every track_list_t on `channel` (the full name, prefix included).
+// Reads every track_list_t on `channel` (the full name, prefix included) of
+// the log `path` and of its further parts, if any (transport::logParts: a
+// killed lcm-logger that odamot-launch restarted wrote them), as one log.
 // Each message is decoded strictly (its fingerprint, no field cut short, no
 // bytes after its end) and validated (transport::validate: finite boxes of
 // non-negative size, unique ids, known states, scores in [0, 1]).
@@ -42,9 +48,11 @@ struct TrackLog {
 //
 // Throws InputError "<path>: event <n> on <channel>: <what>" for a message
 // that does not decode or validate, or a second different list for a frame;
-// "<path>: ..." for a missing or unreadable file, a log with no event, no
-// event on the channel (naming the channels it has), or bytes that are not a
-// complete LCM event (a truncated or corrupt log).
+// "<path>: ..." for a missing or unreadable file, a log with no event (a
+// later part may be empty: its logger died before it recorded anything), no
+// event on the channel in any part (naming the channels there are), or bytes
+// that are not a complete LCM event (a truncated or corrupt log); the path is
+// the part's.
 TrackLog readTrackLog(const std::string& path, const std::string& channel);
 
 // The tracks of a log of one sequence, as TrackFrames.

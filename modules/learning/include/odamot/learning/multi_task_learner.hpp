@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 
+#include "odamot/common/checkpoint.hpp"
 #include "odamot/common/config.hpp"
 #include "odamot/detector/linear_model.hpp"
 #include "odamot/features/extractor.hpp"
@@ -46,6 +47,11 @@ struct LearnerParams {
   double category_prior_count = 0;
   // Seed of the SGD sample order.
   uint64_t seed = 1;
+  // Samples of a target never announced as new: an error (false), or the
+  // target is taken up as if new (true). Not a config key: the learner node
+  // sets it at real rate, where it may have skipped the frame in which the
+  // tracker announced the target (or was restarted meanwhile).
+  bool adopt_unannounced_targets = false;
 
   static LearnerParams fromConfig(const ConfigSection& section);
 };
@@ -113,6 +119,16 @@ class MultiTaskLearner {
   const std::map<int, LinearModel>& targetModels() const { return targets_; }
   int targetComponent(int target_id) const { return target_component_.at(target_id); }
   const LearnerParams& params() const { return params_; }
+
+  // Everything the next frames depend on, for a restarted learner's
+  // checkpoint: w_bar(t) and N_bar(t) per component, every live target's
+  // model and component, and the frame count that keys the SGD order's
+  // stream. The learner that restores must be built from the same profile
+  // (the pre-trained components give the models' feature kind and
+  // geometry); restoreState() replaces its state and throws CheckpointError
+  // for a state that does not fit them.
+  void saveState(CheckpointWriter& out) const;
+  void restoreState(CheckpointReader& in);
 
   // The frame objective of one target (Eq. (1)-(2) without the 1/N_t factor),
   // and its gradient w.r.t. (weights, bias), the mean of the sample gradients

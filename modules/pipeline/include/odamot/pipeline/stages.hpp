@@ -69,6 +69,10 @@ class TrackerStage {
   TrackFrame process(const FeatureFrame& features, const FlowFrame& flow, const ModelFrame& models);
   // What the tracker pools windows with.
   const features::FeaturePooler& pooler() const { return *pooler_; }
+  // The state after the last frame (the ODAMOT tracker's and the SORT
+  // baseline's), for a restarted tracker; restoreState() throws CheckpointError.
+  void saveState(CheckpointWriter& out) const;
+  void restoreState(CheckpointReader& in);
 
  private:
   Mode mode_;
@@ -84,6 +88,13 @@ class LearnerStage {
   LearnerStage(const PipelineParams& params, std::shared_ptr<const features::FeaturePooler> pooler);
   ModelFrame process(const FeatureFrame& features, const TrackFrame& tracks);
   const features::FeaturePooler& pooler() const { return *pooler_; }
+  // MODELS as the learner holds them now, under `header` (what process()
+  // returned for that frame).
+  ModelFrame currentModels(const FrameHeader& header) const;
+  // The learner's state after the last frame, for a restarted learner;
+  // restoreState() throws CheckpointError.
+  void saveState(CheckpointWriter& out) const { learner_.saveState(out); }
+  void restoreState(CheckpointReader& in) { learner_.restoreState(in); }
 
  private:
   std::shared_ptr<const features::FeaturePooler> pooler_;

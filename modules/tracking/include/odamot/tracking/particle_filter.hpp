@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "odamot/common/box.hpp"
+#include "odamot/common/checkpoint.hpp"
 #include "odamot/common/config.hpp"
 #include "odamot/flow/flow_field.hpp"
 
@@ -57,7 +58,15 @@ class ParticleFilter {
   const std::vector<Box>& particles() const { return particles_; }
   const std::vector<double>& weights() const { return weights_; }
 
+  // Everything the next frames depend on (a restarted tracker's checkpoint):
+  // the particles, their weights, the successful updates, the stream keys.
+  // restoreState() checks what it reads and throws CheckpointError.
+  void saveState(CheckpointWriter& out) const;
+  static ParticleFilter restoreState(const ParticleFilterParams& params, CheckpointReader& in);
+
  private:
+  ParticleFilter(const ParticleFilterParams& params, uint64_t seed, int target_id)
+      : params_(params), seed_(seed), target_id_(target_id) {}
   void scatter(const Box& centre, double relative_sigma, uint64_t stream);
   Box sanitised(const Box& b) const;
 

@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 
+#include "odamot/common/checkpoint.hpp"
 #include "odamot/common/config.hpp"
 #include "odamot/tracking/detections.hpp"
 #include "odamot/tracking/tracked_object.hpp"
@@ -37,6 +38,12 @@ class SortTracker {
   // One frame: predict, associate, update, create, age out. Returns the
   // confirmed tracks matched in this frame.
   std::vector<TrackedObject> update(const std::vector<Detection>& detections);
+
+  // Every track's Kalman state, hits, misses and score, the next id and the
+  // frame count: a restarted tracker's checkpoint. restoreState() throws
+  // CheckpointError for anything inconsistent.
+  void saveState(CheckpointWriter& out) const;
+  void restoreState(CheckpointReader& in);
 
  private:
   struct Track {

@@ -5,6 +5,7 @@
 #include <memory>
 #include <vector>
 
+#include "odamot/common/checkpoint.hpp"
 #include "odamot/common/config.hpp"
 #include "odamot/flow/flow_field.hpp"
 #include "odamot/tracking/appearance_scorer.hpp"
@@ -142,6 +143,15 @@ class Tracker {
   FrameOutput update(const FrameInput& input, const AppearanceScorer& scorer);
 
   const TrackerParams& params() const { return params_; }
+
+  // Everything the next frames' outputs depend on, for a restarted tracker's
+  // checkpoint: every target (its id, component, state, box, score, lost
+  // count, particle filter), the overlap counts of merging, the next id. The
+  // random draws need nothing: they come from streams keyed by (seed,
+  // target, frame). restoreState() replaces the tracker's state with what it
+  // reads and throws CheckpointError for anything inconsistent.
+  void saveState(CheckpointWriter& out) const;
+  void restoreState(CheckpointReader& in);
 
  private:
   struct Target;

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "odamot/common/checkpoint.hpp"
 #include "odamot/common/config.hpp"
 
 namespace odamot::transport {
@@ -98,6 +99,14 @@ class FrameSchedule {
   // (from first_frame on) becomes the next frame, whatever came before.
   void adoptFirstFrame() { adopt_first_ = true; }
   bool finished() const;
+
+  // A restarted stage's checkpoint: where the schedule stands after a frame
+  // (the next frame, the announced end, the frames the source skipped, the
+  // counters), without the pending inputs, which the stage asks for again
+  // (CONTROL RESEND). restoreState() must come before any offer(); it
+  // throws CheckpointError for a state of another stage (other inputs).
+  void saveState(CheckpointWriter& out) const;
+  void restoreState(CheckpointReader& in);
 
   // The frame the schedule waits for next.
   int nextFrame() const { return next_; }

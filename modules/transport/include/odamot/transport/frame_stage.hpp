@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cstddef>
+#include <filesystem>
 #include <functional>
 #include <optional>
 #include <string>
@@ -9,6 +10,7 @@
 #include <tuple>
 #include <utility>
 
+#include "odamot/common/checkpoint.hpp"
 #include "odamot/transport/frame_buffer.hpp"
 #include "odamot/transport/node.hpp"
 
@@ -19,6 +21,22 @@ struct StageInput {
   std::string_view channel;
   int frame_offset = 0;
   SubscribeOptions options{};
+};
+
+// Where a stage whose outputs depend on earlier frames (the tracker, the
+// learner) keeps its state, so that a restarted process goes on exactly.
+struct StageCheckpoint {
+  // The file (<run dir>/state/<node>.ckpt); empty: no checkpoint.
+  std::string path;
+  // The checkpoint's kind (the node's name) and the fingerprint of its
+  // profile: a checkpoint of another node or profile is refused.
+  std::string kind;
+  uint64_t profile_fingerprint = 0;
+  // The stage's own state after a frame, and its restoration (which throws
+  // CheckpointError for a state it cannot take). `restore` gets the header of
+  // the checkpoint's frame.
+  std::function<void(CheckpointWriter&)> save;
+  std::function<void(CheckpointReader&, const header_t&)> restore;
 };
 
 // A pipeline stage on a Node: subscribes to its inputs, collects them in a
@@ -65,7 +83,97 @@ class FrameStage {
   void resumeWithoutState() {
     buffer_.schedule().adoptFirstFrame();
     resuming_ = true;
+    resume_frame_ = 0;
     node_.template subscribe<module_status_t>(channels::kStatus, [](const module_status_t&) {});
+  }
+  // A stage with state: saveCheckpoint() writes `checkpoint` after each
+  // frame, and resumeFromCheckpoint() takes it up after a restart.
+  void keepState(StageCheckpoint checkpoint) { checkpoint_ = std::move(checkpoint); }
+
+  // Writes the checkpoint of `frame` atomically: the frame's header, the
+  // node's counters (this frame counted), the schedule's position, then the
+  // stage's state (StageCheckpoint::save). Call it from `process` once the
+  // frame's outputs are computed and before they are published: a process
+  // killed before the rename does the frame again from the previous
+  // checkpoint, one killed after it re-publishes the outputs (onRepeat) on
+  // its restart. A checkpoint that cannot be written is a reported error;
+  // the frame's outputs still go out.
+  void saveCheckpoint(const header_t& frame) {
+    if (checkpoint_.path.empty()) return;
+    try {
+      CheckpointWriter out;
+      out.i64(frame.utime);
+      NodeCounters counters = node_.counters();
+      ++counters.frames_processed;
+      out.i64(counters.frames_processed);
+      out.i64(counters.frames_dropped);
+      out.i64(counters.errors);
+      out.i64(counters.corrupt_frames);
+      out.str(counters.last_error);
+      buffer_.schedule().saveState(out);
+      checkpoint_.save(out);
+      writeCheckpointFile(checkpoint_.path,
+                          {checkpoint_.kind, checkpoint_.profile_fingerprint, frame.sequence, frame.frame},
+                          out.payload());
+    } catch (const std::exception& e) {
+      node_.reportError("frame " + std::to_string(frame.frame) + ": checkpoint not written: " + e.what());
+    }
+  }
+
+  // After a restart, for a stage with state: loads the checkpoint and goes on
+  // after its frame t. The schedule waits for frame t + 1, the node's counters
+  // and sequence are the checkpoint's, t's outputs are published again
+  // (onRepeat: they may not have gone out before the process died), and the
+  // stage asks for the inputs of t + 1 (CONTROL RESEND) each second until it
+  // has processed a frame. Without a checkpoint file (the process died before
+  // its first frame was done) it starts afresh at the first frame and asks
+  // for it. Returns the frame resumed after (first_frame - 1 without a
+  // checkpoint). Throws CheckpointError for a missing state folder, a
+  // corrupt file, or the checkpoint of another node, profile or stage.
+  int resumeFromCheckpoint() {
+    resuming_ = true;
+    const int first = buffer_.schedule().params().first_frame;
+    resume_frame_ = first;
+    std::error_code ec;
+    if (checkpoint_.path.empty() || !std::filesystem::exists(checkpoint_.path, ec)) {
+      // The request names the sequence, which the node learns from the others' heartbeats.
+      node_.template subscribe<module_status_t>(channels::kStatus, [](const module_status_t&) {});
+      return first - 1;
+    }
+    Checkpoint loaded = readCheckpointFile(checkpoint_.path);
+    const CheckpointHeader& h = loaded.header;
+    if (h.kind != checkpoint_.kind) {
+      throw CheckpointError(checkpoint_.path + ": the checkpoint of '" + h.kind + "', not of '" + checkpoint_.kind +
+                            "'");
+    }
+    if (h.profile_fingerprint != checkpoint_.profile_fingerprint) {
+      throw CheckpointError(checkpoint_.path + ": written with another profile (fingerprint " +
+                            std::to_string(h.profile_fingerprint) + ", this one's is " +
+                            std::to_string(checkpoint_.profile_fingerprint) + ")");
+    }
+    if (h.sequence.empty() || h.frame < first) {
+      throw CheckpointError(checkpoint_.path + ": frame " + std::to_string(h.frame) + " of sequence '" + h.sequence +
+                            "' is no frame of this run");
+    }
+    CheckpointReader& in = loaded.payload;
+    header_t frame;
+    frame.utime = in.i64("utime");
+    frame.sequence = h.sequence;
+    frame.frame = h.frame;
+    NodeCounters counters;
+    counters.frames_processed = in.i64("frames processed");
+    counters.frames_dropped = in.i64("frames dropped");
+    counters.errors = in.i64("errors");
+    counters.corrupt_frames = in.i64("corrupt frames");
+    counters.last_error = in.str("last error");
+    buffer_.schedule().restoreState(in);
+    checkpoint_.restore(in, frame);
+    in.finish();
+    node_.resumeAfter(frame, counters);
+    last_processed_ = frame.frame;
+    resume_frame_ = frame.frame + 1;
+    if (repeat_) repeat_(frame.frame);
+    return frame.frame;
   }
 
   // Called with frame t when an input of t arrives again after t was
@@ -119,10 +227,11 @@ class FrameStage {
 
   void drain() {
     FrameSchedule& schedule = buffer_.schedule();
-    if (resuming_ && !last_processed_ && !node_.sequence().empty() && monotonicMicros() - last_request_us_ >= 1000000) {
+    if (resuming_ && !processed_since_start_ && !node_.sequence().empty() &&
+        monotonicMicros() - last_request_us_ >= 1000000) {
       header_t from;
       from.sequence = node_.sequence();
-      from.frame = 0;
+      from.frame = resume_frame_;
       from.utime = 0;
       node_.sendResend(from);
       last_request_us_ = monotonicMicros();
@@ -159,6 +268,7 @@ class FrameStage {
       return;
     }
     last_processed_ = frame.frame;
+    processed_since_start_ = true;
     const int64_t end = monotonicMicros();
     node_.frameDone(headerOf(frame), (end - start) / 1e3, (end - frame.first_arrival) / 1e3);
   }
@@ -181,7 +291,11 @@ class FrameStage {
   std::tuple<std::function<void(const Msgs&)>...> taps_;
   std::optional<int> last_processed_;
   std::optional<int64_t> end_deadline_;
+  StageCheckpoint checkpoint_;
+  // After a restart: the frame the stage resumes at, asked for until a frame is processed.
   bool resuming_ = false;
+  int resume_frame_ = 0;
+  bool processed_since_start_ = false;
   int64_t last_request_us_ = 0;
 };
 

@@ -113,6 +113,10 @@ class Node {
   // The sequence this node serves: TransportParams::sequence, else the first
   // valid message's; "" until then.
   const std::string& sequence() const { return sequence_; }
+  // A restarted node that took up its checkpoint: it serves the checkpoint's
+  // sequence, its last frame is the checkpoint's and its counters go on from
+  // the checkpoint's. Throws MessageError if the node already serves another sequence.
+  void resumeAfter(const header_t& last_frame, const NodeCounters& counters);
 
   // Status reporting.
   void frameDone(const header_t& frame, double processing_ms, double input_lag_ms);
