@@ -5,7 +5,8 @@
 # - In a regular build they link replay_main.cpp as fuzz-replay-<name>, and
 #   the inputs kept under fuzz/corpus/<name>/ (every crash found, fixed) are
 #   the tests fuzz_corpus_<name>; fuzz_seeds replays freshly made seeds.
-set(ODAMOT_FUZZ_TARGETS lcm_messages image_payload kitti_files mot_files yaml_profiles model_file dpm_xml checkpoint)
+set(ODAMOT_FUZZ_TARGETS lcm_messages image_payload kitti_files mot_files yaml_profiles model_file dpm_xml darknet_model
+    checkpoint)
 set(fuzz_libs_lcm_messages odamot::node_support odamot::transport)
 set(fuzz_libs_image_payload odamot::node_support odamot::transport)
 set(fuzz_libs_kitti_files odamot::io)
@@ -13,7 +14,8 @@ set(fuzz_libs_mot_files odamot::io)
 set(fuzz_libs_yaml_profiles odamot::pipeline odamot::transport odamot_launch)
 set(fuzz_libs_model_file odamot::detector)
 set(fuzz_libs_dpm_xml odamot::detector)
-set(fuzz_libs_checkpoint odamot::common)
+set(fuzz_libs_darknet_model odamot::features)
+set(fuzz_libs_checkpoint odamot::common odamot::detector odamot::learning odamot::tracking odamot::transport)
 
 if(ODAMOT_FUZZ)
   add_custom_target(odamot-fuzzers)

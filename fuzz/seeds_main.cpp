@@ -2,12 +2,14 @@
 // for the fuzz targets whose inputs are not plain files: the messages of two
 // real frames (VIDEO's first frames, scaled down) through the real stages of
 // PROFILE, their PNG and JPEG images, the INRIA model of PROFILE in our model
-// file format, and a checkpoint. scripts/fuzz.sh adds the plain files
+// file format, a checkpoint, and the tracker's, the learner's and a frame
+// schedule's states in checkpoints. scripts/fuzz.sh adds the plain files
 // (profiles, labels, MOT files, DPM models) itself.
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -25,6 +27,7 @@
 #include "odamot/nodes/conversions.hpp"
 #include "odamot/pipeline/params.hpp"
 #include "odamot/pipeline/stages.hpp"
+#include "odamot/transport/frame_schedule.hpp"
 #include "odamot/transport/message_codec.hpp"
 
 namespace fs = std::filesystem;
@@ -45,6 +48,49 @@ void message(const fs::path& dir, const std::string& name, uint8_t selector, con
   const std::vector<uint8_t> payload = transport::encodeMessage(msg);
   bytes.insert(bytes.end(), payload.begin(), payload.end());
   write(dir / "lcm_messages" / name, bytes);
+}
+
+std::string fileText(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// darknet_model_fuzzer's input: the cfg, the names, the weights in one.
+void darknetSeed(const fs::path& out, const std::string& name, const std::string& cfg, const std::string& names,
+                 const std::string& weights) {
+  const std::string bytes = cfg + "\n#names\n" + names + "\n#weights\n" + weights;
+  write(out / "darknet_model" / name, std::vector<uint8_t>(bytes.begin(), bytes.end()));
+}
+
+// Small seeds (libFuzzer mutates whole inputs, so Yolo-Fastest's 1.4 MB of
+// weights would make every execution slow): Yolo-Fastest 1.1's cfg and names
+// with only the weights file's header (the layer walk and the size check), and
+// a two-layer model with one head whose weights fit exactly (the head reader).
+void darknetSeeds(const fs::path& out, const fs::path& yolo) {
+  const std::string cfg = fileText(yolo / "yolo-fastest-1.1.cfg");
+  const std::string names = fileText(yolo / "coco.names");
+  const std::string weights_header = fileText(yolo / "yolo-fastest-1.1.weights").substr(0, 20);
+  if (cfg.empty() || weights_header.size() < 20) {
+    std::fprintf(stderr, "odamot-fuzz-seeds: no %s: no Yolo-Fastest seed\n", yolo.c_str());
+  } else {
+    darknetSeed(out, "yolo-fastest-1.1-header-only", cfg, names, weights_header);
+  }
+  const std::string tiny =
+      "[net]\nwidth=64\nheight=64\nchannels=3\n\n"
+      "[convolutional]\nfilters=4\nsize=3\nstride=2\nbatch_normalize=1\nactivation=leaky\n\n"
+      "[convolutional]\nfilters=18\nsize=1\nstride=1\nactivation=linear\n\n"
+      "[yolo]\nmask=0,1,2\nanchors=10,14, 23,27, 37,58\nclasses=1\nnum=3\n";
+  // Header (major 0, minor 2, revision 5, a 64-bit "seen"), then the floats:
+  // 4 x (bias, scale, mean, variance) + 4 x 3 x 3 x 3, then 18 biases + 18 x 4.
+  const int32_t version[3] = {0, 2, 5};
+  const uint64_t seen = 0;
+  std::string tiny_weights(reinterpret_cast<const char*>(version), sizeof version);
+  tiny_weights.append(reinterpret_cast<const char*>(&seen), sizeof seen);
+  for (int k = 0; k < 4 * 4 + 4 * 27 + 18 + 18 * 4; ++k) {
+    const float v = 0.01f * static_cast<float>(k % 17) - 0.05f;
+    tiny_weights.append(reinterpret_cast<const char*>(&v), sizeof v);
+  }
+  darknetSeed(out, "tiny-one-head", tiny, "person\n", tiny_weights);
 }
 
 }  // namespace
@@ -143,6 +189,19 @@ int main(int argc, char** argv) {
     payload.bytes({1, 2, 3, 4});
     payload.u64(42);
     write(out / "checkpoint" / "state.ckpt", encodeCheckpoint({"tracker", 0x5eed, "vtest", 1}, payload.payload()));
+    // The node states after the two frames, as the tracker and the learner
+    // checkpoint them, and a frame schedule with a skipped frame.
+    auto state = [&](const std::string& name, const std::string& kind, const auto& save) {
+      CheckpointWriter w;
+      save(w);
+      write(out / "checkpoint" / name, encodeCheckpoint({kind, 0x5eed, "vtest", 1}, w.payload()));
+    };
+    state("tracker-state.ckpt", "tracker", [&](CheckpointWriter& w) { tracker.saveState(w); });
+    state("learner-state.ckpt", "learner", [&](CheckpointWriter& w) { learner.saveState(w); });
+    transport::FrameSchedule schedule({{"FEATURES", 0}, {"FLOW", 0}, {"MODELS", -1}}, {});
+    schedule.skip(3, "IMAGE corrupt");
+    state("schedule-state.ckpt", "tracker", [&](CheckpointWriter& w) { schedule.saveState(w); });
+    darknetSeeds(out, fs::path(args[1]).parent_path() / "models" / "yolo-fastest-1.1");
     std::printf("odamot-fuzz-seeds: seeds in %s\n", out.c_str());
     return 0;
   } catch (const std::exception& e) {

@@ -24,7 +24,7 @@ while [ $# -gt 0 ]; do
     *) targets+=("$1"); shift ;;
   esac
 done
-all=(lcm_messages image_payload kitti_files mot_files yaml_profiles model_file dpm_xml checkpoint)
+all=(lcm_messages image_payload kitti_files mot_files yaml_profiles model_file dpm_xml darknet_model checkpoint)
 [ ${#targets[@]} -eq 0 ] && targets=("${all[@]}")
 for t in "${targets[@]}"; do
   [[ " ${all[*]} " == *" $t "* ]] || { echo "fuzz: no target '$t' (targets: ${all[*]})" >&2; exit 2; }
