@@ -52,7 +52,29 @@ struct TrackLogReading {
   std::map<std::pair<std::string, int>, std::vector<uint8_t>> first_payloads;
 };
 
-void readTrackLogPart(const std::string& path, int part, const std::string& channel, TrackLogReading& reading) {
+// Whether the `length` bytes of `path` from `offset` on are the start of an
+// event cut short: lcm-logger's sync word, and fewer bytes than its header
+// (sync word, event number, timestamp, channel and data lengths, big-endian)
+// says the event has.
+bool isAnEventCutShort(const std::string& path, int64_t offset, int64_t length) {
+  std::FILE* file = std::fopen(path.c_str(), "rb");
+  if (file == nullptr) return false;
+  unsigned char header[28] = {};
+  const std::size_t got = fseeko(file, offset, SEEK_SET) == 0 ? std::fread(header, 1, sizeof header, file) : 0;
+  std::fclose(file);
+  if (got < 4 || header[0] != 0xED || header[1] != 0xA1 || header[2] != 0xDA || header[3] != 0x01) return false;
+  if (got < sizeof header) return true;
+  auto u32 = [&](int at) {
+    return (int64_t{header[at]} << 24) | (int64_t{header[at + 1]} << 16) | (int64_t{header[at + 2]} << 8) |
+           int64_t{header[at + 3]};
+  };
+  return static_cast<int64_t>(sizeof header) + u32(20) + u32(24) > length;
+}
+
+// `killed`: the part is followed by another, so its logger died (odamot-launch
+// restarts it into a new part), and its last event may be cut short.
+void readTrackLogPart(const std::string& path, int part, bool killed, const std::string& channel,
+                      TrackLogReading& reading) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path, 0, "no such LCM log file");
   const auto file_bytes = static_cast<int64_t>(std::filesystem::file_size(path, ec));
@@ -99,7 +121,10 @@ void readTrackLogPart(const std::string& path, int part, const std::string& chan
   if (end_of_events == 0) {
     throw InputError(path, 0, "no event in the log (empty, not an lcm-logger log, or corrupt from its start)");
   }
-  if (end_of_events != file_bytes) {
+  // A logger killed while it wrote an event leaves the start of that event:
+  // lost like the frames published while it was down (the launcher names
+  // them: it counts only complete events too).
+  if (end_of_events != file_bytes && !(killed && isAnEventCutShort(path, end_of_events, file_bytes - end_of_events))) {
     throw InputError(path, 0,
                      "the " + std::to_string(file_bytes - end_of_events) + " bytes after " + last_event +
                          " are not a complete LCM event (a truncated or corrupt log)");
@@ -112,7 +137,7 @@ TrackLog readTrackLog(const std::string& path, const std::string& channel) {
   TrackLogReading reading;
   const std::vector<std::string> parts = transport::logParts(path);
   for (std::size_t part = 0; part < parts.size(); ++part) {
-    readTrackLogPart(parts[part], static_cast<int>(part), channel, reading);
+    readTrackLogPart(parts[part], static_cast<int>(part), part + 1 < parts.size(), channel, reading);
   }
   reading.log.parts = static_cast<int>(parts.size());
   if (reading.log.sequences.empty()) {

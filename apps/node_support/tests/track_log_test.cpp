@@ -145,6 +145,36 @@ TEST(TrackLog, ATruncatedLogIsAnError) {
                                         "corrupt log)"));
 }
 
+TEST(TrackLog, APartWhoseLoggerWasKilledMayEndInAnEventCutShort) {
+  const fs::path dir = freshDir();
+  const fs::path first = dir / "outputs.lcmlog";
+  writeLcmLog(first.string(), {logEntry("TRACKS", trackList("0007", 0, {})),
+                               logEntry("TRACKS", trackList("0007", 1, {track(1, 0, 0, 10, 10)}))});
+  fs::resize_file(first, fs::file_size(first) - 7);
+  writeLcmLog((dir / "outputs.part1.lcmlog").string(), {logEntry("TRACKS", trackList("0007", 3, {}))});
+  const TrackLog read = readTrackLog(first.string(), "TRACKS");
+  EXPECT_EQ(read.parts, 2);
+  const auto& frames = read.sequences.at("0007");
+  ASSERT_EQ(frames.size(), 2u);
+  EXPECT_EQ(frames.count(0), 1u);
+  EXPECT_EQ(frames.count(1), 0u) << "the event cut short is left out";
+  EXPECT_EQ(frames.count(3), 1u);
+  // The last part is still read strictly, and so is a killed part's tail that
+  // is not the start of an event.
+  const fs::path last = dir / "outputs.part1.lcmlog";
+  writeLcmLog(last.string(),
+              {logEntry("TRACKS", trackList("0007", 3, {})), logEntry("TRACKS", trackList("0007", 4, {}))});
+  fs::resize_file(last, fs::file_size(last) - 3);
+  EXPECT_THAT(readError(first), HasSubstr("outputs.part1.lcmlog: the "));
+  writeLcmLog(last.string(), {logEntry("TRACKS", trackList("0007", 3, {}))});
+  writeLcmLog(first.string(),
+              {logEntry("TRACKS", trackList("0007", 0, {})), logEntry("TRACKS", trackList("0007", 1, {}))});
+  std::ofstream(first, std::ios::binary | std::ios::app) << "garbage";
+  // (LCM 1.4 and later drop the event that garbage follows.)
+  EXPECT_THAT(readError(first), ::testing::ContainsRegex("outputs.lcmlog: the [0-9]+ bytes after event [01] on TRACKS "
+                                                         "are not a complete LCM event"));
+}
+
 TEST(TrackLog, BytesBetweenEventsAreAnError) {
   const std::vector<LogEntry> events{logEntry("TRACKS", trackList("0007", 0, {})),
                                      logEntry("TRACKS", trackList("0007", 1, {})),

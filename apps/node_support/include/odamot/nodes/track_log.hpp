@@ -52,7 +52,8 @@ struct TrackLog {
 // later part may be empty: its logger died before it recorded anything), no
 // event on the channel in any part (naming the channels there are), or bytes
 // that are not a complete LCM event (a truncated or corrupt log); the path is
-// the part's.
+// the part's. Only a part followed by another (its logger was killed) may end
+// in the start of an event, which is left out.
 TrackLog readTrackLog(const std::string& path, const std::string& channel);
 
 // The tracks of a log of one sequence, as TrackFrames.
