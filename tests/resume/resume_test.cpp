@@ -18,8 +18,11 @@
 #include <thread>
 
 #include "odamot/common/random.hpp"
-#include "odamot/module_status_t.hpp"
+#include "odamot/features_t.hpp"
+#include "odamot/flow_t.hpp"
+#include "odamot/model_set_t.hpp"
 #include "odamot/nodes/track_log.hpp"
+#include "odamot/track_list_t.hpp"
 #include "odamot/transport/node.hpp"
 #include "odamot_test/pipeline_runs.hpp"
 #include "odamot_test/shared_data.hpp"
@@ -38,8 +41,9 @@ std::vector<int> killFrames(uint64_t seed, int frames) {
   return {picked.begin(), picked.end()};
 }
 
-// SIGKILL process `exe` once module `watched` has finished frame `after`
-// (its STATUS says so).
+// SIGKILL process `exe` once module `watched` has published its output of
+// frame `after` (FEATURES, FLOW, TRACKS or MODELS: the output itself, not the
+// once-a-second STATUS, which may come frames later, after the node's exit).
 struct Kill {
   int after;
   std::string exe;
@@ -65,10 +69,15 @@ KilledRun lockstepKilling(const std::string& name, const std::string& launch_pro
   params.handle_signals = false;
   transport::Node bus("resume-test", params);
   std::map<std::string, int> last_frame;
-  bus.subscribe<module_status_t>(transport::channels::kStatus, [&](const module_status_t& s) {
-    const auto [it, first] = last_frame.emplace(s.module, s.header.frame);
-    if (!first) it->second = std::max(it->second, s.header.frame);
-  });
+  auto track = [&](const std::string& module, const header_t& header) {
+    const auto [it, first] = last_frame.emplace(module, header.frame);
+    if (!first) it->second = std::max(it->second, header.frame);
+  };
+  namespace channels = transport::channels;
+  bus.subscribe<features_t>(channels::kFeatures, [&](const features_t& m) { track("features", m.header); });
+  bus.subscribe<flow_t>(channels::kFlow, [&](const flow_t& m) { track("flow", m.header); });
+  bus.subscribe<track_list_t>(channels::kTracks, [&](const track_list_t& m) { track("tracker", m.header); });
+  bus.subscribe<model_set_t>(channels::kModels, [&](const model_set_t& m) { track("learner", m.header); });
   auto finished = [&](const std::string& module) {
     const auto it = last_frame.find(module);
     return it == last_frame.end() ? -1 : it->second;
@@ -187,8 +196,9 @@ std::string rowsOfFrames(const std::string& results, const std::set<int>& frames
   return out;
 }
 
-// lcm-logger is killed once: the launcher restarts it into outputs.part1.lcmlog
-// (after 2 s, so that frames are published meanwhile) and names the frames
+// lcm-logger is killed once, after TRACKS(1): the launcher restarts it into
+// outputs.part1.lcmlog (after 0.75 s, so that frames are published meanwhile,
+// and before the last of the 8 frames left, which take about 2 s unloaded) and names the frames
 // neither part holds; odamot-log-results reads the parts as one log, and its
 // result is the uninterrupted run's without exactly those frames.
 void expectARestartedLoggerMissesOnlyTheFramesItNames(const std::string& tag, const std::string& profile,
@@ -199,12 +209,12 @@ void expectARestartedLoggerMissesOnlyTheFramesItNames(const std::string& tag, co
   ASSERT_NE(text.find("logger:"), std::string::npos);
   const std::size_t at = text.find(backoff, text.find("logger:"));
   ASSERT_LT(at, text.find("processes:")) << "config/launch/lockstep.yaml's logger has no restart_backoff_s";
-  text.replace(at, backoff.size(), "  restart_backoff_s: 2\n");
+  text.replace(at, backoff.size(), "  restart_backoff_s: 0.75\n");
   const fs::path launch_profile = scratchDir() / "lockstep_slow_logger_restart.yaml";
   std::ofstream(launch_profile) << text;
 
   const KilledRun killed = lockstepKilling(tag + "_logger", launch_profile.string(), profile, source, frames,
-                                           {{2, "lcm-logger", "tracker"}});
+                                           {{1, "lcm-logger", "tracker"}});
   ASSERT_EQ(killed.killed_at.size(), 1u) << killed.run.summary();
   ASSERT_EQ(killed.run.exit_code, 0) << killed.run.summary();
   const std::string summary = killed.run.summary();

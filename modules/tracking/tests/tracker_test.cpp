@@ -155,7 +155,7 @@ TEST(Tracker, ARestoredStateSavesToTheSameBytesAndABadOneIsACheckpointError) {
   scorer.visible = {{100, 40, 40, 80}, {300, 60, 50, 100}};
   const auto flow = uniformFlow(0, 0);
   for (int f = 0; f < 3; ++f)
-    tracker.update({f, 640, 240, proposalsFor(scorer.visible, f), f ? &flow : nullptr}, scorer);
+    tracker.update({f, 640, 240, proposalsFor(scorer.visible, f), f ? &flow : nullptr, {}}, scorer);
   CheckpointWriter saved;
   tracker.saveState(saved);
   Tracker restored(TrackerParams{});

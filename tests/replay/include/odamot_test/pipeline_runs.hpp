@@ -161,8 +161,13 @@ inline std::optional<pid_t> findProcess(const std::string& exe, const std::strin
   while (dirent* entry = proc ? ::readdir(proc) : nullptr) {
     const std::string name = entry->d_name;
     if (name.find_first_not_of("0123456789") != std::string::npos) continue;
-    std::ifstream in("/proc/" + name + "/cmdline");
-    std::string cmdline(std::istreambuf_iterator<char>(in), {});
+    std::string cmdline;
+    try {
+      std::ifstream in("/proc/" + name + "/cmdline");
+      cmdline.assign(std::istreambuf_iterator<char>(in), {});
+    } catch (const std::ios_base::failure&) {
+      continue;  // it exited meanwhile: libstdc++ throws ESRCH from the read, whatever the stream's mask
+    }
     std::replace(cmdline.begin(), cmdline.end(), '\0', ' ');
     if (cmdline.find("/" + exe + " ") != std::string::npos && cmdline.find(prefix) != std::string::npos) {
       found = static_cast<pid_t>(std::stoi(name));
