@@ -260,11 +260,9 @@ std::string kittiFiringProfile() {
 TEST(Resume, KittiLockstepKilledNodesResumeWithTheUninterruptedResult) {
   ODAMOT_REQUIRE_SHARED("data/kitti_tracking/training/image_02/0017");
   const std::string source = (sharedDir() / "data/kitti_tracking/training/image_02/0017").string();
-  // Features and flow, one run each. Not yet the tracker and the learner: a
-  // run killing all four (flow, tracker, features, tracker, learner, flow...)
-  // stalled after the 6th kill, twice, on this machine; not diagnosed yet.
+  // One run that kills each of the four nodes 3 times (12 kills).
   expectResumedRunsEqualTheUninterruptedOne("kitti", kittiFiringProfile(), source, 32, "pedestrian",
-                                            {{"features"}, {"flow"}});
+                                            {{"features", "flow", "tracker", "learner"}});
 }
 
 }  // namespace

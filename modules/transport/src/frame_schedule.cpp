@@ -63,7 +63,7 @@ Offer FrameSchedule::offer(std::size_t slot, int message_frame, int64_t arrival,
     throw std::out_of_range("FrameSchedule::offer: no input " + std::to_string(slot));
   }
   const int frame = message_frame - inputs_[slot].frame_offset;
-  if (adopt_first_ && pending_.empty() && frame >= params_.first_frame) {
+  if (adopt_first_ && frame >= params_.first_frame && (pending_.empty() || frame < pending_.begin()->first)) {
     adopt_first_ = false;
     next_ = frame;
   }

@@ -258,6 +258,33 @@ TEST(FrameBuffer, ARestoredScheduleGoesOnAfterItsFrameWithItsSkipsAndCounters) {
   EXPECT_THROW(single.schedule().restoreState(again), CheckpointError);
 }
 
+TEST(FrameSchedule, ARestartedStageAdoptsTheFirstFrameItGetsAndAgainAnEarlierOneWhenItAsks) {
+  // One input at offset 0, as the flow stage's IMAGE.
+  FrameSchedule schedule({{"IMAGE", 0}}, {});
+  schedule.adoptFirstFrame();
+  int frame = -1;
+  // The player's newest image came first: it becomes the next frame.
+  EXPECT_EQ(schedule.offer(0, 5, 0, &frame), Offer::kAccepted);
+  ASSERT_EQ(schedule.take().value().frame, 5);
+  // Once taken, an earlier image is stale...
+  EXPECT_EQ(schedule.offer(0, 4, 0, &frame), Offer::kStale);
+  // ...unless the stage adopts again (frame 5 only primed it): the re-sent
+  // image 4, even after image 6 is held, and then 5 and 6 again.
+  EXPECT_EQ(schedule.offer(0, 6, 0, &frame), Offer::kAccepted);
+  schedule.adoptFirstFrame();
+  EXPECT_EQ(schedule.offer(0, 4, 0, &frame), Offer::kAccepted);
+  EXPECT_EQ(frame, 4);
+  EXPECT_EQ(schedule.offer(0, 5, 0, &frame), Offer::kAccepted);
+  std::vector<int> taken;
+  while (auto h = schedule.take()) taken.push_back(h->frame);
+  EXPECT_THAT(taken, ElementsAre(4, 5, 6));
+  // An adoption no message took is ended by stopAdopting().
+  schedule.adoptFirstFrame();
+  schedule.stopAdopting();
+  EXPECT_EQ(schedule.offer(0, 5, 0, &frame), Offer::kStale);
+  EXPECT_EQ(schedule.nextFrame(), 7);
+}
+
 TEST(FrameBufferParams, ReadsConfigStrictly) {
   const auto p = FrameBufferParams::fromConfig(
       ConfigSection::loadString("inputs:\n  delivery: newest\n  max_pending: 8\n").section("inputs"));

@@ -96,8 +96,11 @@ class FrameSchedule {
   // Stop waiting: incomplete frames are given up instead of awaited.
   void flush();
   // The stage restarted without state: the first frame a message arrives for
-  // (from first_frame on) becomes the next frame, whatever came before.
+  // (from first_frame on, and before any frame pending) becomes the next
+  // frame, whatever came before, even one already handed over.
   void adoptFirstFrame() { adopt_first_ = true; }
+  // Ends adoptFirstFrame() if no message has come since.
+  void stopAdopting() { adopt_first_ = false; }
   bool finished() const;
 
   // A restarted stage's checkpoint: where the schedule stands after a frame

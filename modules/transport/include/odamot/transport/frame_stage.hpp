@@ -86,6 +86,21 @@ class FrameStage {
     resume_frame_ = 0;
     node_.template subscribe<module_status_t>(channels::kStatus, [](const module_status_t&) {});
   }
+  // For a stage without state whose output of t also needs the input of
+  // t - 1 (flow), called from `process` with the first frame t it got after a
+  // restart when that frame only primed it (no output): that may have been
+  // the player's newest image, not the re-sent one before it. The next frame
+  // a message arrives for, even an earlier one, becomes the next frame again,
+  // and the stage asks (CONTROL RESEND) for the inputs from t - 1 on, each
+  // second until it has processed a frame without calling this.
+  void resumeAgainFrom(int frame) {
+    buffer_.schedule().adoptFirstFrame();
+    resuming_ = true;
+    resume_frame_ = frame;
+    last_request_us_ = 0;
+    asked_again_ = true;
+  }
+
   // A stage with state: saveCheckpoint() writes `checkpoint` after each
   // frame, and resumeFromCheckpoint() takes it up after a restart.
   void keepState(StageCheckpoint checkpoint) { checkpoint_ = std::move(checkpoint); }
@@ -268,7 +283,10 @@ class FrameStage {
       return;
     }
     last_processed_ = frame.frame;
-    processed_since_start_ = true;
+    if (!std::exchange(asked_again_, false)) {
+      processed_since_start_ = true;
+      buffer_.schedule().stopAdopting();
+    }
     const int64_t end = monotonicMicros();
     node_.frameDone(headerOf(frame), (end - start) / 1e3, (end - frame.first_arrival) / 1e3);
   }
@@ -296,6 +314,7 @@ class FrameStage {
   bool resuming_ = false;
   int resume_frame_ = 0;
   bool processed_since_start_ = false;
+  bool asked_again_ = false;  // resumeAgainFrom() during the frame being processed
   int64_t last_request_us_ = 0;
 };
 
