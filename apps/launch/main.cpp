@@ -123,6 +123,20 @@ LaunchConfig loadConfig(const fs::path& file, const LaunchOptions& o, const fs::
   return config;
 }
 
+// lcm-logger from the PyPI package in .venv: its binary itself, not the
+// .venv/bin/lcm-logger script that runs it as a child of Python (which a
+// signal to the logger's pid, or the end of the launcher, would not reach);
+// else the script; else lcm-logger on PATH.
+std::string loggerExecutable(const fs::path& root) {
+  std::error_code ec;
+  for (const auto& lib : fs::directory_iterator(root / ".venv" / "lib", ec)) {
+    const fs::path binary = lib.path() / "site-packages" / "bin" / "lcm-logger";
+    if (::access(binary.c_str(), X_OK) == 0) return binary.string();
+  }
+  const fs::path script = root / ".venv" / "bin" / "lcm-logger";
+  return fs::exists(script) ? script.string() : "lcm-logger";
+}
+
 int launch(const LaunchOptions& o, const char* argv0) {
   const fs::path bin = selfDir(argv0);
   const fs::path root = odamot::tools::repositoryRoot();
@@ -132,8 +146,7 @@ int launch(const LaunchOptions& o, const char* argv0) {
                                         (o.run_id.empty() ? defaultRunId(name) : o.run_id));
   fs::create_directories(run_dir);
   const LaunchConfig config = loadConfig(file, o, root, bin, run_dir);
-  const fs::path venv_logger = root / ".venv" / "bin" / "lcm-logger";
-  const std::string logger = fs::exists(venv_logger) ? venv_logger.string() : "lcm-logger";
+  const std::string logger = loggerExecutable(root);
   std::cerr << "odamot-launch: " << name << " on " << config.url
             << (config.channel_prefix.empty() ? "" : " prefix " + config.channel_prefix) << "; run folder "
             << run_dir.string() << "\n";

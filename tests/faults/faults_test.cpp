@@ -5,7 +5,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <limits>
+#include <map>
 #include <set>
 #include <thread>
 
@@ -179,6 +181,41 @@ TEST(Faults, AtRealRateAKilledFeaturesNodeIsRestartedTheLostFramesCountedAndTheR
   const module_status_t& tracker = bus.statuses("tracker").back();
   EXPECT_EQ(tracker.frames_processed + tracker.frames_dropped, 10) << summary;
   EXPECT_GE(tracker.frames_dropped, 1) << "no frame was lost while features was down: " << summary;
+}
+
+// Gone, or a zombie nobody reaps (in a container, pid 1 may not).
+bool ended(pid_t pid) {
+  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+  std::string pid_field, command, state;
+  return !(stat >> pid_field >> command >> state) || state == "Z";
+}
+
+TEST(Faults, ALauncherKilledWithSigkillTakesEveryProcessItStartedWithIt) {
+  const std::string run_name = "orphans";
+  const std::string prefix = uniqueChannelPrefix() + run_name + "_";
+  Bus bus(prefix);
+  const SyntheticInputs& in = syntheticInputs();
+  ChildProcess launcher({binPath("odamot-launch"), "realtime", "--logs", scratchDir().string(), "--run-id", run_name,
+                         "--url", uniqueTestUrl(), "--prefix", prefix, "--no-status", "--set", "config=" + in.profile,
+                         "--set", "source=" + in.sequence_dir, "--set", "speed=0.2"});
+  ASSERT_TRUE(bus.spinUntil(
+      [&] { return !bus.statuses("tracker").empty() && bus.statuses("tracker").back().frames_processed >= 1; },
+      seconds(60)));
+  std::map<std::string, pid_t> started;
+  for (const char* exe :
+       {"odamot-features", "odamot-flow", "odamot-tracker", "odamot-learner", "odamot-player", "lcm-logger"}) {
+    const std::optional<pid_t> pid = findProcess(exe, prefix);
+    ASSERT_TRUE(pid) << exe << " of this run not found in /proc";
+    started[exe] = *pid;
+  }
+  // No SIGINT, no clean-up of its own: what a kill -9 or the OOM killer does.
+  launcher.signal(SIGKILL);
+  ASSERT_EQ(launcher.waitExit(seconds(10)), 128 + SIGKILL);
+  const auto deadline = std::chrono::steady_clock::now() + seconds(10);
+  for (const auto& [exe, pid] : started) {
+    while (!ended(pid) && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(milliseconds(20));
+    EXPECT_TRUE(ended(pid)) << exe << " (pid " << pid << ") outlived its killed launcher";
+  }
 }
 
 TEST(Faults, AProcessThatIgnoresSigintIsKilledAfterTheGracePeriod) {

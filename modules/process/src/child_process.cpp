@@ -1,7 +1,8 @@
 #include "odamot/process/child_process.hpp"
 
+#include <fcntl.h>
 #include <signal.h>
-#include <spawn.h>
+#include <sys/prctl.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -19,25 +20,13 @@ extern char** environ;
 namespace odamot::process {
 namespace {
 
-// posix_spawn's attributes and file actions, released however spawning ends.
-struct SpawnSetup {
-  posix_spawn_file_actions_t actions;
-  posix_spawnattr_t attributes;
-  SpawnSetup() {
-    posix_spawn_file_actions_init(&actions);
-    posix_spawnattr_init(&attributes);
-  }
-  ~SpawnSetup() {
-    posix_spawn_file_actions_destroy(&actions);
-    posix_spawnattr_destroy(&attributes);
-  }
-};
-
 struct Pipe {
   int read = -1, write = -1;
   Pipe() {
+    // Close-on-exec: no other child inherits it; dup2() in the child clears
+    // the flag on the copy it keeps.
     int fds[2];
-    if (::pipe(fds) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
+    if (::pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
     read = fds[0];
     write = fds[1];
   }
@@ -88,27 +77,51 @@ ChildProcess::ChildProcess(std::vector<std::string> argv, SpawnOptions options)
   environment.insert(environment.end(), options.env.begin(), options.env.end());
   std::vector<char*> envp = pointers(environment);
 
-  SpawnSetup setup;
   std::optional<Pipe> out, err;
   if (options.capture_output) {
     out.emplace();
     err.emplace();
-    posix_spawn_file_actions_adddup2(&setup.actions, out->write, STDOUT_FILENO);
-    posix_spawn_file_actions_adddup2(&setup.actions, err->write, STDERR_FILENO);
-    posix_spawn_file_actions_addclose(&setup.actions, out->read);
-    posix_spawn_file_actions_addclose(&setup.actions, err->read);
   }
-  if (own_group_) {
-    posix_spawnattr_setpgroup(&setup.attributes, 0);
-    sigset_t defaults;
-    sigemptyset(&defaults);
-    sigaddset(&defaults, SIGINT);
-    sigaddset(&defaults, SIGTERM);
-    posix_spawnattr_setsigdefault(&setup.attributes, &defaults);
-    posix_spawnattr_setflags(&setup.attributes, POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGDEF);
+  // The child writes exec's errno here; end of file means exec succeeded.
+  Pipe exec_error;
+  const pid_t parent = ::getpid();
+  pid_ = ::fork();
+  if (pid_ < 0) throw std::runtime_error("cannot start " + argv_[0] + ": fork: " + std::strerror(errno));
+  if (pid_ == 0) {
+    // The child, until exec: async-signal-safe calls only (the parent may
+    // have other threads, whose locks fork copied in whatever state).
+    if (options.parent_death_signal != 0) {
+      ::prctl(PR_SET_PDEATHSIG, options.parent_death_signal);
+      // The parent died before prctl: nobody would send the signal.
+      if (::getppid() != parent) ::_exit(127);
+    }
+    if (own_group_) {
+      ::setpgid(0, 0);
+      struct sigaction action {};
+      action.sa_handler = SIG_DFL;
+      ::sigemptyset(&action.sa_mask);
+      for (int signal_number : {SIGINT, SIGTERM}) ::sigaction(signal_number, &action, nullptr);
+    }
+    if (options.capture_output) {
+      ::dup2(out->write, STDOUT_FILENO);
+      ::dup2(err->write, STDERR_FILENO);
+    }
+    ::execve(args[0], args.data(), envp.data());
+    const int error = errno;
+    [[maybe_unused]] const ssize_t written = ::write(exec_error.write, &error, sizeof error);
+    ::_exit(127);
   }
-  const int rc = posix_spawn(&pid_, args[0], &setup.actions, &setup.attributes, args.data(), envp.data());
-  if (rc != 0) throw std::runtime_error("cannot start " + argv_[0] + ": " + std::strerror(rc));
+  exec_error.closeWrite();
+  int error = 0;
+  ssize_t got;
+  do {
+    got = ::read(exec_error.read, &error, sizeof error);
+  } while (got < 0 && errno == EINTR);
+  if (got == static_cast<ssize_t>(sizeof error)) {
+    int status = 0;
+    ::waitpid(pid_, &status, 0);
+    throw std::runtime_error("cannot start " + argv_[0] + ": " + std::strerror(error));
+  }
   if (options.capture_output) {
     out->closeWrite();
     err->closeWrite();

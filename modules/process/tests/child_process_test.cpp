@@ -1,5 +1,6 @@
 // Real child processes (/bin/sh, sleep): exit codes, signals, captured output,
-// environment, process groups, and the kill-on-destruction guarantee.
+// environment, process groups, the kill-on-destruction guarantee, and the
+// end of a child whose parent is killed.
 #include <signal.h>
 #include <unistd.h>
 
@@ -148,6 +149,65 @@ TEST(ChildProcess, DestructionKillsAndReapsARunningChild) {
   }
   EXPECT_EQ(::kill(pid, 0), -1);
   EXPECT_EQ(errno, ESRCH);
+}
+
+TEST(ChildProcess, EndsWhenItsParentIsKilled) {
+  // An intermediate process (a fork of this test) starts a long child, tells
+  // us its pid, and is killed with SIGKILL: no destructor, no clean-up.
+  int pids[2];
+  ASSERT_EQ(::pipe(pids), 0);
+  const pid_t parent = ::fork();
+  ASSERT_GE(parent, 0);
+  if (parent == 0) {
+    ::close(pids[0]);
+    ChildProcess child({"/bin/sleep", "60"});
+    const pid_t pid = child.pid();
+    if (::write(pids[1], &pid, sizeof pid) != static_cast<ssize_t>(sizeof pid)) ::_exit(1);
+    ::pause();
+    ::_exit(0);
+  }
+  ::close(pids[1]);
+  pid_t sleeper = -1;
+  ASSERT_EQ(::read(pids[0], &sleeper, sizeof sleeper), static_cast<ssize_t>(sizeof sleeper));
+  ::close(pids[0]);
+  ASSERT_TRUE(alive(sleeper));
+  ::kill(parent, SIGKILL);
+  int status = 0;
+  ASSERT_EQ(::waitpid(parent, &status, 0), parent);
+  bool gone = false;
+  for (int i = 0; i < 500 && !gone; ++i) {
+    gone = !alive(sleeper);
+    if (!gone) ::usleep(10000);
+  }
+  EXPECT_TRUE(gone) << "the child " << sleeper << " outlived its killed parent";
+  if (!gone) ::kill(sleeper, SIGKILL);
+}
+
+TEST(ChildProcess, WithoutAParentDeathSignalItOutlivesItsParent) {
+  int pids[2];
+  ASSERT_EQ(::pipe(pids), 0);
+  const pid_t parent = ::fork();
+  ASSERT_GE(parent, 0);
+  if (parent == 0) {
+    ::close(pids[0]);
+    SpawnOptions options;
+    options.parent_death_signal = 0;
+    ChildProcess child({"/bin/sleep", "60"}, options);
+    const pid_t pid = child.pid();
+    if (::write(pids[1], &pid, sizeof pid) != static_cast<ssize_t>(sizeof pid)) ::_exit(1);
+    ::pause();
+    ::_exit(0);
+  }
+  ::close(pids[1]);
+  pid_t sleeper = -1;
+  ASSERT_EQ(::read(pids[0], &sleeper, sizeof sleeper), static_cast<ssize_t>(sizeof sleeper));
+  ::close(pids[0]);
+  ::kill(parent, SIGKILL);
+  int status = 0;
+  ASSERT_EQ(::waitpid(parent, &status, 0), parent);
+  ::usleep(200000);
+  EXPECT_TRUE(alive(sleeper)) << "the test of the parent death signal would pass without it";
+  ::kill(sleeper, SIGKILL);
 }
 
 TEST(ChildProcess, AMissingExecutableIsNamed) {

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <signal.h>
 #include <sys/types.h>
 
 #include <chrono>
@@ -46,9 +47,14 @@ struct SpawnOptions {
   // their default action: a Ctrl-C on our terminal does not reach it, and
   // signal() reaches its own children too.
   bool own_process_group = false;
+  // The signal the child gets when the thread that started it ends (Linux's
+  // PR_SET_PDEATHSIG), even by SIGKILL; 0: none. A child never outlives its
+  // manager by default: a killed odamot-launch (or test) leaves no node
+  // running with nobody to stop it. The child's own children are not covered.
+  int parent_death_signal = SIGKILL;
 };
 
-// A running child process (posix_spawn). It is never waited for behind the
+// A running child process (fork and exec). It is never waited for behind the
 // caller's back: poll() or waitExit() notice its end. Destroying a child that
 // still runs kills it (SIGKILL, to its group if it has one) and reaps it.
 class ChildProcess {
