@@ -93,119 +93,153 @@ void darknetSeeds(const fs::path& out, const fs::path& yolo) {
   darknetSeed(out, "tiny-one-head", tiny, "person\n", tiny_weights);
 }
 
-}  // namespace
+struct SeedOptions {
+  fs::path out;
+  std::string profile;
+  std::string video;
+};
 
-int main(int argc, char** argv) {
-  CommandLineSpec spec(
-      "odamot-fuzz-seeds", "odamot-fuzz-seeds OUT PROFILE VIDEO",
-      "Writes the seed inputs of the fuzz targets whose inputs are not plain files into OUT/<target>/, "
-      "from the first two frames of VIDEO through the stages of PROFILE.");
-  spec.positionals("OUT PROFILE VIDEO", "the seed folder, a pipeline profile, a video");
-  std::vector<std::string> args;
-  try {
-    const CommandLine cl(spec, argc, argv);
-    if (cl.help()) {
-      std::cout << spec.usage();
-      return 0;
-    }
-    args = cl.positional();
-    if (args.size() != 3)
-      throw UsageError("expected OUT PROFILE VIDEO, got " + std::to_string(args.size()) + " arguments");
-  } catch (const UsageError& e) {
-    return reportUsageError(spec, e);
+// The first `count` frames of `video_file`, scaled down to 160 x 120 so that
+// the seeds stay small.
+std::vector<cv::Mat> smallFrames(const std::string& video_file, int count) {
+  cv::VideoCapture video(video_file);
+  std::vector<cv::Mat> frames(static_cast<std::size_t>(count));
+  for (cv::Mat& f : frames) {
+    cv::Mat full;
+    if (!video.read(full))
+      throw std::runtime_error("cannot read " + std::to_string(count) + " frames of " + video_file);
+    cv::resize(full, f, cv::Size(160, 120), 0, 0, cv::INTER_AREA);
   }
-  try {
-    const fs::path out = args[0];
-    const pipeline::PipelineParams params = pipeline::PipelineParams::load(args[1]);
-    cv::VideoCapture video(args[2]);
-    std::vector<cv::Mat> frames(2);
-    for (cv::Mat& f : frames) {
-      cv::Mat full;
-      if (!video.read(full)) throw std::runtime_error("cannot read two frames of " + args[2]);
-      cv::resize(full, f, cv::Size(160, 120), 0, 0, cv::INTER_AREA);
-    }
+  return frames;
+}
 
-    const auto extractor = pipeline::createExtractor(params.features);
-    pipeline::FeatureStage features(params, extractor);
-    pipeline::FlowStage flow(params.flow);
-    pipeline::TrackerStage tracker(params, extractor);
-    pipeline::LearnerStage learner(params, extractor);
-    pipeline::ModelFrame models = pipeline::initialModels(params, *extractor, "vtest");
-    for (int t = 0; t < 2; ++t) {
-      const FrameHeader header{t * 100000, "vtest", t};
-      image_t image;
-      image.header = nodes::toMessage(header);
-      image.width = frames[t].cols;
-      image.height = frames[t].rows;
-      for (const auto& [ext, encoding] : {std::pair{".png", image_t::ENCODING_PNG}, {".jpg", image_t::ENCODING_JPEG}}) {
-        std::vector<uint8_t> bytes;
-        cv::imencode(ext, frames[t], bytes);
-        write(out / "image_payload" / ("frame" + std::to_string(t) + ext), bytes);
-        image.encoding = encoding;
-        image.data = bytes;
-        image.size = static_cast<int32_t>(bytes.size());
-        message(out, "image" + std::to_string(t) + ext, 0, image);
-      }
-      const pipeline::FeatureFrame f = features.process(header, frames[t]);
-      const pipeline::FlowFrame fl = flow.process(header, frames[t]);
-      const pipeline::TrackFrame tracks = tracker.process(f, fl, models);
-      models = learner.process(f, tracks);
-      const std::string n = std::to_string(t);
-      message(out, "features" + n, 1, nodes::toMessage(f));
-      message(out, "flow" + n, 2, nodes::toMessage(fl, frames[t].size()));
-      message(out, "tracks" + n, 3, nodes::toTrackList(tracks));
-      message(out, "samples" + n, 4, nodes::toSampleSet(tracks));
-      message(out, "models" + n, 5, nodes::toMessage(models));
-    }
-    module_status_t status;
-    status.header = nodes::toMessage(FrameHeader{100000, "vtest", 1});
-    status.module = "tracker";
-    status.state = module_status_t::STATE_RUNNING;
-    status.last_error = "frame 1: IMAGE truncated: no EOI marker in the 5000 bytes";
-    message(out, "status", 6, status);
-    control_t control;
-    control.header = status.header;
-    control.kind = control_t::KIND_ACK;
-    control.sender = "learner";
-    message(out, "control", 7, control);
-    message(out, "header", 8, status.header);
-
-    // A JPEG cut short, as a camera or a full disk leaves it.
-    std::vector<uint8_t> jpeg;
-    cv::imencode(".jpg", frames[0], jpeg);
-    jpeg.resize(jpeg.size() / 2);
-    write(out / "image_payload" / "truncated.jpg", jpeg);
-
-    const detector::CategoryModel model =
-        detector::importDpmModel(params.detector.model, params.detector.category).model;
-    const fs::path model_file = out / "model_file" / "inria.yaml";
-    fs::create_directories(model_file.parent_path());
-    detector::saveModelFile(model_file.string(), model);
-
-    CheckpointWriter payload;
-    payload.f64s(model.components.front().weights.data(), 64);
-    payload.str(model.category);
-    payload.i32(3);
-    payload.bytes({1, 2, 3, 4});
-    payload.u64(42);
-    write(out / "checkpoint" / "state.ckpt", encodeCheckpoint({"tracker", 0x5eed, "vtest", 1}, payload.payload()));
-    // The node states after the two frames, as the tracker and the learner
-    // checkpoint them, and a frame schedule with a skipped frame.
-    auto state = [&](const std::string& name, const std::string& kind, const auto& save) {
-      CheckpointWriter w;
-      save(w);
-      write(out / "checkpoint" / name, encodeCheckpoint({kind, 0x5eed, "vtest", 1}, w.payload()));
-    };
-    state("tracker-state.ckpt", "tracker", [&](CheckpointWriter& w) { tracker.saveState(w); });
-    state("learner-state.ckpt", "learner", [&](CheckpointWriter& w) { learner.saveState(w); });
-    transport::FrameSchedule schedule({{"FEATURES", 0}, {"FLOW", 0}, {"MODELS", -1}}, {});
-    schedule.skip(3, "IMAGE corrupt");
-    state("schedule-state.ckpt", "tracker", [&](CheckpointWriter& w) { schedule.saveState(w); });
-    darknetSeeds(out, fs::path(args[1]).parent_path() / "models" / "yolo-fastest-1.1");
-    std::printf("odamot-fuzz-seeds: seeds in %s\n", out.c_str());
-    return 0;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "odamot-fuzz-seeds: %s\n", e.what());
-    return 1;
+// Frame t's image as PNG and JPEG: image_payload seeds and IMAGE messages.
+void writeImageSeeds(const fs::path& out, const FrameHeader& header, const cv::Mat& frame) {
+  const std::string t = std::to_string(header.frame);
+  image_t image;
+  image.header = nodes::toMessage(header);
+  image.width = frame.cols;
+  image.height = frame.rows;
+  for (const auto& [ext, encoding] : {std::pair{".png", image_t::ENCODING_PNG}, {".jpg", image_t::ENCODING_JPEG}}) {
+    std::vector<uint8_t> bytes;
+    cv::imencode(ext, frame, bytes);
+    write(out / "image_payload" / ("frame" + t + ext), bytes);
+    image.encoding = encoding;
+    image.data = bytes;
+    image.size = static_cast<int32_t>(bytes.size());
+    message(out, "image" + t + ext, 0, image);
   }
 }
+
+// A checkpoint seed: `save`'s payload in a checkpoint of `kind`.
+template <class Save>
+void writeCheckpointSeed(const fs::path& out, const std::string& name, const std::string& kind, const Save& save) {
+  CheckpointWriter w;
+  save(w);
+  write(out / "checkpoint" / name, encodeCheckpoint({kind, 0x5eed, "vtest", 1}, w.payload()));
+}
+
+// Every stage's message of each frame, computed by the real stages of
+// `params`, then the tracker's and the learner's states after the frames, as
+// the nodes checkpoint them.
+void writeStageSeeds(const fs::path& out, const pipeline::PipelineParams& params, const std::vector<cv::Mat>& frames) {
+  const auto extractor = pipeline::createExtractor(params.features);
+  pipeline::FeatureStage features(params, extractor);
+  pipeline::FlowStage flow(params.flow);
+  pipeline::TrackerStage tracker(params, extractor);
+  pipeline::LearnerStage learner(params, extractor);
+  pipeline::ModelFrame models = pipeline::initialModels(params, *extractor, "vtest");
+  for (int t = 0; t < static_cast<int>(frames.size()); ++t) {
+    const FrameHeader header{t * 100000, "vtest", t};
+    writeImageSeeds(out, header, frames[t]);
+    const pipeline::FeatureFrame f = features.process(header, frames[t]);
+    const pipeline::FlowFrame fl = flow.process(header, frames[t]);
+    const pipeline::TrackFrame tracks = tracker.process(f, fl, models);
+    models = learner.process(f, tracks);
+    const std::string n = std::to_string(t);
+    message(out, "features" + n, 1, nodes::toMessage(f));
+    message(out, "flow" + n, 2, nodes::toMessage(fl, frames[t].size()));
+    message(out, "tracks" + n, 3, nodes::toTrackList(tracks));
+    message(out, "samples" + n, 4, nodes::toSampleSet(tracks));
+    message(out, "models" + n, 5, nodes::toMessage(models));
+  }
+  writeCheckpointSeed(out, "tracker-state.ckpt", "tracker", [&](CheckpointWriter& w) { tracker.saveState(w); });
+  writeCheckpointSeed(out, "learner-state.ckpt", "learner", [&](CheckpointWriter& w) { learner.saveState(w); });
+}
+
+// STATUS, CONTROL and a bare header: the messages no stage computes.
+void writeControlSeeds(const fs::path& out) {
+  // Zero-initialised: the fields not set below (times, counts) would be
+  // whatever the stack held, and the seed different bytes each run.
+  module_status_t status{};
+  status.header = nodes::toMessage(FrameHeader{100000, "vtest", 1});
+  status.module = "tracker";
+  status.state = module_status_t::STATE_RUNNING;
+  status.last_error = "frame 1: IMAGE truncated: no EOI marker in the 5000 bytes";
+  message(out, "status", 6, status);
+  control_t control;
+  control.header = status.header;
+  control.kind = control_t::KIND_ACK;
+  control.sender = "learner";
+  message(out, "control", 7, control);
+  message(out, "header", 8, status.header);
+}
+
+// The profile's DPM model in our model file format; a checkpoint of every
+// field type, and a frame schedule with a skipped frame.
+void writeModelAndCheckpointSeeds(const fs::path& out, const pipeline::PipelineParams& params) {
+  const detector::CategoryModel model = detector::importDpmModel(params.detector.model, params.detector.category).model;
+  const fs::path model_file = out / "model_file" / "inria.yaml";
+  fs::create_directories(model_file.parent_path());
+  detector::saveModelFile(model_file.string(), model);
+
+  writeCheckpointSeed(out, "state.ckpt", "tracker", [&](CheckpointWriter& w) {
+    w.f64s(model.components.front().weights.data(), 64);
+    w.str(model.category);
+    w.i32(3);
+    w.bytes({1, 2, 3, 4});
+    w.u64(42);
+  });
+  transport::FrameSchedule schedule({{"FEATURES", 0}, {"FLOW", 0}, {"MODELS", -1}}, {});
+  schedule.skip(3, "IMAGE corrupt");
+  writeCheckpointSeed(out, "schedule-state.ckpt", "tracker", [&](CheckpointWriter& w) { schedule.saveState(w); });
+}
+
+const CommandLineSpec& commandLineSpec() {
+  static const CommandLineSpec spec = [] {
+    CommandLineSpec s("odamot-fuzz-seeds", "odamot-fuzz-seeds OUT PROFILE VIDEO",
+                      "Writes the seed inputs of the fuzz targets whose inputs are not plain files into "
+                      "OUT/<target>/, from the first two frames of VIDEO through the stages of PROFILE.");
+    s.positionals("OUT PROFILE VIDEO", "the seed folder, a pipeline profile, a video");
+    return s;
+  }();
+  return spec;
+}
+
+SeedOptions readOptions(const CommandLine& cl) {
+  const std::vector<std::string>& args = cl.positional();
+  if (args.size() != 3) {
+    throw UsageError("expected OUT PROFILE VIDEO, got " + std::to_string(args.size()) + " arguments");
+  }
+  return {args[0], args[1], args[2]};
+}
+
+int writeSeeds(const SeedOptions& o) {
+  const pipeline::PipelineParams params = pipeline::PipelineParams::load(o.profile);
+  const std::vector<cv::Mat> frames = smallFrames(o.video, 2);
+  writeStageSeeds(o.out, params, frames);
+  writeControlSeeds(o.out);
+  // A JPEG cut short, as a camera or a full disk leaves it.
+  std::vector<uint8_t> jpeg;
+  cv::imencode(".jpg", frames[0], jpeg);
+  jpeg.resize(jpeg.size() / 2);
+  write(o.out / "image_payload" / "truncated.jpg", jpeg);
+  writeModelAndCheckpointSeeds(o.out, params);
+  darknetSeeds(o.out, fs::path(o.profile).parent_path() / "models" / "yolo-fastest-1.1");
+  std::printf("odamot-fuzz-seeds: seeds in %s\n", o.out.c_str());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) { return runTool(commandLineSpec(), argc, argv, readOptions, writeSeeds); }
