@@ -74,9 +74,15 @@ void Player::onResend(const control_t& request) {
     node_.publish(channels::kImage, msg);
     ++resent;
   }
-  // The wait for an acknowledgement starts again with the re-sent frames.
+  // The wait for an acknowledgement starts again with the re-sent frames, up
+  // to max_resends times a frame; then its ack timeout runs out as usual.
   const int64_t now = monotonicMicros();
-  for (auto& [frame, f] : in_flight_) f.sent_us = now;
+  for (auto& [frame, f] : in_flight_) {
+    if (f.requested < params_.max_resends) {
+      ++f.requested;
+      f.sent_us = now;
+    }
+  }
   std::fprintf(stderr, "player: '%s' restarted and resumes at frame %d: %d images sent again\n", request.sender.c_str(),
                request.header.frame, resent);
 }

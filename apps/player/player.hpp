@@ -68,6 +68,10 @@ class Player {
     image_t msg;
     int64_t sent_us = 0;
     int resends = 0;
+    // Re-sends asked for by restarted nodes (CONTROL RESEND) that restarted
+    // its acknowledgement wait: at most max_resends, so that a node asking
+    // for ever cannot keep the player from giving up.
+    int requested = 0;
   };
   // Spins until every `wait_for` module reports at least `state`, calling
   // `tick` each time; fails the node after wait_timeout_s.

@@ -131,6 +131,34 @@ TEST(Player, LockstepReSendsAFrameWhoseAckWasLost) {
   EXPECT_EQ(bus.echo().frames_processed, kFrames);
 }
 
+TEST(Player, ANodeThatAsksForReSendsForeverCannotKeepItFromGivingUp) {
+  std::vector<cv::Mat> frames;
+  const fs::path sequence = writeKittiSequence(&frames);
+  Listener bus;
+  // A "restarted node" that beats as echo, never acknowledges and asks for a
+  // re-send every 100 ms: each request restarted the ack wait, for ever.
+  TransportParams params = Listener::params();
+  const std::vector<std::string> args = bus.nodeArgs();
+  params.url = args[1];
+  params.channel_prefix = args[3];
+  Node asker("echo", params);
+  ChildProcess player(concat({ODAMOT_PLAYER_EXE, "--source", sequence.string(), "--mode", "lockstep", "--ack-from",
+                              "echo", "--ack-timeout-ms", "200", "--max-resends", "2", "--wait-for", "echo", "--quiet"},
+                             args));
+  header_t from;
+  from.sequence = "0042";
+  from.frame = 0;
+  from.utime = 0;
+  std::optional<int> code;
+  const int64_t deadline = monotonicMicros() + 30000000;
+  while (!(code = player.waitExit(milliseconds(0))) && monotonicMicros() < deadline) {
+    asker.publishStatus();
+    asker.sendResend(from);
+    asker.spinOnce(100);
+  }
+  EXPECT_EQ(code, 1) << "the player never gave up on frame 0";
+}
+
 TEST(Player, WindowAndRealtimeModesPlayEveryFrameInOrder) {
   std::vector<cv::Mat> frames;
   const fs::path sequence = writeKittiSequence(&frames);
