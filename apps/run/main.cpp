@@ -17,6 +17,7 @@
 
 #include "odamot/common/command_line.hpp"
 #include "odamot/common/error.hpp"
+#include "odamot/common/memory.hpp"
 #include "odamot/io/kitti_labels.hpp"
 #include "odamot/io/mot_format.hpp"
 #include "odamot/io/sequence_source.hpp"
@@ -136,6 +137,7 @@ int runSequence(const Options& opt) {
   pipeline::PipelineParams params = pipeline::PipelineParams::load(opt.config, opt.overrides);
   if (!opt.mode.empty()) params.setMode(pipeline::parseMode(opt.mode));
   cv::setNumThreads(params.runtime.opencv_threads);
+  keepFreedMemoryForReuse();
 
   io::SequenceSourceParams source_params;
   source_params.max_frames = opt.max_frames;

@@ -9,6 +9,7 @@
 
 #include "odamot/common/config.hpp"
 #include "odamot/common/fingerprint.hpp"
+#include "odamot/common/memory.hpp"
 
 namespace odamot::nodes {
 namespace {
@@ -124,6 +125,7 @@ int runNode(int argc, char** argv, const std::string& name, const std::string& w
   }
   try {
     cv::setNumThreads(setup.pipeline.runtime.opencv_threads);
+    keepFreedMemoryForReuse();
     transport::Node node(name, setup.transport);
     std::cerr << name << ": " << pipeline::modeName(setup.pipeline.mode) << " profile " << setup.config_file << " on "
               << node.url() << (setup.transport.channel_prefix.empty() ? "" : " prefix ")
