@@ -190,14 +190,20 @@ class OwnConvolution : public cv::dnn::Layer {
  public:
   OwnConvolution(const cv::dnn::LayerParams& params, const ConvolutionShape& shape) : Layer(params), shape_(shape) {
     const cv::Mat& w = params.blobs[0];
-    weights_.assign(w.ptr<float>(), w.ptr<float>() + w.total());
-    bias_.assign(static_cast<size_t>(shape_.outputs), 0.0f);
+    own_weights_.assign(w.ptr<float>(), w.ptr<float>() + w.total());
+    own_bias_.assign(static_cast<size_t>(shape_.outputs), 0.0f);
     if (intParam(params, "bias_term", 1) != 0 && params.blobs.size() > 1) {
       const cv::Mat& b = params.blobs[1];
       CV_Assert(b.total() == static_cast<size_t>(shape_.outputs) && b.type() == CV_32F);
-      std::copy(b.ptr<float>(), b.ptr<float>() + b.total(), bias_.begin());
+      std::copy(b.ptr<float>(), b.ptr<float>() + b.total(), own_bias_.begin());
     }
+    unfuse();
   }
+
+  // OpenCV sets the network up again whenever the input size changes:
+  // finalize, then the fusions again. So every set-up starts from the
+  // layer's own weights, and a batch normalisation is folded in once.
+  void finalize(cv::InputArrayOfArrays, cv::OutputArrayOfArrays) override { unfuse(); }
 
   bool getMemoryShapes(const std::vector<cv::dnn::MatShape>& inputs, const int, std::vector<cv::dnn::MatShape>& outputs,
                        std::vector<cv::dnn::MatShape>&) const override {
@@ -342,11 +348,20 @@ class OwnConvolution : public cv::dnn::Layer {
     });
   }
 
+  void unfuse() {
+    weights_ = own_weights_;
+    bias_ = own_bias_;
+    slope_ = 0;
+    has_activation_ = false;
+  }
+
   // Leaky ReLU's slope; 1 without an activation, so x > 0 ? x : x * 1 is x.
   float slope() const { return has_activation_ ? slope_ : 1.0f; }
 
   ConvolutionShape shape_;
-  std::vector<float> weights_;  // K x (C or 1) x k x k, batch normalisation folded in
+  std::vector<float> own_weights_;  // K x (C or 1) x k x k, as read
+  std::vector<float> own_bias_;
+  std::vector<float> weights_;  // the same with the batch normalisation folded in
   std::vector<float> bias_;
   float slope_ = 0;
   bool has_activation_ = false;

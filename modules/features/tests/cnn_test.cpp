@@ -96,6 +96,28 @@ TEST(Cnn, OwnConvolutionsGiveOpenCvsMapUpToRounding) {
   }
 }
 
+// OpenCV sets a network up again (and fuses its layers again) when the input
+// size changes: a map must not depend on the frames before it.
+TEST(Cnn, TheMapDoesNotDependOnThePreviousFrameSize) {
+  ODAMOT_REQUIRE_SHARED("data/kitti_tracking/training/image_02/0017/000000.jpg");
+  const cv::Mat kitti =
+      cv::imread((testing::sharedDir() / "data/kitti_tracking/training/image_02/0017/000000.jpg").string());
+  for (const char* convolutions : {"own", "opencv"}) {
+    CnnParams params = testing::yoloFastestParams();
+    params.convolutions = convolutions;
+    const CnnExtractor fresh(params);
+    const FeatureMap kitti_first = fresh.computeMap(kitti);
+    const FeatureMap vtest_after = fresh.computeMap(frame());
+    const FeatureMap kitti_again = fresh.computeMap(kitti);
+    const CnnExtractor other(params);
+    const FeatureMap vtest_first = other.computeMap(frame());
+    for (size_t l = 0; l < kitti_first.levels.size(); ++l) {
+      EXPECT_EQ(kitti_first.levels[l].data, kitti_again.levels[l].data) << convolutions << ", level " << l;
+      EXPECT_EQ(vtest_first.levels[l].data, vtest_after.levels[l].data) << convolutions << ", level " << l;
+    }
+  }
+}
+
 TEST(Cnn, LevelsHaveTheHeadsStridesAndChannels) {
   const FeatureMap map = extractor().computeMap(frame());
   EXPECT_EQ(map.kind, "cnn");
