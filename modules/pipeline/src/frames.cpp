@@ -24,6 +24,13 @@ std::vector<int> FeatureFrame::proposalComponents() const {
   return components;
 }
 
+std::vector<double> FeatureFrame::proposalScores() const {
+  std::vector<double> scores;
+  scores.reserve(proposals.size());
+  for (const auto& p : proposals) scores.push_back(p.objectness);
+  return scores;
+}
+
 void FlowFrame::decode() { field = previous_frame >= 0 ? flow::dequantize(quantized) : flow::FlowField{}; }
 
 }  // namespace odamot::pipeline

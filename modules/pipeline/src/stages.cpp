@@ -58,13 +58,12 @@ ModelFrame modelFrameOf(const learning::MultiTaskLearner& learner, const FrameHe
 }
 
 // Each proposal's own score as the SORT baseline's detection probability.
-std::vector<tracking::CategoryScore> proposalScores(const FeatureFrame& features) {
-  std::vector<tracking::CategoryScore> scores;
-  scores.reserve(features.proposals.size());
-  for (const proposals::Proposal& p : features.proposals) {
-    scores.push_back({p.objectness, std::max(p.component, 0)});
-  }
-  return scores;
+std::vector<tracking::CategoryScore> asCategoryScores(const std::vector<double>& scores,
+                                                      const std::vector<int>& components) {
+  std::vector<tracking::CategoryScore> out;
+  out.reserve(scores.size());
+  for (std::size_t j = 0; j < scores.size(); ++j) out.push_back({scores[j], std::max(components[j], 0)});
+  return out;
 }
 
 }  // namespace
@@ -174,7 +173,8 @@ TrackFrame TrackerStage::process(const FeatureFrame& features, const FlowFrame& 
   if (mode_ == Mode::kSort) {
     const std::vector<tracking::Detection> detections = tracking::detectionsAbove(
         boxes,
-        params_.sort_detection_score == "proposal" ? proposalScores(features) : scorer.scoreCategory(boxes, components),
+        params_.sort_detection_score == "proposal" ? asCategoryScores(features.proposalScores(), components)
+                                                   : scorer.scoreCategory(boxes, components),
         params_.sort_detection_threshold, params_.sort_detection_nms_iou);
     out.tracks = sort_.update(detections);
     roundToWirePrecision(out);

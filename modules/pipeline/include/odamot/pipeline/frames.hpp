@@ -39,6 +39,8 @@ struct FeatureFrame {
   std::vector<Box> proposalBoxes() const;
   // Per proposal, the category component that alone scores it (-1: all).
   std::vector<int> proposalComponents() const;
+  // Per proposal, the proposal method's own score (Proposal::objectness).
+  std::vector<double> proposalScores() const;
 };
 
 // FLOW(t): the flow from frame t-1 to t.
