@@ -288,7 +288,8 @@ std::vector<float> weightData(const std::string& path, const std::string& bytes,
   int32_t version[3];
   std::memcpy(version, bytes.data(), sizeof(version));
   // Darknet writes the "seen" counter as 64 bits from format 0.2 on.
-  const bool wide_seen = version[0] * 10 + version[1] >= 2 && version[0] < 1000 && version[1] < 1000;
+  // (In 64 bits: a corrupt header's major version times 10 would overflow.)
+  const bool wide_seen = int64_t{version[0]} * 10 + version[1] >= 2 && version[0] < 1000 && version[1] < 1000;
   const size_t header = 12 + (wide_seen ? 8 : 4);
   const size_t expected = header + 4 * needed;
   if (bytes.size() != expected) {
@@ -299,7 +300,8 @@ std::vector<float> weightData(const std::string& path, const std::string& bytes,
                          (bytes.size() < expected ? "truncated, or for another cfg" : "for another cfg"));
   }
   std::vector<float> data(needed);
-  std::memcpy(data.data(), bytes.data() + header, 4 * needed);
+  // A cfg without parameters leaves data() null, which memcpy must not get.
+  if (needed > 0) std::memcpy(data.data(), bytes.data() + header, 4 * needed);
   return data;
 }
 
