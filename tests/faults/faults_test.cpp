@@ -111,6 +111,22 @@ TEST(Faults, ANodeFedGarbageKeepsRunningAndCountsEveryBadMessage) {
   EXPECT_EQ(tracker.waitExit(seconds(10)), 0);
 }
 
+// odamot-launch's command line: `profile` at real rate on the synthetic
+// sequence at a fifth of its speed (5 s of input, time to act mid-run).
+std::vector<std::string> realRateAtAFifth(const std::string& profile, const std::string& run_name,
+                                          const std::string& prefix) {
+  const SyntheticInputs& in = syntheticInputs();
+  return std::vector<std::string>({binPath("odamot-launch"), profile, "--logs", scratchDir().string(), "--run-id",
+                                   run_name, "--url", uniqueTestUrl(), "--prefix", prefix, "--no-status", "--set",
+                                   "config=" + in.profile, "--set", "source=" + in.sequence_dir, "--set", "speed=0.2"});
+}
+
+// Spins until `module` reports a processed frame (at most 60 s).
+bool processedAFrame(Bus& bus, const std::string& module) {
+  return bus.spinUntil(
+      [&] { return !bus.statuses(module).empty() && bus.statuses(module).back().frames_processed >= 1; }, seconds(60));
+}
+
 // The shipped real-rate profile with every `restart: on-failure` made `restart: never`.
 std::string realtimeProfileWithoutRestarts() {
   std::string text = readFile(fs::path(ODAMOT_SOURCE_DIR) / "config/launch/realtime.yaml");
@@ -128,15 +144,9 @@ TEST(Faults, KillingARequiredNodeMidRunStopsTheSetAndNamesIt) {
   const std::string run_name = "kill";
   const std::string prefix = uniqueChannelPrefix() + run_name + "_";
   Bus bus(prefix);
-  const SyntheticInputs& in = syntheticInputs();
-  // Real rate at a fifth of the speed: 5 s of input, time to kill mid-run;
-  // a profile whose processes are not restarted (restart: never).
-  ChildProcess launcher({binPath("odamot-launch"), realtimeProfileWithoutRestarts(), "--logs", scratchDir().string(),
-                         "--run-id", run_name, "--url", uniqueTestUrl(), "--prefix", prefix, "--no-status", "--set",
-                         "config=" + in.profile, "--set", "source=" + in.sequence_dir, "--set", "speed=0.2"});
-  ASSERT_TRUE(bus.spinUntil(
-      [&] { return !bus.statuses("tracker").empty() && bus.statuses("tracker").back().frames_processed >= 1; },
-      seconds(60)));
+  // A profile whose processes are not restarted (restart: never).
+  ChildProcess launcher(realRateAtAFifth(realtimeProfileWithoutRestarts(), run_name, prefix));
+  ASSERT_TRUE(processedAFrame(bus, "tracker"));
   const std::optional<pid_t> tracker = findProcess("odamot-tracker", prefix);
   ASSERT_TRUE(tracker) << "odamot-tracker of this run not found in /proc";
   ::kill(*tracker, SIGKILL);
@@ -156,14 +166,9 @@ TEST(Faults, AtRealRateAKilledFeaturesNodeIsRestartedTheLostFramesCountedAndTheR
   const std::string run_name = "restart";
   const std::string prefix = uniqueChannelPrefix() + run_name + "_";
   Bus bus(prefix);
-  const SyntheticInputs& in = syntheticInputs();
   // 2 frames a second: the restart (0.5 s backoff, then the start-up) costs frames.
-  ChildProcess launcher({binPath("odamot-launch"), "realtime", "--logs", scratchDir().string(), "--run-id", run_name,
-                         "--url", uniqueTestUrl(), "--prefix", prefix, "--no-status", "--set", "config=" + in.profile,
-                         "--set", "source=" + in.sequence_dir, "--set", "speed=0.2"});
-  ASSERT_TRUE(bus.spinUntil(
-      [&] { return !bus.statuses("features").empty() && bus.statuses("features").back().frames_processed >= 1; },
-      seconds(60)));
+  ChildProcess launcher(realRateAtAFifth("realtime", run_name, prefix));
+  ASSERT_TRUE(processedAFrame(bus, "features"));
   const std::optional<pid_t> features = findProcess("odamot-features", prefix);
   ASSERT_TRUE(features) << "odamot-features of this run not found in /proc";
   ::kill(*features, SIGKILL);
@@ -194,13 +199,8 @@ TEST(Faults, ALauncherKilledWithSigkillTakesEveryProcessItStartedWithIt) {
   const std::string run_name = "orphans";
   const std::string prefix = uniqueChannelPrefix() + run_name + "_";
   Bus bus(prefix);
-  const SyntheticInputs& in = syntheticInputs();
-  ChildProcess launcher({binPath("odamot-launch"), "realtime", "--logs", scratchDir().string(), "--run-id", run_name,
-                         "--url", uniqueTestUrl(), "--prefix", prefix, "--no-status", "--set", "config=" + in.profile,
-                         "--set", "source=" + in.sequence_dir, "--set", "speed=0.2"});
-  ASSERT_TRUE(bus.spinUntil(
-      [&] { return !bus.statuses("tracker").empty() && bus.statuses("tracker").back().frames_processed >= 1; },
-      seconds(60)));
+  ChildProcess launcher(realRateAtAFifth("realtime", run_name, prefix));
+  ASSERT_TRUE(processedAFrame(bus, "tracker"));
   std::map<std::string, pid_t> started;
   for (const char* exe :
        {"odamot-features", "odamot-flow", "odamot-tracker", "odamot-learner", "odamot-player", "lcm-logger"}) {

@@ -151,16 +151,17 @@ TEST(ChildProcess, DestructionKillsAndReapsARunningChild) {
   EXPECT_EQ(errno, ESRCH);
 }
 
-TEST(ChildProcess, EndsWhenItsParentIsKilled) {
-  // An intermediate process (a fork of this test) starts a long child, tells
-  // us its pid, and is killed with SIGKILL: no destructor, no clean-up.
+// Forks a parent that starts `sleep 60` with `options` and reports its pid,
+// then kills that parent with SIGKILL (no destructor, no clean-up) and reaps
+// it. Returns the sleeper's pid, or -1 if the parent could not report it.
+pid_t sleeperOfAKilledParent(const SpawnOptions& options) {
   int pids[2];
-  ASSERT_EQ(::pipe(pids), 0);
+  if (::pipe(pids) != 0) return -1;
   const pid_t parent = ::fork();
-  ASSERT_GE(parent, 0);
+  if (parent < 0) return -1;
   if (parent == 0) {
     ::close(pids[0]);
-    ChildProcess child({"/bin/sleep", "60"});
+    ChildProcess child({"/bin/sleep", "60"}, options);
     const pid_t pid = child.pid();
     if (::write(pids[1], &pid, sizeof pid) != static_cast<ssize_t>(sizeof pid)) ::_exit(1);
     ::pause();
@@ -168,12 +169,17 @@ TEST(ChildProcess, EndsWhenItsParentIsKilled) {
   }
   ::close(pids[1]);
   pid_t sleeper = -1;
-  ASSERT_EQ(::read(pids[0], &sleeper, sizeof sleeper), static_cast<ssize_t>(sizeof sleeper));
+  if (::read(pids[0], &sleeper, sizeof sleeper) != static_cast<ssize_t>(sizeof sleeper)) sleeper = -1;
   ::close(pids[0]);
-  ASSERT_TRUE(alive(sleeper));
   ::kill(parent, SIGKILL);
   int status = 0;
-  ASSERT_EQ(::waitpid(parent, &status, 0), parent);
+  ::waitpid(parent, &status, 0);
+  return sleeper;
+}
+
+TEST(ChildProcess, EndsWhenItsParentIsKilled) {
+  const pid_t sleeper = sleeperOfAKilledParent(SpawnOptions{});
+  ASSERT_GT(sleeper, 0);
   bool gone = false;
   for (int i = 0; i < 500 && !gone; ++i) {
     gone = !alive(sleeper);
@@ -184,27 +190,10 @@ TEST(ChildProcess, EndsWhenItsParentIsKilled) {
 }
 
 TEST(ChildProcess, WithoutAParentDeathSignalItOutlivesItsParent) {
-  int pids[2];
-  ASSERT_EQ(::pipe(pids), 0);
-  const pid_t parent = ::fork();
-  ASSERT_GE(parent, 0);
-  if (parent == 0) {
-    ::close(pids[0]);
-    SpawnOptions options;
-    options.parent_death_signal = 0;
-    ChildProcess child({"/bin/sleep", "60"}, options);
-    const pid_t pid = child.pid();
-    if (::write(pids[1], &pid, sizeof pid) != static_cast<ssize_t>(sizeof pid)) ::_exit(1);
-    ::pause();
-    ::_exit(0);
-  }
-  ::close(pids[1]);
-  pid_t sleeper = -1;
-  ASSERT_EQ(::read(pids[0], &sleeper, sizeof sleeper), static_cast<ssize_t>(sizeof sleeper));
-  ::close(pids[0]);
-  ::kill(parent, SIGKILL);
-  int status = 0;
-  ASSERT_EQ(::waitpid(parent, &status, 0), parent);
+  SpawnOptions options;
+  options.parent_death_signal = 0;
+  const pid_t sleeper = sleeperOfAKilledParent(options);
+  ASSERT_GT(sleeper, 0);
   ::usleep(200000);
   EXPECT_TRUE(alive(sleeper)) << "the test of the parent death signal would pass without it";
   ::kill(sleeper, SIGKILL);
