@@ -10,7 +10,9 @@
 namespace odamot::flow {
 namespace {
 
-int ceilDiv(int a, int b) { return (a + b - 1) / b; }
+// For a > 0, b >= 1; a + b - 1 would overflow for sizes near INT_MAX (found
+// by fuzzing a flow_t: fuzz/corpus/lcm_messages/flow-size-overflow-crash).
+int ceilDiv(int a, int b) { return a / b + (a % b != 0 ? 1 : 0); }
 
 int16_t toQuantum(double value, double scale) {
   const double q = std::round(value / scale);

@@ -112,6 +112,12 @@ TEST(QuantizedFlow, InconsistentMessageNamesTheField) {
   q = good;
   q.step = 0;
   EXPECT_THAT(dequantizeError(q), HasSubstr("step must be >= 1"));
+  // Sizes near INT_MAX (a fuzzed flow_t): the block count is computed
+  // without overflow, and the message is refused for its rows.
+  q = good;
+  q.image_height = 2147483647;
+  q.step = 2147483000;
+  EXPECT_THAT(dequantizeError(q), HasSubstr("rows is 3 but image_height 2147483647 with step 2147483000 needs 2"));
 }
 
 }  // namespace
