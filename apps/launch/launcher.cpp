@@ -157,6 +157,10 @@ void Launcher::startAndWait(const ProcessSpec& spec) {
   process.markUp();
 }
 
+bool Launcher::reportedFinished(const ManagedProcess& process) const {
+  return !process.spec().heartbeat.empty() && board_->reportsFinished(process.spec().heartbeat);
+}
+
 void Launcher::say(const std::string& line) const {
   // On a terminal the live status line has no newline yet.
   std::fprintf(stderr, "%sodamot-launch: %s\n", live_status_ && ::isatty(STDERR_FILENO) ? "\n" : "", line.c_str());
@@ -168,9 +172,8 @@ std::optional<std::string> Launcher::onExit(ManagedProcess& process, const proce
   const ProcessSpec& spec = process.spec();
   // Dead after its FINISHED status, a node has sent all its outputs; started
   // again, it would wait for frames nobody sends any more.
-  if (!spec.heartbeat.empty() && board_->reportsFinished(spec.heartbeat)) {
+  if (reportedFinished(process)) {
     say(what + " after it had finished the sequence; not restarted");
-    finished_then_died_.insert(&process);
     return std::nullopt;
   }
   if (spec.restart == "on-failure" && !stopping_ && !transport::shutdownRequested()) {
@@ -266,7 +269,7 @@ bool Launcher::complete() const {
     if (!p->spec().required || p->role() == ProcessRole::kRecorder) continue;
     any = true;
     if (p->state() != ProcessState::kExited) return false;
-    if (!p->exitStatus()->succeeded() && finished_then_died_.count(p.get()) == 0) return false;
+    if (!p->exitStatus()->succeeded() && !reportedFinished(*p)) return false;
   }
   return any;
 }

@@ -52,6 +52,9 @@ class Launcher {
   // start_timeout_s has passed (an error naming it).
   void startAndWait(const ProcessSpec& spec);
   bool isUp(const ManagedProcess& process) const;
+  // Its module's last STATUS said FINISHED: dead after that, it is done, not
+  // failed (never restarted).
+  bool reportedFinished(const ManagedProcess& process) const;
   // Reads output, STATUS and exits for up to `timeout_ms`. Returns the
   // failure of the run (a required process died), if any.
   std::optional<std::string> pump(int timeout_ms);
@@ -87,8 +90,6 @@ class Launcher {
   bool live_status_;
   std::unique_ptr<transport::Node> node_;
   std::unique_ptr<StatusBoard> board_;
-  // Processes that died after their FINISHED status: done, not failed.
-  std::set<const ManagedProcess*> finished_then_died_;
   // In start order.
   std::vector<std::unique_ptr<ManagedProcess>> processes_;
   // Processes waiting for their restart, and when it is due (monotonic us).
