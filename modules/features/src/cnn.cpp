@@ -11,6 +11,7 @@
 #include "cnn_convolutions.hpp"
 #include "odamot/common/error.hpp"
 #include "odamot/common/fingerprint.hpp"
+#include "odamot/common/integer_math.hpp"
 
 namespace odamot::features {
 namespace {
@@ -18,7 +19,7 @@ namespace {
 // Darknet pads its letterbox with 0.5; 128 / 255 is the 8-bit value nearest to it.
 constexpr int kPadValue = 128;
 
-int roundUp(int value, int multiple) { return (value + multiple - 1) / multiple * multiple; }
+int roundUp(int value, int multiple) { return ceilDiv(value, multiple) * multiple; }
 
 }  // namespace
 

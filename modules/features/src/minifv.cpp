@@ -1,6 +1,7 @@
 #include "odamot/features/minifv.hpp"
 
 #include "odamot/common/fingerprint.hpp"
+#include "odamot/common/integer_math.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -105,8 +106,7 @@ MiniFvIntegral MiniFvExtractor::integrate(const FeatureMap& map) const {
                                 std::to_string(map.levels.size()));
   }
   const FeatureLevel& level = map.levels[0];
-  const int expected_rows = (map.image_height + step_ - 1) / step_,
-            expected_cols = (map.image_width + step_ - 1) / step_;
+  const int expected_rows = ceilDiv(map.image_height, step_), expected_cols = ceilDiv(map.image_width, step_);
   if (level.channels != 2 * model_.components() || level.rows != expected_rows || level.cols != expected_cols ||
       level.data.size() != static_cast<size_t>(level.rows) * level.cols * level.channels) {
     throw std::invalid_argument("MiniFvExtractor: map level of " + std::to_string(level.rows) + "x" +

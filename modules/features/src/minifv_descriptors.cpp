@@ -8,6 +8,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "odamot/common/integer_math.hpp"
+
 namespace odamot::features {
 namespace {
 
@@ -127,8 +129,8 @@ DenseDescriptors computeDenseDescriptors(const cv::Mat& image, int step, const D
 
   DenseDescriptors d;
   d.step = step;
-  d.rows = (image.rows + step - 1) / step;
-  d.cols = (image.cols + step - 1) / step;
+  d.rows = ceilDiv(image.rows, step);
+  d.cols = ceilDiv(image.cols, step);
   d.values.setZero(static_cast<Eigen::Index>(d.rows) * d.cols, params.dimension());
   const int b = params.bin_size;
   // Bin j's centre is 1.5 bins before the patch centre plus j bins.

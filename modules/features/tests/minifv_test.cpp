@@ -157,6 +157,11 @@ TEST_F(MiniFv, RejectsForeignMapsAndNonFiniteBoxes) {
   other = map;
   other.image_width = 80;
   EXPECT_THROW(extractor().pool(other, box), std::invalid_argument);
+  // A size near INT_MAX (a decoded message may carry one) is refused for its
+  // rows, without the overflow of (height + step - 1).
+  other = map;
+  other.image_height = 2147483647;
+  EXPECT_THROW(extractor().pool(other, box), std::invalid_argument);
   // Another step is another extractor: its hash differs.
   const MiniFvExtractor coarse(extractor().model(), 8);
   EXPECT_NE(coarse.paramsHash(), extractor().paramsHash());

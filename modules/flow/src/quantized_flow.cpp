@@ -6,13 +6,10 @@
 #include <string>
 
 #include "odamot/common/error.hpp"
+#include "odamot/common/integer_math.hpp"
 
 namespace odamot::flow {
 namespace {
-
-// For a > 0, b >= 1; a + b - 1 would overflow for sizes near INT_MAX (found
-// by fuzzing a flow_t: fuzz/corpus/lcm_messages/flow-size-overflow-crash).
-int ceilDiv(int a, int b) { return a / b + (a % b != 0 ? 1 : 0); }
 
 int16_t toQuantum(double value, double scale) {
   const double q = std::round(value / scale);
