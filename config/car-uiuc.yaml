@@ -10,6 +10,10 @@ mode: odamot
 runtime:
   # OpenCV worker threads; fixed so results never depend on the machine.
   opencv_threads: 1
+  # odamot-run's stage threads: 2 overlaps the features of frame t+1 with
+  # flow, tracker and learner of frame t; 1 runs them one after the other.
+  # Byte-identical outputs either way; the process set's nodes ignore it.
+  pipeline_threads: 2
 
 detector:
   # The model file written by odamot-pretrain (relative to this file).

@@ -12,6 +12,10 @@ runtime:
   # OpenCV worker threads (the DNN forward pass too). Fixed so results never
   # depend on the machine; the cnn map is bitwise the same with 1 or 2.
   opencv_threads: 1
+  # odamot-run's stage threads: 2 overlaps the features of frame t+1 with
+  # flow, tracker and learner of frame t; 1 runs them one after the other.
+  # Byte-identical outputs either way; the process set's nodes ignore it.
+  pipeline_threads: 2
 
 features:
   # The input maps of the network's two detection heads: 120 channels at

@@ -28,8 +28,8 @@
 #include "odamot/eval/report.hpp"
 #include "odamot/io/kitti_labels.hpp"
 #include "odamot/io/mot_format.hpp"
+#include "odamot/pipeline/in_memory_pipeline.hpp"
 #include "odamot/pipeline/results.hpp"
-#include "odamot/pipeline/sequential_pipeline.hpp"
 #include "odamot/tools/plot_script.hpp"
 #include "odamot/tools/repository.hpp"
 #include "run_evaluation.hpp"
@@ -206,7 +206,7 @@ tools::BenchmarkRecord runOne(const std::string& config, const pipeline::Pipelin
   fs::create_directories(dir);
   r.results = (dir / (source->name() + ".txt")).string();
 
-  pipeline::SequentialPipeline pipe(params);
+  pipeline::InMemoryPipeline pipe(params);
   const Progress progress(label, source->frameCount());
   std::vector<io::KittiObject> kitti_rows;
   std::vector<io::MotObject> mot_rows;

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <iomanip>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -21,8 +22,8 @@
 #include "odamot/io/kitti_labels.hpp"
 #include "odamot/io/mot_format.hpp"
 #include "odamot/io/sequence_source.hpp"
+#include "odamot/pipeline/in_memory_pipeline.hpp"
 #include "odamot/pipeline/results.hpp"
-#include "odamot/pipeline/sequential_pipeline.hpp"
 #include "run_evaluation.hpp"
 
 namespace {
@@ -147,7 +148,7 @@ int runSequence(const Options& opt) {
   std::filesystem::create_directories(opt.out);
   const std::string result_file = (std::filesystem::path(opt.out) / (source->name() + ".txt")).string();
 
-  pipeline::SequentialPipeline pipe(params);
+  pipeline::InMemoryPipeline pipe(params);
   Progress progress(source->frameCount());
   std::vector<io::KittiObject> kitti_rows;
   std::vector<io::MotObject> mot_rows;
@@ -170,6 +171,13 @@ int runSequence(const Options& opt) {
   }
   std::cout << "odamot-run: " << pipeline::modeName(params.mode) << " on " << source->name() << ", " << done
             << " frames at " << progress.fps(done) << " frames/s; results in " << result_file << "\n";
+  // What bounds the frame rate, in CPU time and so independent of the load:
+  // with two stage threads the slower of the two sets the pace.
+  const pipeline::InMemoryPipeline::StageCpu& cpu = pipe.lastRunCpu();
+  const double per_frame = done > 0 ? 1.0 / done : 0.0;
+  std::cout << std::fixed << std::setprecision(4) << "odamot-run: CPU s per frame: features stage "
+            << cpu.features_s * per_frame << ", the other stages and the source " << cpu.others_s * per_frame
+            << " (runtime.pipeline_threads " << params.runtime.pipeline_threads << ")\n";
   return tools::evaluateRun(opt.source, kind, result_file, source->name(), params, opt.max_frames, opt.out);
 }
 

@@ -1,5 +1,5 @@
 # Same input and profile => byte-identical result files, whatever the OpenCV
-# thread count (docs/architecture.md, determinism contract).
+# thread count and stage schedule (docs/architecture.md, determinism contract).
 add_test(NAME run_determinism
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_determinism.sh ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR}/config/fast.yaml
           ${CMAKE_CURRENT_BINARY_DIR}/work)

@@ -76,6 +76,7 @@ TrackerStageParams TrackerStageParams::fromConfig(const ConfigSection& s) {
 RuntimeParams RuntimeParams::fromConfig(const ConfigSection& s) {
   RuntimeParams p;
   s.read("opencv_threads", p.opencv_threads, Range<int>{1, 256});
+  s.read("pipeline_threads", p.pipeline_threads, Range<int>{1, 2});
   s.finish();
   return p;
 }

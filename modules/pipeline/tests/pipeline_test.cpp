@@ -10,7 +10,7 @@
 #include "odamot/features/fhog.hpp"
 #include "odamot/io/kitti_labels.hpp"
 #include "odamot/io/synthetic.hpp"
-#include "odamot/pipeline/sequential_pipeline.hpp"
+#include "odamot/pipeline/in_memory_pipeline.hpp"
 
 namespace odamot::pipeline {
 namespace {
@@ -76,13 +76,14 @@ std::string fastProfile() {
 struct Recorded {
   std::vector<std::vector<tracking::TrackedObject>> tracks;
   std::vector<Eigen::VectorXd> category;
+  std::vector<std::vector<Eigen::VectorXd>> targets;
   int frames = 0;
 };
 
 Recorded runOnce(Mode mode, const std::vector<std::string>& overrides = {}) {
   PipelineParams params = PipelineParams::load(fastProfile(), overrides);
   params.setMode(mode);
-  SequentialPipeline pipe(params);
+  InMemoryPipeline pipe(params);
   auto source = io::openSequence(syntheticSequence().image_dir);
   Recorded r;
   r.frames = pipe.run(*source, [&](const FeatureFrame& f, const TrackFrame& t, const ModelFrame& m) {
@@ -90,11 +91,13 @@ Recorded runOnce(Mode mode, const std::vector<std::string>& overrides = {}) {
     EXPECT_EQ(m.header.frame, f.header.frame);
     r.tracks.push_back(t.tracks);
     r.category.push_back(m.models.category[0].weights);
+    r.targets.emplace_back();
+    for (const auto& [id, target] : m.models.targets) r.targets.back().push_back(target.weights);
   });
   return r;
 }
 
-TEST(SequentialPipeline, RunsEveryStageAndIsDeterministic) {
+TEST(InMemoryPipeline, RunsEveryStageAndIsDeterministic) {
   const Recorded a = runOnce(Mode::kOdamot), b = runOnce(Mode::kOdamot);
   ASSERT_EQ(a.frames, 8);
   EXPECT_EQ(a.tracks, b.tracks);
@@ -108,13 +111,70 @@ TEST(SequentialPipeline, RunsEveryStageAndIsDeterministic) {
   EXPECT_EQ(cft.category.front(), cft.category.back());
 }
 
+// The parallel schedule (the default) computes what the sequential one does:
+// every frame's tracks, target models and category model, bit for bit, in
+// every variant; and an exception of the features stage, on the worker
+// thread, reaches the caller.
+TEST(InMemoryPipeline, OverlappedStagesEqualSequentialOnesByteForByte) {
+  for (const Mode mode : {Mode::kOdamot, Mode::kSort}) {
+    const Recorded sequential = runOnce(mode, {"runtime.pipeline_threads=1"});
+    const Recorded overlapped = runOnce(mode, {"runtime.pipeline_threads=2"});
+    ASSERT_EQ(sequential.frames, 8);
+    EXPECT_EQ(overlapped.frames, sequential.frames);
+    EXPECT_EQ(overlapped.tracks, sequential.tracks) << modeName(mode);
+    EXPECT_EQ(overlapped.category, sequential.category) << modeName(mode);
+    EXPECT_EQ(overlapped.targets, sequential.targets) << modeName(mode);
+    std::size_t tracked = 0;
+    for (const auto& f : sequential.tracks) tracked += f.size();
+    EXPECT_GT(tracked, 0u) << modeName(mode) << ": nothing tracked, the comparison would be vacuous";
+  }
+  EXPECT_THAT([] { PipelineParams::load(fastProfile(), {"runtime.pipeline_threads=3"}); },
+              ::testing::ThrowsMessage<ConfigError>(::testing::HasSubstr("pipeline_threads")));
+}
+
+// A source whose third image is empty, after a gap in the frame numbers (as
+// after a skipped file): the flow stage has no previous frame to compare it
+// with and lets it pass, the features stage throws, with pipeline_threads 2 on
+// the worker thread.
+class ShrinkingSource : public io::SequenceSource {
+ public:
+  explicit ShrinkingSource(std::unique_ptr<io::SequenceSource> inner) : inner_(std::move(inner)) {}
+  const std::string& name() const override { return inner_->name(); }
+  double fps() const override { return inner_->fps(); }
+  cv::Size size() const override { return inner_->size(); }
+  int frameCount() const override { return inner_->frameCount(); }
+  bool next(io::Frame& frame) override {
+    if (!inner_->next(frame)) return false;
+    if (frame.index == 2) {
+      frame.index = 3;
+      frame.image = cv::Mat();
+    }
+    return true;
+  }
+
+ private:
+  std::unique_ptr<io::SequenceSource> inner_;
+};
+
+TEST(InMemoryPipeline, AnExceptionOfTheFeaturesWorkerReachesTheCaller) {
+  for (const char* threads : {"runtime.pipeline_threads=1", "runtime.pipeline_threads=2"}) {
+    InMemoryPipeline pipe(PipelineParams::load(fastProfile(), {threads}));
+    ShrinkingSource source(io::openSequence(syntheticSequence().image_dir));
+    int frames = 0;
+    EXPECT_THAT([&] { pipe.run(source, [&](const FeatureFrame&, const TrackFrame&, const ModelFrame&) { ++frames; }); },
+                ::testing::ThrowsMessage<std::invalid_argument>(::testing::HasSubstr("empty image")))
+        << threads;
+    EXPECT_EQ(frames, 2) << threads;
+  }
+}
+
 std::size_t boxesTracked(const Recorded& r) {
   std::size_t n = 0;
   for (const auto& f : r.tracks) n += f.size();
   return n;
 }
 
-TEST(SequentialPipeline, TheSortBaselineThresholdsTheScoreItIsTold) {
+TEST(InMemoryPipeline, TheSortBaselineThresholdsTheScoreItIsTold) {
   // At threshold 0 every proposal passes by its category P (a probability),
   // but only those whose own score (a dense window's raw filter response) is
   // positive pass by their proposal score.

@@ -5,5 +5,5 @@
 #include "odamot/pipeline/frames.hpp"
 #include "odamot/pipeline/params.hpp"
 #include "odamot/pipeline/results.hpp"
-#include "odamot/pipeline/sequential_pipeline.hpp"
+#include "odamot/pipeline/in_memory_pipeline.hpp"
 #include "odamot/pipeline/stages.hpp"

@@ -72,6 +72,11 @@ struct RuntimeParams {
   // OpenCV's worker threads (cv::setNumThreads); fixed so results never
   // depend on the machine.
   int opencv_threads = 1;
+  // odamot-run's stage threads (InMemoryPipeline): 1 runs the stages one
+  // after the other; 2 runs the features of frame t+1 on a second thread
+  // while flow, tracker and learner do frame t. Same outputs either way, byte
+  // for byte; the nodes of the process set, one stage each, ignore it.
+  int pipeline_threads = 2;
 
   static RuntimeParams fromConfig(const ConfigSection& section);
 };
