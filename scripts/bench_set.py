@@ -7,9 +7,11 @@
 
 On one sequence and profile it runs, one after the other:
   1. odamot-run (the whole pipeline in one process): frames/s, CPU s and peak RSS;
-  2. the process set in lockstep (config/launch/lockstep.yaml): frames/s, CPU s per
-     frame and peak RSS of every process (the launcher's summary.txt, from rusage),
-     and whether its result file is byte-identical to odamot-run's;
+  2. the process set in lockstep (config/launch/lockstep.yaml, player pacing --pacing:
+     window=3 by default, every frame in order with features and flow working ahead as
+     odamot-run's features thread does): frames/s, CPU s per frame and peak RSS of every
+     process (the launcher's summary.txt, from rusage), and whether its result file is
+     byte-identical to odamot-run's;
   3. the process set at real rate (config/launch/realtime.yaml, the source's own
      frame rate): frames dropped per node, image -> TRACKS latency (from the
      player's per-frame STATUS and the logged TRACKS: no image is recorded),
@@ -19,6 +21,9 @@ On one sequence and profile it runs, one after the other:
 It prints a table and each target with its verdict, and writes the figures as
 JSON (--json). The load average is sampled before and during the run: timings
 mean little on a loaded machine, and the targets assume a load below 1 before it.
+What does not depend on the load is printed too: CPU s per frame of odamot-run's
+two stage threads (the slower bounds its rate) and of each process of the set
+(what 10 Hz asks of the two cores).
 """
 
 import argparse
@@ -256,7 +261,11 @@ def main():
     parser.add_argument("--demo-config", default=None,
                         help="the demo's profile (default: the one scripts/demo.sh uses)")
     parser.add_argument("--set", dest="launch_sets", action="append", default=[],
-                        help="extra NAME=VALUE for both launch profiles (e.g. encoding=png)")
+                        help="extra NAME=VALUE for both launch profiles (e.g. encoding=png); features_threads=N "
+                             "gives odamot-run the same OpenCV threads (runtime.opencv_threads=N)")
+    parser.add_argument("--pacing", default="window=3",
+                        help="the lockstep run's player pacing: lockstep (frame t+1 once MODELS(t) is in) or "
+                             "window=K (K frames in flight, every frame in order, the same outputs)")
     args = parser.parse_args()
 
     root = Path(__file__).resolve().parent.parent
@@ -306,14 +315,19 @@ def main():
         step += 1
         log(f"{step}/{len(steps)} odamot-run")
         out_dir = args.logs / "run"
+        # The thread budget the set's features process gets, so that the ratio compares like with like.
+        run_sets = ["--set", f"runtime.opencv_threads={extra_vars['features_threads']}"] \
+            if "features_threads" in extra_vars else []
         code, stdout, usage, wall = run_child(
             [str(args.bin / "odamot-run"), "--config", config, "--source", source, "--out", str(out_dir),
-             "--max-frames", str(args.max_frames)], "run")
+             "--max-frames", str(args.max_frames)] + run_sets, "run")
         if code != 0:
             raise SystemExit(f"bench-set: odamot-run failed ({code})")
         m = re.search(r", (\d+) frames at ([\d.]+) frames/s; results in (\S+)", stdout)
         if not m:
             raise SystemExit(f"bench-set: no frame rate in odamot-run's output:\n{stdout}")
+        threads = re.search(r"CPU s per frame: features stage ([\d.]+), the other stages and the source ([\d.]+) "
+                            r"\(runtime.pipeline_threads (\d+)\)", stdout)
         frames = int(m.group(1))
         run_results = Path(m.group(3))
         result["frames"] = frames
@@ -322,15 +336,25 @@ def main():
                          "cpu_s": round(usage.ru_utime + usage.ru_stime, 2),
                          "cpu_s_per_frame": round((usage.ru_utime + usage.ru_stime) / max(frames, 1), 4),
                          "peak_rss_mb": round(usage.ru_maxrss / 1024, 1)}
+        if threads:
+            features_s, others_s, pipeline_threads = float(threads.group(1)), float(threads.group(2)), \
+                int(threads.group(3))
+            # The stage threads' own CPU: with two, the slower one sets the pace on an idle machine.
+            bound_s = max(features_s, others_s) if pipeline_threads == 2 else features_s + others_s
+            result["run"].update({"pipeline_threads": pipeline_threads, "features_cpu_s_per_frame": features_s,
+                                  "others_cpu_s_per_frame": others_s,
+                                  "idle_fps_bound": round(1 / bound_s, 2) if bound_s > 0 else None})
 
     if "lockstep" in steps:
         step += 1
         log(f"{step}/{len(steps)} process set, lockstep")
         run_dir, wall = launch(args, "lockstep", "lockstep",
-                               {"config": config, "source": source, "max_frames": args.max_frames, **extra_vars})
+                               {"config": config, "source": source, "max_frames": args.max_frames,
+                                "pacing": args.pacing, **extra_vars})
         frames, seconds, fps = player_rate(run_dir)
         _, modules, resources = read_summary(run_dir)
         entry = {"frames": frames, "fps": round(fps, 2), "seconds": seconds, "run_dir": str(run_dir),
+                 "pacing": args.pacing,
                  "cpu_s_per_frame": per_frame(resources, frames),
                  "cpu_s_per_frame_total": round(sum(r["cpu_s"] for r in resources.values()) / max(frames, 1), 4),
                  "peak_rss_mb": {n: round(r["peak_rss_kb"] / 1024, 1) for n, r in resources.items()},
@@ -362,6 +386,17 @@ def main():
         result["latency_p50_ms"] = entry["latency_ms"].get("p50_ms")
         result["latency_p95_ms"] = entry["latency_ms"].get("p95_ms")
         result["latency_max_ms"] = entry["latency_ms"].get("max_ms")
+        if "lockstep" in result and entry["played_fps"] > 0:
+            # What the source's rate asks of the machine, from the lockstep run's CPU (every frame
+            # processed, so not lowered by drops): the features process must finish a frame within
+            # the frame period, and all processes together must fit in the cores, with room to spare
+            # or the features process gets less than a core when it needs it and falls behind.
+            ls = result["lockstep"]
+            entry["budget"] = {
+                "period_ms": round(1000 / entry["played_fps"], 1),
+                "features_cpu_ms_per_frame": round(1000 * ls["cpu_s_per_frame"].get("features", 0), 1),
+                "cores_needed": round(ls["cpu_s_per_frame_total"] * entry["played_fps"], 2),
+                "cores": os.cpu_count()}
 
     if "demo" in steps:
         step += 1
@@ -406,10 +441,16 @@ def print_table(r):
     print("| run | frames/s | CPU s/frame | note |")
     print("|---|---:|---:|---|")
     if "run" in r:
-        print(f"| odamot-run | {fmt(r['run_fps'])} | {fmt(r['run']['cpu_s_per_frame'], '{:.3f}')} | one process |")
+        run = r["run"]
+        note = "one process"
+        if "features_cpu_s_per_frame" in run:
+            note += (f", {run['pipeline_threads']} stage threads: features {run['features_cpu_s_per_frame']:.3f}, "
+                     f"the rest {run['others_cpu_s_per_frame']:.3f} CPU s/frame, at most "
+                     f"{fmt(run['idle_fps_bound'])} frames/s on an idle machine")
+        print(f"| odamot-run | {fmt(r['run_fps'])} | {fmt(run['cpu_s_per_frame'], '{:.3f}')} | {note} |")
     if "lockstep" in r:
         ls = r["lockstep"]
-        note = f"ratio {fmt(r.get('ratio'), '{:.2f}')}"
+        note = f"pacing {ls['pacing']}, ratio {fmt(r.get('ratio'), '{:.2f}')}"
         if "identical_to_run" in ls:
             note += ", results " + ("byte-identical to odamot-run" if ls["identical_to_run"] else "DIFFER from odamot-run")
         note += f", log {ls['log_bytes'] / 1e6:.2f} MB"
@@ -423,6 +464,11 @@ def print_table(r):
               f"{fmt(rt['cpu_s_per_frame_total'], '{:.3f}')} | {rt['frames']} frames, dropped {rt['dropped_total']}, "
               f"image -> TRACKS p50/p95/max {fmt(lat.get('p50_ms'), '{:.0f}')}/{fmt(lat.get('p95_ms'), '{:.0f}')}/"
               f"{fmt(lat.get('max_ms'), '{:.0f}')} ms, log {rt['log_bytes'] / 1e6:.2f} MB |")
+    if "budget" in r.get("realtime", {}):
+        b = r["realtime"]["budget"]
+        print(f"\nAt the real rate (a frame every {b['period_ms']:.0f} ms) the set needs {b['cores_needed']:.2f} of "
+              f"{b['cores']} cores (lockstep CPU s/frame x frames/s), and the features process "
+              f"{b['features_cpu_ms_per_frame']:.0f} ms of CPU per frame; both must leave room for 0 drops.")
     print()
     ls = r.get("lockstep", {})
     rt = r.get("realtime", {})

@@ -43,10 +43,12 @@ variables:
   # frames (0: never); that low-rate channel, not MODELS, is what is recorded.
   model_snapshot_every: "100"
   # OpenCV threads of the features process (its runtime.opencv_threads; the
-  # other processes keep the profile's): the network is most of a frame's
-  # work, and the cnn map is bitwise the same for any thread count, so 2 on
-  # an otherwise idle 2-core machine changes timing only.
-  features_threads: "1"
+  # other processes keep the profile's): the features are most of a frame's
+  # work and the one stage on every frame's critical path (flow runs beside
+  # them), and their map is bitwise the same for any thread count, so 2 only
+  # shortens it when the other core has room (KITTI 0017 at 10 Hz on the
+  # quiet 2-core machine: 63 drops instead of 102, docs/benchmarks.md).
+  features_threads: "2"
 
 logger:
   # Record the output channels into ${run_dir}/outputs.lcmlog.

@@ -50,6 +50,17 @@ def main():
         check(r["lockstep"]["frames"] == frames, "lockstep played every frame")
         check(r["lockstep"].get("identical_to_run") is True, "lockstep result byte-identical to odamot-run's")
         check(abs(r["ratio"] - r["lockstep_fps"] / r["run_fps"]) < 1e-3, "ratio = lockstep_fps / run_fps")
+        check(r["lockstep"].get("pacing") == "window=3", "the lockstep run is paced window=3 by default")
+        run = r["run"]
+        check(run.get("pipeline_threads") == 2, "odamot-run ran the fast profile's two stage threads")
+        check(run.get("features_cpu_s_per_frame", 0) > 0 and run.get("others_cpu_s_per_frame", 0) > 0,
+              f"odamot-run's CPU per stage thread: {run}")
+        if run.get("features_cpu_s_per_frame", 0) > 0:
+            bound = 1 / max(run["features_cpu_s_per_frame"], run["others_cpu_s_per_frame"])
+            check(abs(run.get("idle_fps_bound", 0) - bound) < 0.01 * bound + 0.01,
+                  f"idle_fps_bound {run.get('idle_fps_bound')} = 1 / the slower stage thread's CPU ({bound:.2f})")
+            check(run["features_cpu_s_per_frame"] + run["others_cpu_s_per_frame"] <= run["cpu_s_per_frame"] + 1e-3,
+                  "the stage threads' CPU is part of the process's")
         for name in ("odamot-run", "features", "flow", "tracker", "learner", "player", "lcm-logger"):
             check(r["rss_mb"].get(name, 0) > 0, f"peak RSS of {name}")
         rt = r["realtime"]
