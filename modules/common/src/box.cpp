@@ -39,6 +39,96 @@ Box clip(const Box& b, double width, double height) {
   return Box::fromCorners(x1, y1, std::max(x1, x2), std::max(y1, y2));
 }
 
+namespace {
+
+// Boxes whose corners are finite and far from overflow: for them the grid
+// below finds every kept box that iou() could count as overlapping.
+bool gridFriendly(const Box& b) {
+  constexpr double kLimit = 1e15;
+  return std::abs(b.x) < kLimit && std::abs(b.y) < kLimit && std::abs(b.w) < kLimit && std::abs(b.h) < kLimit;
+}
+
+// The kept boxes filed in a grid over the boxes' extent: a box is listed in
+// every cell its closed extent touches, so a kept box that intersects a
+// candidate (iou() > 0 needs x and y extents that overlap) shares the cell of
+// the point (max of the left edges, max of the top edges) with it. The cell of
+// a coordinate is a monotonic function of it, which is all this needs: it
+// holds for the rounded arithmetic too. A candidate is then compared, with the
+// same iou(), only with the kept boxes of its cells, which gives the same
+// decisions as comparing it with every kept box.
+class KeptBoxGrid {
+ public:
+  KeptBoxGrid(const std::vector<Box>& boxes, const std::vector<int>& order) : boxes_(boxes) {
+    double x1 = 0, y1 = 0, x2 = 0, y2 = 0, area_sum = 0;
+    int counted = 0;
+    for (const int i : order) {
+      const Box& b = boxes[i];
+      if (!(b.w > 0 && b.h > 0)) continue;
+      x1 = counted == 0 ? b.x : std::min(x1, b.x);
+      y1 = counted == 0 ? b.y : std::min(y1, b.y);
+      x2 = counted == 0 ? b.x2() : std::max(x2, b.x2());
+      y2 = counted == 0 ? b.y2() : std::max(y2, b.y2());
+      area_sum += b.area();
+      ++counted;
+    }
+    // Cells about the mean box's side: a box then touches a few cells.
+    const double side = counted > 0 ? std::sqrt(area_sum / counted) : 1.0;
+    origin_x_ = x1;
+    origin_y_ = y1;
+    cols_ = cellsAlong(x2 - x1, side);
+    rows_ = cellsAlong(y2 - y1, side);
+    cell_w_ = cols_ > 1 ? (x2 - x1) / cols_ : 1.0;
+    cell_h_ = rows_ > 1 ? (y2 - y1) / rows_ : 1.0;
+    cells_.resize(static_cast<size_t>(cols_) * rows_);
+    seen_by_.assign(boxes.size(), -1);
+  }
+
+  // True when a kept box overlaps boxes[i] by IoU above the threshold.
+  bool suppresses(int i, double iou_threshold) {
+    const Box& b = boxes_[i];
+    if (!(b.w > 0 && b.h > 0)) return false;  // iou() is 0 with every box
+    const int c0 = col(b.x), c1 = col(b.x2()), r0 = row(b.y), r1 = row(b.y2());
+    for (int r = r0; r <= r1; ++r) {
+      for (int c = c0; c <= c1; ++c) {
+        for (const int k : cells_[static_cast<size_t>(r) * cols_ + c]) {
+          if (seen_by_[k] == i) continue;
+          seen_by_[k] = i;
+          if (iou(b, boxes_[k]) > iou_threshold) return true;
+        }
+      }
+    }
+    return false;
+  }
+
+  void keep(int i) {
+    const Box& b = boxes_[i];
+    if (!(b.w > 0 && b.h > 0)) return;
+    const int c0 = col(b.x), c1 = col(b.x2()), r0 = row(b.y), r1 = row(b.y2());
+    for (int r = r0; r <= r1; ++r) {
+      for (int c = c0; c <= c1; ++c) cells_[static_cast<size_t>(r) * cols_ + c].push_back(i);
+    }
+  }
+
+ private:
+  static int cellsAlong(double extent, double side) {
+    constexpr double kMaxCells = 64;
+    return static_cast<int>(std::clamp(std::ceil(extent / std::max(side, 1e-9)), 1.0, kMaxCells));
+  }
+  static int cellOf(double v, double origin, double cell, int cells) {
+    return static_cast<int>(std::clamp(std::floor((v - origin) / cell), 0.0, static_cast<double>(cells - 1)));
+  }
+  int col(double x) const { return cellOf(x, origin_x_, cell_w_, cols_); }
+  int row(double y) const { return cellOf(y, origin_y_, cell_h_, rows_); }
+
+  const std::vector<Box>& boxes_;
+  double origin_x_ = 0, origin_y_ = 0, cell_w_ = 1, cell_h_ = 1;
+  int cols_ = 1, rows_ = 1;
+  std::vector<std::vector<int>> cells_;
+  std::vector<int> seen_by_;  // the candidate a kept box was last compared with
+};
+
+}  // namespace
+
 std::vector<int> nonMaximumSuppression(const std::vector<Box>& boxes, const std::vector<double>& scores,
                                        double iou_threshold, int max_kept) {
   if (boxes.size() != scores.size()) {
@@ -49,8 +139,21 @@ std::vector<int> nonMaximumSuppression(const std::vector<Box>& boxes, const std:
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return scores[a] > scores[b]; });
   std::vector<int> kept;
-  for (int i : order) {
-    if (max_kept >= 0 && static_cast<int>(kept.size()) >= max_kept) break;
+  const auto full = [&] { return max_kept >= 0 && static_cast<int>(kept.size()) >= max_kept; };
+  // Disjoint boxes have IoU 0, which suppresses only below a threshold of 0;
+  // the grid skips them, so it serves thresholds >= 0 over ordinary boxes.
+  if (iou_threshold >= 0 && std::all_of(boxes.begin(), boxes.end(), gridFriendly)) {
+    KeptBoxGrid grid(boxes, order);
+    for (const int i : order) {
+      if (full()) break;
+      if (grid.suppresses(i, iou_threshold)) continue;
+      grid.keep(i);
+      kept.push_back(i);
+    }
+    return kept;
+  }
+  for (const int i : order) {
+    if (full()) break;
     const bool suppressed =
         std::any_of(kept.begin(), kept.end(), [&](int k) { return iou(boxes[i], boxes[k]) > iou_threshold; });
     if (!suppressed) kept.push_back(i);

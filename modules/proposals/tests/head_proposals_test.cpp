@@ -5,7 +5,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <opencv2/imgcodecs.hpp>
+
 #include "odamot/common/error.hpp"
+#include "odamot_test/shared_data.hpp"
 #include "odamot_test/yolo_model.hpp"
 
 namespace odamot::proposals {
@@ -90,6 +93,50 @@ TEST(HeadProposals, TheClassScoreIsYolosAndNmsKeepsTheBestFirst) {
   for (const Reference& r : theirs) best = std::max(best, r.person);
   EXPECT_NEAR(boxes.front().objectness, best, 1e-5);
   EXPECT_GT(best, 0.5);
+}
+
+// The profile's NMS (top 1000 at IoU 0.7) over `image`'s decoded boxes equals
+// greedy NMS that compares each box with every box kept so far.
+void expectNmsAsAgainstEveryKeptBox(const cv::Mat& image) {
+  const features::FeatureMap map = extractor().computeMap(image);
+  HeadProposalParams all;
+  all.top_k = 1000000;
+  all.nms_iou = 1.0;  // nothing suppressed: every decoded box, best first
+  const std::vector<Proposal> decoded =
+      HeadProposals(all, extractor().pooler().model().heads, 0).propose({image, &map, 0});
+  const HeadProposalParams profile;
+  std::vector<Proposal> expected;
+  for (const Proposal& p : decoded) {
+    if (static_cast<int>(expected.size()) >= profile.top_k) break;
+    const bool suppressed = std::any_of(expected.begin(), expected.end(),
+                                        [&](const Proposal& k) { return iou(p.box, k.box) > profile.nms_iou; });
+    if (!suppressed) expected.push_back(p);
+  }
+  const std::vector<Proposal> mine =
+      HeadProposals(profile, extractor().pooler().model().heads, 0).propose({image, &map, 0});
+  ASSERT_EQ(mine.size(), expected.size());
+  EXPECT_LT(mine.size(), decoded.size());
+  for (size_t i = 0; i < mine.size(); ++i) {
+    ASSERT_EQ(mine[i].box, expected[i].box) << i;
+    ASSERT_EQ(mine[i].objectness, expected[i].objectness) << i;
+    ASSERT_EQ(mine[i].component, expected[i].component) << i;
+  }
+}
+
+TEST(HeadProposals, NmsDecidesAsAgainstEveryKeptBoxOnVtest) {
+  const cv::Mat image = testing::vtestFrame(10);
+  ASSERT_FALSE(image.empty()) << testing::kVtestVideo;
+  expectNmsAsAgainstEveryKeptBox(image);
+}
+
+TEST(HeadProposals, NmsDecidesAsAgainstEveryKeptBoxOnKitti) {
+  ODAMOT_REQUIRE_SHARED("data/kitti_tracking/training/image_02/0017");
+  for (const char* frame : {"000000.jpg", "000100.jpg"}) {
+    const cv::Mat image =
+        cv::imread((testing::sharedDir() / "data/kitti_tracking/training/image_02/0017" / frame).string());
+    ASSERT_FALSE(image.empty()) << frame;
+    expectNmsAsAgainstEveryKeptBox(image);
+  }
 }
 
 TEST(HeadProposals, RefusesAMapOfAnotherKind) {

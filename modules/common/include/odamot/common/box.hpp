@@ -34,6 +34,9 @@ Box clip(const Box& b, double width, double height);
 
 // Greedy non-maximum suppression: indices of kept boxes, highest score first.
 // Ties in score keep the lower index first, so the result is deterministic.
+// A box is kept unless iou() with a kept box exceeds the threshold; for
+// thresholds >= 0 over finite boxes, it is compared only with the kept boxes
+// that intersect it (a grid of them), which decides the same.
 std::vector<int> nonMaximumSuppression(const std::vector<Box>& boxes, const std::vector<double>& scores,
                                        double iou_threshold, int max_kept = -1);
 
