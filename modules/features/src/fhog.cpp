@@ -5,9 +5,11 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 
 #include <Eigen/Core>
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
 namespace odamot::features {
@@ -332,54 +334,74 @@ FeatureMap FhogExtractor::computeMap(const cv::Mat& image) const {
 
   const int cells = params_.cell_size;
   const int min_side = cells * params_.min_level_cells;
-  auto addLevel = [&](const OrientedGradients& gradients, int cell_pixels, double image_scale) {
+  auto levelOf = [&](const OrientedGradients& gradients, int cell_pixels, double image_scale) {
     FeatureLevel level = fhogCells(gradients, cell_pixels);
     // FeatureLevel::scale is the resize factor at which cells are cell_size
     // pixels: twice the image's for the half-size cells of the upsampled octave.
     level.scale = static_cast<float>(image_scale * cells / cell_pixels);
     level.cell_size = static_cast<float>(cell_pixels / image_scale);
-    map.levels.push_back(std::move(level));
+    return level;
   };
 
-  // The first octave's images are resized from the input (bilinear, as
-  // cv::dpm does); each further octave halves the one above by 2x2 averaging.
-  std::vector<cv::Mat> octave;
+  // The first octave's scales: its images are resized from the input
+  // (bilinear, as cv::dpm does).
   std::vector<double> scales;
   for (int i = 0; i < params_.levels_per_octave; ++i) {
     const double scale = std::pow(2.0, -static_cast<double>(i) / params_.levels_per_octave);
-    const cv::Size size(static_cast<int>(std::lround(image.cols * scale)),
-                        static_cast<int>(std::lround(image.rows * scale)));
-    if (std::min(size.width, size.height) < min_side) break;
-    cv::Mat resized = image;
-    if (i > 0) cv::resize(image, resized, size, 0, 0, cv::INTER_LINEAR);
-    octave.push_back(resized);
+    if (std::min(std::lround(image.cols * scale), std::lround(image.rows * scale)) < min_side) break;
     scales.push_back(scale);
   }
-  // The upsampled octave and the first octave share their gradients.
-  std::vector<OrientedGradients> first(octave.size());
-  for (size_t i = 0; i < octave.size(); ++i) first[i] = orientedGradients(octave[i]);
-  if (params_.upsampled_octave) {
-    for (size_t i = 0; i < octave.size(); ++i) addLevel(first[i], cells / 2, scales[i]);
-  }
-  for (size_t i = 0; i < octave.size(); ++i) addLevel(first[i], cells, scales[i]);
-  first.clear();
-
-  while (!octave.empty()) {
-    std::vector<cv::Mat> next;
-    for (size_t i = 0; i < octave.size(); ++i) {
-      const cv::Mat& parent = octave[i];
-      // Levels shrink along an octave, so the first one too small ends it.
-      if (std::min(parent.cols / 2, parent.rows / 2) < min_side) break;
-      // An even size lets INTER_AREA take its exact 2x2 path; dropping the
-      // last row/column does not move the grid.
-      cv::Mat half;
-      cv::resize(parent(cv::Rect(0, 0, parent.cols & ~1, parent.rows & ~1)), half,
-                 cv::Size(parent.cols / 2, parent.rows / 2), 0, 0, cv::INTER_AREA);
-      scales[i] /= 2;
-      addLevel(orientedGradients(half), cells, scales[i]);
-      next.push_back(half);
+  // Level i of the first octave and its halvings (2x2 averaging, each from
+  // the one before) depend on nothing else: one chain of levels per first-
+  // octave level, the chains on OpenCV's threads (runtime.opencv_threads).
+  // Each level is computed by the same code whatever the thread, so the map
+  // does not depend on the thread count.
+  struct Chain {
+    std::optional<FeatureLevel> upsampled;  // the half-size cells of the first octave's image
+    std::vector<FeatureLevel> octaves;      // octave 0, 1, ...
+  };
+  std::vector<Chain> chains(scales.size());
+  cv::parallel_for_(cv::Range(0, static_cast<int>(scales.size())), [&](const cv::Range& range) {
+    for (int i = range.start; i < range.end; ++i) {
+      Chain& chain = chains[i];
+      double scale = scales[i];
+      cv::Mat level_image = image;
+      if (i > 0) {
+        cv::resize(image, level_image,
+                   cv::Size(static_cast<int>(std::lround(image.cols * scale)),
+                            static_cast<int>(std::lround(image.rows * scale))),
+                   0, 0, cv::INTER_LINEAR);
+      }
+      {
+        // The upsampled octave and the first octave share their gradients.
+        const OrientedGradients first = orientedGradients(level_image);
+        if (params_.upsampled_octave) chain.upsampled = levelOf(first, cells / 2, scale);
+        chain.octaves.push_back(levelOf(first, cells, scale));
+      }
+      // Levels shrink along a chain, so the first one too small ends it.
+      while (std::min(level_image.cols / 2, level_image.rows / 2) >= min_side) {
+        // An even size lets INTER_AREA take its exact 2x2 path; dropping the
+        // last row/column does not move the grid.
+        cv::Mat half;
+        cv::resize(level_image(cv::Rect(0, 0, level_image.cols & ~1, level_image.rows & ~1)), half,
+                   cv::Size(level_image.cols / 2, level_image.rows / 2), 0, 0, cv::INTER_AREA);
+        scale /= 2;
+        chain.octaves.push_back(levelOf(orientedGradients(half), cells, scale));
+        level_image = half;
+      }
     }
-    octave = std::move(next);
+  });
+  // The map's order: the upsampled octave, then octave by octave, each from
+  // the largest level down. Chains shrink with i, so the chains that reach an
+  // octave are the first ones.
+  if (params_.upsampled_octave) {
+    for (Chain& chain : chains) map.levels.push_back(std::move(*chain.upsampled));
+  }
+  for (size_t octave = 0; !chains.empty() && octave < chains.front().octaves.size(); ++octave) {
+    for (Chain& chain : chains) {
+      if (octave >= chain.octaves.size()) break;
+      map.levels.push_back(std::move(chain.octaves[octave]));
+    }
   }
   return map;
 }

@@ -1,8 +1,10 @@
 #include <cmath>
+#include <cstring>
 #include <numeric>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 #include "odamot/common/fingerprint.hpp"
@@ -249,6 +251,28 @@ TEST(FhogRealImage, KittiFrameMapHasTheExpectedPyramid) {
   }
   EXPECT_GT(sensitive, 0.0);
   EXPECT_GT(insensitive, 0.5 * sensitive);
+}
+
+// The pyramid's chains of levels run on OpenCV's threads: the map is bitwise
+// the same with one and with two, and level for level in the same order.
+TEST(FhogRealImage, TheMapDoesNotDependOnTheThreadCount) {
+  ODAMOT_REQUIRE_SHARED("data/kitti_car_frames/0001/000010.png");
+  const cv::Mat image = cv::imread((odamot::testing::sharedDir() / "data/kitti_car_frames/0001/000010.png").string());
+  const FhogExtractor extractor;
+  const int before = cv::getNumThreads();
+  cv::setNumThreads(1);
+  const FeatureMap one = extractor.computeMap(image);
+  cv::setNumThreads(2);
+  const FeatureMap two = extractor.computeMap(image);
+  cv::setNumThreads(before);
+  ASSERT_EQ(one.levels.size(), two.levels.size());
+  for (size_t l = 0; l < one.levels.size(); ++l) {
+    EXPECT_EQ(one.levels[l].cell_size, two.levels[l].cell_size) << "level " << l;
+    EXPECT_EQ(one.levels[l].scale, two.levels[l].scale) << "level " << l;
+    ASSERT_EQ(one.levels[l].data.size(), two.levels[l].data.size()) << "level " << l;
+    EXPECT_EQ(std::memcmp(one.levels[l].data.data(), two.levels[l].data.data(), one.levels[l].data.size() * 4), 0)
+        << "level " << l;
+  }
 }
 
 }  // namespace

@@ -8,6 +8,8 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include <opencv2/core/utility.hpp>
+
 #include "odamot/common/random.hpp"
 #include "odamot/features/fhog.hpp"
 
@@ -187,12 +189,19 @@ Placements allowedPlacements(const features::FeatureMap& map, const std::vector<
   Placements out;
   out.image_width = map.image_width;
   out.image_height = map.image_height;
-  out.dense.reserve(map.levels.size());
+  // Each level's scores depend on that level alone: the levels on OpenCV's
+  // threads (runtime.opencv_threads), the placements then collected in level
+  // order, so they do not depend on the thread count.
+  out.dense.resize(map.levels.size());
+  cv::parallel_for_(cv::Range(0, static_cast<int>(map.levels.size())), [&](const cv::Range& range) {
+    for (int l = range.start; l < range.end; ++l) {
+      out.dense[l] = features::scoreDense(map.levels[l], filters, pad_rows, pad_cols);
+    }
+  });
   for (size_t l = 0; l < map.levels.size(); ++l) {
     const features::FeatureLevel& level = map.levels[l];
-    out.dense.push_back(features::scoreDense(level, filters, pad_rows, pad_cols));
     for (size_t f = 0; f < filters.size(); ++f) {
-      const cv::Mat& s = out.dense.back()[f].scores;
+      const cv::Mat& s = out.dense[l][f].scores;
       const features::TemplateGeometry& g = filters[f].geometry;
       for (int r = 0; r < s.rows; ++r) {
         if (cellsOutside(r - pad_rows, g.rows, level.rows) > outside * g.rows) continue;

@@ -3,6 +3,7 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <opencv2/core/utility.hpp>
 
 #include "odamot/common/random.hpp"
 #include "odamot/features/fhog.hpp"
@@ -155,6 +156,31 @@ TEST(DenseWindows, SamplingIsSeededPerFrameAndDeterministic) {
   std::set<double> widths;
   for (size_t i = 40; i < a.size(); ++i) widths.insert(a[i].box.w);
   EXPECT_GE(widths.size(), 2u);
+}
+
+// The levels are scored on OpenCV's threads: the proposals, sampled ones
+// included, are the same with one thread and with two.
+TEST(DenseWindows, ProposalsDoNotDependOnTheThreadCount) {
+  Rng rng(5);
+  const FeatureMap map = pyramid(rng);
+  const std::vector<features::GridFilter> filters{randomFilter(4, 4, rng), randomFilter(3, 5, rng)};
+  DenseWindowParams params;
+  params.top_k = 40;
+  params.sample_ratio = 0.5;
+  const DenseWindowProposals generator(params, filters);
+  const int before = cv::getNumThreads();
+  cv::setNumThreads(1);
+  const auto one = generator.propose({cv::Mat(), &map, 2});
+  cv::setNumThreads(2);
+  const auto two = generator.propose({cv::Mat(), &map, 2});
+  cv::setNumThreads(before);
+  ASSERT_EQ(one.size(), 60u);
+  ASSERT_EQ(two.size(), one.size());
+  for (size_t i = 0; i < one.size(); ++i) {
+    EXPECT_EQ(one[i].box, two[i].box) << i;
+    EXPECT_EQ(one[i].objectness, two[i].objectness) << i;
+    EXPECT_EQ(one[i].component, two[i].component) << i;
+  }
 }
 
 TEST(DenseWindows, BadInputsGiveClearErrors) {
