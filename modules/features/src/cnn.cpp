@@ -5,6 +5,7 @@
 #include <mutex>
 #include <stdexcept>
 
+#include <opencv2/core/utility.hpp>
 #include <opencv2/dnn.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -185,22 +186,48 @@ CnnExtractor::CnnExtractor(const CnnParams& params) : pooler_(params), network_(
 
 CnnExtractor::~CnnExtractor() = default;
 
-FeatureMap CnnExtractor::computeMap(const cv::Mat& image) const {
+cv::Mat CnnExtractor::inputBlob(const cv::Mat& image) const {
   if (image.empty() || image.depth() != CV_8U || (image.channels() != 1 && image.channels() != 3)) {
-    throw std::invalid_argument("CnnExtractor::computeMap: expected a non-empty 8-bit grey or BGR image");
+    throw std::invalid_argument("CnnExtractor: expected a non-empty 8-bit grey or BGR image");
   }
   const CnnInputGeometry g = pooler_.inputGeometry(image.cols, image.rows);
   cv::Mat bgr = image;
   if (image.channels() == 1) cv::cvtColor(image, bgr, cv::COLOR_GRAY2BGR);
-  cv::Mat canvas(g.height, g.width, CV_8UC3, cv::Scalar::all(kPadValue));
-  cv::Mat inside = canvas(cv::Rect(0, 0, g.resized_width, g.resized_height));
-  if (g.resized_width == image.cols && g.resized_height == image.rows) {
-    bgr.copyTo(inside);
-  } else {
-    cv::resize(bgr, inside, inside.size(), 0, 0, cv::INTER_LINEAR);
+  cv::Mat resized = bgr;
+  if (g.resized_width != image.cols || g.resized_height != image.rows) {
+    cv::resize(bgr, resized, cv::Size(g.resized_width, g.resized_height), 0, 0, cv::INTER_LINEAR);
   }
-  // Darknet networks take RGB in [0, 1].
-  const cv::Mat blob = cv::dnn::blobFromImage(canvas, 1.0 / 255, cv::Size(), cv::Scalar(), true, false, CV_32F);
+  // blobFromImage converts to float, then scales by the factor as a float:
+  // the same single rounding per value here.
+  const float scale = static_cast<float>(1.0 / 255);
+  const float pad = static_cast<float>(kPadValue) * scale;
+  const int sizes[] = {1, 3, g.height, g.width};
+  cv::Mat blob(4, sizes, CV_32F);
+  const size_t plane = static_cast<size_t>(g.height) * g.width;
+  // Rows are independent, so any thread count gives the same blob.
+  cv::parallel_for_(cv::Range(0, g.height), [&](const cv::Range& rows) {
+    for (int y = rows.start; y < rows.end; ++y) {
+      float* red = blob.ptr<float>() + static_cast<size_t>(y) * g.width;
+      float* green = red + plane;
+      float* blue = green + plane;
+      int x = 0;
+      if (y < g.resized_height) {
+        const uchar* pixel = resized.ptr<uchar>(y);
+        for (; x < g.resized_width; ++x, pixel += 3) {
+          blue[x] = static_cast<float>(pixel[0]) * scale;
+          green[x] = static_cast<float>(pixel[1]) * scale;
+          red[x] = static_cast<float>(pixel[2]) * scale;
+        }
+      }
+      for (float* channel : {red, green, blue}) std::fill(channel + x, channel + g.width, pad);
+    }
+  });
+  return blob;
+}
+
+FeatureMap CnnExtractor::computeMap(const cv::Mat& image) const {
+  const cv::Mat blob = inputBlob(image);
+  const CnnInputGeometry g = pooler_.inputGeometry(image.cols, image.rows);
   std::vector<cv::Mat> outputs;
   {
     const std::lock_guard<std::mutex> lock(network_->mutex);

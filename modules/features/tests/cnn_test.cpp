@@ -11,6 +11,7 @@
 #include <opencv2/core/utility.hpp>
 #include <opencv2/dnn.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "odamot/common/error.hpp"
 #include "odamot/features/quantization.hpp"
@@ -211,6 +212,48 @@ TEST(Cnn, InputIsThePaddedFrameOrALetterbox) {
   EXPECT_EQ(box.resized_width, 640);
   EXPECT_EQ(box.resized_height, 193);
   EXPECT_NE(CnnPooler(fixed).paramsHash(), pooler.paramsHash());
+}
+
+// The blob as computeMap built it before inputBlob: the frame resized onto an
+// 8-bit canvas of the pad value, then cv::dnn::blobFromImage.
+cv::Mat blobFromImageOfTheCanvas(const cv::Mat& image, const CnnPooler& pooler) {
+  const CnnInputGeometry g = pooler.inputGeometry(image.cols, image.rows);
+  cv::Mat bgr = image;
+  if (image.channels() == 1) cv::cvtColor(image, bgr, cv::COLOR_GRAY2BGR);
+  cv::Mat canvas(g.height, g.width, CV_8UC3, cv::Scalar::all(128));
+  cv::Mat inside = canvas(cv::Rect(0, 0, g.resized_width, g.resized_height));
+  cv::resize(bgr, inside, inside.size(), 0, 0, cv::INTER_LINEAR);
+  return cv::dnn::blobFromImage(canvas, 1.0 / 255, cv::Size(), cv::Scalar(), true, false, CV_32F);
+}
+
+TEST(Cnn, TheInputBlobIsBlobFromImageOfTheCanvasInOnePass) {
+  CnnParams kitti_size = testing::yoloFastestParams();
+  kitti_size.input_width = 1248;
+  kitti_size.input_height = 384;
+  CnnParams letterbox = testing::yoloFastestParams();
+  letterbox.input_width = 416;
+  letterbox.input_height = 320;
+  const CnnExtractor resizing(kitti_size), boxing(letterbox);
+  cv::Mat grey;
+  cv::cvtColor(frame(), grey, cv::COLOR_BGR2GRAY);
+  int compared = 0;
+  for (const CnnExtractor* e : {&extractor(), &resizing, &boxing}) {
+    for (const cv::Mat* image : {&frame(), static_cast<const cv::Mat*>(&grey)}) {
+      const cv::Mat expected = blobFromImageOfTheCanvas(*image, e->pooler());
+      for (const int threads : {1, 2}) {
+        cv::setNumThreads(threads);
+        const cv::Mat mine = e->inputBlob(*image);
+        cv::setNumThreads(1);
+        ASSERT_EQ(mine.size, expected.size);
+        ASSERT_EQ(mine.type(), expected.type());
+        EXPECT_EQ(std::memcmp(mine.ptr(), expected.ptr(), expected.total() * expected.elemSize()), 0)
+            << image->channels() << "-channel frame, input " << mine.size[3] << "x" << mine.size[2] << ", " << threads
+            << " threads";
+        ++compared;
+      }
+    }
+  }
+  EXPECT_EQ(compared, 12);
 }
 
 TEST(Cnn, ALetterboxedMapHasCellsOfStrideOverScale) {

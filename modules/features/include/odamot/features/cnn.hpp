@@ -111,6 +111,11 @@ class CnnExtractor : public FeatureExtractor {
   // One forward pass up to the heads' input maps (the heads themselves are
   // evaluated from the map by whoever needs them). Serialised: one frame at a time.
   FeatureMap computeMap(const cv::Mat& image) const override;
+  // The network's input for `image` (8-bit grey or BGR): 1 x 3 x height x
+  // width floats, the frame resized to the input geometry at the top left,
+  // RGB scaled by 1/255 as Darknet takes it, the pad value elsewhere; the
+  // same floats as cv::dnn::blobFromImage of that 8-bit canvas, in one pass.
+  cv::Mat inputBlob(const cv::Mat& image) const;
 
   const CnnPooler& pooler() const { return pooler_; }
 
