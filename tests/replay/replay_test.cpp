@@ -131,7 +131,8 @@ TEST(Replay, KittiLockstepIsDeterministicAndEqualsSingleProcess) {
 // of config/models, head proposals, DIS) on opencv-doc's pedestrian video:
 // FEATURES carry the int16 cnn map and every proposal's component, MODELS the
 // template levels; the tracker and the learner pool from the decoded map what
-// odamot-run pools in memory.
+// odamot-run (its stages overlapped, the profile's pipeline_threads 2) pools in
+// memory, in lockstep and with three frames in flight.
 TEST(Replay, CnnProfileLockstepEqualsSingleProcessByteForByte) {
   const std::string video = "/usr/share/doc/opencv-doc/examples/data/vtest.avi";
   ASSERT_TRUE(fs::exists(video)) << video << " (Debian package opencv-doc)";
@@ -144,6 +145,10 @@ TEST(Replay, CnnProfileLockstepEqualsSingleProcessByteForByte) {
   const std::string single = singleProcessResults("cnn_single", profile, video, kFrames);
   EXPECT_FALSE(single.empty()) << "odamot-run tracked nobody in " << kFrames << " frames of vtest.avi";
   EXPECT_EQ(multiProcessResults(run, "pedestrian"), single);
+  // Paced as ./odamot bench-set paces it: three frames in flight, the same models and tracks.
+  const LaunchRun windowed = lockstep("cnn_window", profile, video, kFrames, kRecordTracksAndModels, "window=3");
+  EXPECT_EQ(modelDigests(windowed), models);
+  EXPECT_EQ(multiProcessResults(windowed, "pedestrian"), single);
 }
 
 TEST(Replay, LcmLogplayerReplaysARecordedRunIntoTheNodes) {
