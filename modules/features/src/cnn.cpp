@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <mutex>
+#include <sstream>
 #include <stdexcept>
 
 #include <opencv2/core/utility.hpp>
@@ -21,6 +24,32 @@ namespace {
 constexpr int kPadValue = 128;
 
 int roundUp(int value, int multiple) { return ceilDiv(value, multiple) * multiple; }
+
+std::vector<uchar> fileBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, 0, "cannot open the file");
+  return std::vector<uchar>((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+// The cfg as OpenCV reads it for the map: every [yolo] section read as a
+// [dropout] one (an identity layer). OpenCV runs every layer before the last
+// output asked for, so the stride-32 head's permutation and region decoding
+// ran before the stride-16 head's input was ready, for an output nobody reads
+// (the heads are decoded from the map: proposals::HeadProposals). The number
+// of sections, and with it every layer's name and every route's index, stays.
+std::vector<uchar> cfgForTheMap(const std::string& path) {
+  const std::vector<uchar> bytes = fileBytes(path);
+  std::istringstream lines(std::string(bytes.begin(), bytes.end()));
+  std::string text, line;
+  while (std::getline(lines, line)) {
+    const size_t first = line.find_first_not_of(" \t\r");
+    const size_t last = line.find_last_not_of(" \t\r");
+    const bool yolo = first != std::string::npos && line.compare(first, last - first + 1, "[yolo]") == 0;
+    text += yolo ? "[dropout]" : line;
+    text += '\n';
+  }
+  return std::vector<uchar>(text.begin(), text.end());
+}
 
 }  // namespace
 
@@ -152,8 +181,9 @@ struct CnnExtractor::Network {
 CnnExtractor::CnnExtractor(const CnnParams& params) : pooler_(params), network_(std::make_unique<Network>()) {
   const DarknetModel& model = pooler_.model();
   try {
-    network_->net = params.convolutions == "own" ? detail::readDarknetWithOwnConvolutions(params.cfg, params.weights)
-                                                 : cv::dnn::readNetFromDarknet(params.cfg, params.weights);
+    const std::vector<uchar> cfg = cfgForTheMap(params.cfg), weights = fileBytes(params.weights);
+    network_->net = params.convolutions == "own" ? detail::readDarknetWithOwnConvolutions(cfg, weights)
+                                                 : cv::dnn::readNetFromDarknet(cfg, weights);
   } catch (const cv::Exception& e) {
     throw InputError(params.cfg, 0, std::string("OpenCV DNN cannot load the network: ") + e.what());
   }

@@ -375,7 +375,7 @@ cv::Ptr<cv::dnn::Layer> createConvolution(cv::dnn::LayerParams& params) {
 
 }  // namespace
 
-cv::dnn::Net readDarknetWithOwnConvolutions(const std::string& cfg, const std::string& weights) {
+cv::dnn::Net readDarknetWithOwnConvolutions(const std::vector<uchar>& cfg, const std::vector<uchar>& weights) {
   static std::mutex registration;
   const std::lock_guard<std::mutex> lock(registration);
   cv::dnn::LayerFactory::registerLayer("Convolution", createConvolution);

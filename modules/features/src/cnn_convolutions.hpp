@@ -12,7 +12,7 @@
 // the map is bitwise the same for any thread count and any SIMD width.
 // Other convolutions (the first, 3x3 over RGB at stride 2) stay OpenCV's.
 
-#include <string>
+#include <vector>
 
 #include <opencv2/dnn.hpp>
 
@@ -22,6 +22,7 @@ namespace odamot::features::detail {
 // padding) convolutions replaced by the kernels above. Every layer is
 // created before returning, so the replacement is registered only while this
 // runs: another network read later in the process gets OpenCV's layers.
-cv::dnn::Net readDarknetWithOwnConvolutions(const std::string& cfg, const std::string& weights);
+// `cfg` and `weights` are the files' bytes.
+cv::dnn::Net readDarknetWithOwnConvolutions(const std::vector<uchar>& cfg, const std::vector<uchar>& weights);
 
 }  // namespace odamot::features::detail
