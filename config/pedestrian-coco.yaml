@@ -90,9 +90,15 @@ tracker:
     # Particles also weighed by their best overlap with the proposals.
     box_agreement_floor: 0.05
     # A tracked target takes the box of the detection (P > 0.3) it overlaps
-    # by IoU >= 0.5, matched one to one.
+    # by IoU >= 0.5, matched one to one; the detections lead: a supported
+    # target is not lost in that frame, a lost one is re-found only on a
+    # detection no tracked target took, before new targets start.
     support_threshold: 0.3
     support_iou: 0.5
+    # Its box is the mean of the detection's and its particle estimate's
+    # (tuned on all of KITTI 0017: 1: 58.96, 0.7: 61.17, 0.5: 62.47,
+    # 0.3: 61.82 % MOTA).
+    support_box_weight: 0.5
     # Lost when the category model's P at the estimate falls below 0.5, as
     # when the own model's does.
     lost_category_threshold: 0.5

@@ -21,7 +21,12 @@ constexpr double kStillRadiusPx = 10;
 // Two tracks stood still when the bound was set (2026-12-18), both people
 // standing on the walkway (ids 67 and 81, frames 404-448 and 548-584; the
 // stills of docs/results.md, "The vtest demo"); none on the background.
-constexpr std::size_t kMaxStationaryTracks = 2;
+// Since the detections lead the association (docs/architecture.md §3b), a
+// third person is followed while standing: the man in the dark jacket who
+// walks up the path and stands talking by the sign post (id 3, frames
+// 34-101, looked at on frames 20, 50, 80 and 101); the two above are ids 42
+// and 53. Still none on the background.
+constexpr std::size_t kMaxStationaryTracks = 3;
 
 TEST(Demo, VtestInLockstepLeavesNoTrackStandingOnTheBackground) {
   const std::string video = "/usr/share/doc/opencv-doc/examples/data/vtest.avi";

@@ -5,7 +5,6 @@
 
 #include "odamot/common/assignment.hpp"
 #include "odamot/common/random.hpp"
-#include "odamot/tracking/detections.hpp"
 #include "random_streams.hpp"
 
 namespace odamot::tracking {
@@ -57,6 +56,7 @@ TrackerParams TrackerParams::fromConfig(const ConfigSection& s) {
   s.read("box_agreement_floor", p.box_agreement_floor, Range<double>{0.0, 1.0});
   s.read("support_threshold", p.support_threshold, Range<double>{0.0, 1.0});
   s.read("support_iou", p.support_iou, Range<double>{0.0, 1.0});
+  s.read("support_box_weight", p.support_box_weight, Range<double>{0.0, 1.0});
   s.read("seed", p.seed, Range<int>{0, 2147483647});
   s.finish();
   return p;
@@ -71,6 +71,8 @@ struct Tracker::Target {
   double score = 0;
   int lost_frames = 0;
   bool is_new = true;
+  // Of this frame only: matched to a detection, or re-found on one.
+  bool supported = false;
 };
 
 Tracker::Tracker(TrackerParams params) : params_(std::move(params)) {}
@@ -82,11 +84,17 @@ FrameOutput Tracker::update(const FrameInput& in, const AppearanceScorer& scorer
   targets_.erase(
       std::remove_if(targets_.begin(), targets_.end(), [](const auto& t) { return t->state == TrackState::kEnded; }),
       targets_.end());
-  for (auto& t : targets_) t->is_new = false;
+  for (auto& t : targets_) {
+    t->is_new = false;
+    t->supported = false;
+  }
   const std::vector<CategoryScore> proposal_scores = scorer.scoreCategory(in.proposals, in.proposal_components);
   moveTargets(in, scorer, proposal_scores);
-  supportWithDetections(in, proposal_scores);
-  reacquireLost(in, scorer, proposal_scores);
+  if (params_.support_iou > 0) {
+    reacquireOnDetections(scorer, supportWithDetections(in, proposal_scores), in.frame);
+  } else {
+    reacquireLost(in, scorer);
+  }
   detectNewTargets(in, proposal_scores);
   mergeOverlapping();
   verifyWithOwnModels(scorer);
@@ -145,30 +153,92 @@ void Tracker::moveTargets(const FrameInput& in, const AppearanceScorer& scorer,
   }
 }
 
-void Tracker::supportWithDetections(const FrameInput& in, const std::vector<CategoryScore>& proposal_scores) {
-  if (params_.support_iou <= 0) return;
+// Returns the detections no tracked target took.
+std::vector<Detection> Tracker::supportWithDetections(const FrameInput& in,
+                                                      const std::vector<CategoryScore>& proposal_scores) {
   std::vector<Target*> tracked;
   for (auto& t : targets_) {
     if (t->state == TrackState::kTracked) tracked.push_back(t.get());
   }
   const std::vector<Detection> detections =
       detectionsAbove(in.proposals, proposal_scores, params_.support_threshold, params_.detection_nms_iou);
-  if (tracked.empty() || detections.empty()) return;
+  if (tracked.empty() || detections.empty()) return detections;
   Eigen::MatrixXd cost(static_cast<Eigen::Index>(tracked.size()), static_cast<Eigen::Index>(detections.size()));
   for (std::size_t i = 0; i < tracked.size(); ++i) {
     for (std::size_t j = 0; j < detections.size(); ++j) {
       cost(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = 1.0 - iou(tracked[i]->box, detections[j].box);
     }
   }
+  std::vector<char> taken(detections.size(), 0);
   for (const auto& [i, j] : matchWithGate(cost, 1.0 - params_.support_iou)) {
     Target& t = *tracked[i];
-    t.box = detections[j].box;
+    const Box& d = detections[j].box;
+    const double a = params_.support_box_weight;
+    t.box = {a * d.x + (1 - a) * t.box.x, a * d.y + (1 - a) * t.box.y, a * d.w + (1 - a) * t.box.w,
+             a * d.h + (1 - a) * t.box.h};
     t.filter.reset(t.box, in.frame);
+    t.supported = true;
+    taken[j] = 1;
+  }
+  std::vector<Detection> left;
+  for (std::size_t j = 0; j < detections.size(); ++j) {
+    if (!taken[j]) left.push_back(detections[j]);
+  }
+  return left;
+}
+
+// Lost targets and the detections left are matched one to one on the own
+// models (paper §4.3's re-initialisation by the target's own detector): a pair
+// is allowed within reacquire_radius box sizes and the height bounds, with
+// an own probability above reacquire_threshold, and the matching maximises
+// the pairs, then their summed probability.
+void Tracker::reacquireOnDetections(const AppearanceScorer& scorer, const std::vector<Detection>& detections,
+                                    int frame) {
+  std::vector<Target*> lost;
+  std::vector<ScoringRequest> requests;
+  for (auto& t : targets_) {
+    if (t->state != TrackState::kLost) continue;
+    lost.push_back(t.get());
+    ScoringRequest r{t->id, t->component, {}};
+    for (const Detection& d : detections) r.boxes.push_back(d.box);
+    requests.push_back(std::move(r));
+  }
+  if (lost.empty()) return;
+  std::vector<char> refound(lost.size(), 0);
+  if (!detections.empty()) {
+    const std::vector<TargetScores> scores = scorer.scoreTargets(requests);
+    // Forbidden pairs cost more than any gate.
+    Eigen::MatrixXd cost = Eigen::MatrixXd::Constant(static_cast<Eigen::Index>(lost.size()),
+                                                     static_cast<Eigen::Index>(detections.size()), 2.0);
+    for (std::size_t k = 0; k < lost.size(); ++k) {
+      const Target& t = *lost[k];
+      const double radius = params_.reacquire_radius * std::max(t.box.w, t.box.h);
+      for (std::size_t j = 0; j < detections.size(); ++j) {
+        const Box& d = detections[j].box;
+        const double scale = d.h / t.box.h;
+        if (centreDistance(d, t.box) <= radius && scale > params_.reacquire_min_scale &&
+            scale < params_.reacquire_max_scale && scores[k].target[j] > params_.reacquire_threshold) {
+          cost(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(j)) = 1.0 - scores[k].target[j];
+        }
+      }
+    }
+    for (const auto& [k, j] : matchWithGate(cost, 1.0 - params_.reacquire_threshold)) {
+      Target& t = *lost[k];
+      t.box = detections[j].box;
+      t.filter.reset(t.box, frame);
+      t.state = TrackState::kTracked;
+      t.score = observationLikelihood(scores[k].target[j], scores[k].category[j]);
+      t.lost_frames = 0;
+      t.supported = true;
+      refound[k] = 1;
+    }
+  }
+  for (std::size_t k = 0; k < lost.size(); ++k) {
+    if (!refound[k] && ++lost[k]->lost_frames > params_.max_lost_frames) lost[k]->state = TrackState::kEnded;
   }
 }
 
-void Tracker::reacquireLost(const FrameInput& in, const AppearanceScorer& scorer,
-                            const std::vector<CategoryScore>& proposal_scores) {
+void Tracker::reacquireLost(const FrameInput& in, const AppearanceScorer& scorer) {
   std::vector<Target*> lost;
   std::vector<ScoringRequest> requests;
   for (auto& t : targets_) {
@@ -177,7 +247,6 @@ void Tracker::reacquireLost(const FrameInput& in, const AppearanceScorer& scorer
     const double radius = params_.reacquire_radius * std::max(t->box.w, t->box.h);
     for (std::size_t j = 0; j < in.proposals.size(); ++j) {
       const Box& p = in.proposals[j];
-      if (params_.support_iou > 0 && proposal_scores[j].probability <= params_.support_threshold) continue;
       const double scale = p.h / t->box.h;
       if (centreDistance(p, t->box) <= radius && scale > params_.reacquire_min_scale &&
           scale < params_.reacquire_max_scale) {
@@ -262,7 +331,10 @@ void Tracker::verifyWithOwnModels(const AppearanceScorer& scorer) {
     Target& t = *checked[k];
     const double own = scores[k].target[0];
     t.score = observationLikelihood(own, scores[k].category[0]);
-    if (own < params_.lost_threshold || scores[k].category[0] < params_.lost_category_threshold) {
+    const bool rejected = own < params_.lost_threshold || scores[k].category[0] < params_.lost_category_threshold;
+    // The detector's word outweighs the models' in a frame it finds the
+    // target (only detection support marks a tracked target supported).
+    if (rejected && !t.supported) {
       t.state = TrackState::kLost;
       t.lost_frames = 0;
     } else {

@@ -140,7 +140,10 @@ TEST(Tracker, RestoredAfterAnyFrameGoesOnExactlyAsTheUninterruptedOne) {
   TrackerParams duplicates;  // jittered copies of an object start tracks of their own, which merge
   duplicates.new_target_max_iou = 1.0;
   duplicates.detection_nms_iou = 1.0;
-  for (const TrackerParams& params : {TrackerParams{}, duplicates}) {
+  TrackerParams supported;  // detections lead the association
+  supported.support_iou = 0.3;
+  supported.support_box_weight = 0.5;
+  for (const TrackerParams& params : {TrackerParams{}, duplicates, supported}) {
     const ScriptRun uninterrupted = runScript(params, objects, 18, hidden);
     for (int after = 0; after < 17; ++after) {
       expectSameFrames(uninterrupted, runScript(params, objects, 18, hidden, after),
@@ -358,38 +361,96 @@ TEST(Tracker, DetectionSupportTakesTheDetectorsBox) {
   EXPECT_LT(lastBox(0.0), 0.99);
 }
 
-// An instance model that accepts everything (one adapted onto the background):
-// only the category model can say the person has gone.
-class OverconfidentTargetScorer : public OverlapScorer {
+// One frame of support with the object 8 px right of the target's estimate:
+// the box moves by support_box_weight of the way.
+TEST(Tracker, SupportBoxWeightBlendsTheDetectionWithTheEstimate) {
+  auto supportedX = [](double weight) {
+    TrackerParams params;
+    params.support_iou = 0.3;
+    params.support_box_weight = weight;
+    params.particle_filter.initial_relative_sigma = 0;  // every particle on the box
+    params.particle_filter.min_relative_sigma = 0;
+    Tracker tracker(params);
+    OverlapScorer scorer;
+    const auto still = uniformFlow(0, 0);
+    scorer.visible = {{100, 40, 40, 80}};
+    tracker.update({0, 640, 240, scorer.visible, nullptr, {}}, scorer);
+    scorer.visible = {{108, 40, 40, 80}};
+    // The particles all sit on the old box (no noise, no flow): so does
+    // their estimate.
+    const FrameOutput out = tracker.update({1, 640, 240, scorer.visible, &still, {}}, scorer);
+    return out.tracks.at(0).box.x;
+  };
+  EXPECT_NEAR(supportedX(1.0), 108, 1e-9);
+  EXPECT_NEAR(supportedX(0.5), 104, 1e-9);
+  EXPECT_NEAR(supportedX(0.0), 100, 1e-9);
+}
+
+// An instance model that rejects everything: without detection support the
+// target is lost at its first verification; a frame's matched detection keeps
+// it tracked.
+class RejectingTargetScorer : public OverlapScorer {
  public:
   std::vector<TargetScores> scoreTargets(const std::vector<ScoringRequest>& requests) const override {
     std::vector<TargetScores> out = OverlapScorer::scoreTargets(requests);
-    for (auto& s : out) std::fill(s.target.begin(), s.target.end(), 0.99);
+    for (auto& s : out) std::fill(s.target.begin(), s.target.end(), 0.01);
     return out;
   }
 };
 
-TEST(Tracker, LostCategoryThresholdLosesATargetItsOwnModelStillAccepts) {
-  auto stateAfterLeaving = [](double lost_category_threshold) {
+TEST(Tracker, ASupportedTargetIsNotLostInThatFrame) {
+  auto stateInFrame3 = [](double support_iou) {
     TrackerParams params;
-    params.lost_category_threshold = lost_category_threshold;
+    params.support_iou = support_iou;
     Tracker tracker(params);
-    OverconfidentTargetScorer scorer;
+    RejectingTargetScorer scorer;
     const auto flow = uniformFlow(4, 0);
     Box object{20, 40, 40, 80};
     TrackState state = TrackState::kEnded;
-    for (int f = 0; f < 7; ++f) {
+    for (int f = 0; f < 4; ++f) {
       if (f > 0) object.x += 4;
-      scorer.visible.clear();
-      if (f < 5) scorer.visible.push_back(object);  // the person leaves at frame 5
-      FrameInput in{f, 640, 240, proposalsFor(scorer.visible, f), f > 0 ? &flow : nullptr, {}};
-      const FrameOutput out = tracker.update(in, scorer);
-      state = out.tracks.empty() ? TrackState::kEnded : out.tracks[0].state;
+      scorer.visible = {object};
+      const FrameOutput out =
+          tracker.update({f, 640, 240, proposalsFor(scorer.visible, f), f ? &flow : nullptr, {}}, scorer);
+      state = out.tracks.at(0).state;
     }
     return state;
   };
-  EXPECT_EQ(stateAfterLeaving(0.0), TrackState::kTracked);
-  EXPECT_EQ(stateAfterLeaving(0.3), TrackState::kLost);
+  EXPECT_EQ(stateInFrame3(0.0), TrackState::kLost);
+  EXPECT_EQ(stateInFrame3(0.3), TrackState::kTracked);
+}
+
+// Two targets lost side by side; in the frames they reappear the detector
+// finds only one of them, near both: that detection re-finds one of the two
+// (the scorer's own models cannot tell them apart), never both, and starts
+// no new target.
+TEST(Tracker, ADetectionReFindsOneLostTargetAndStartsNoNewOne) {
+  TrackerParams params;
+  params.support_iou = 0.3;
+  params.merge_frames = 100;
+  Tracker tracker(params);
+  OverlapScorer scorer;
+  const auto still = uniformFlow(0, 0);
+  const Box a{100, 40, 40, 80}, b{130, 40, 40, 80};
+  for (int f = 0; f < 6; ++f) {
+    // Both visible in frames 0-2, neither in 3, one detection between them in 4-5.
+    if (f < 3) scorer.visible = {a, b};
+    if (f == 3) scorer.visible = {};
+    if (f >= 4) scorer.visible = {{115, 40, 40, 80}};
+    const FrameOutput out = tracker.update({f, 640, 240, scorer.visible, f ? &still : nullptr, {}}, scorer);
+    std::set<int> tracked;
+    for (const auto& t : out.tracks) {
+      if (t.state == TrackState::kTracked) tracked.insert(t.id);
+    }
+    if (f < 3) {
+      EXPECT_EQ(tracked, (std::set<int>{1, 2})) << "frame " << f;
+    } else if (f == 3) {
+      EXPECT_TRUE(tracked.empty()) << "frame " << f;
+    } else {
+      ASSERT_EQ(tracked.size(), 1u) << "frame " << f;
+      EXPECT_LE(*tracked.begin(), 2) << "frame " << f;
+    }
+  }
 }
 
 TEST(TrackerParams, ReadsEveryKeyOfItsSection) {
@@ -405,6 +466,7 @@ TEST(TrackerParams, ReadsEveryKeyOfItsSection) {
   box_agreement_floor: 0.1
   support_threshold: 0.35
   support_iou: 0.45
+  support_box_weight: 0.6
   particle_filter:
     num_particles: 50
 )")
@@ -420,6 +482,7 @@ TEST(TrackerParams, ReadsEveryKeyOfItsSection) {
   EXPECT_EQ(p.box_agreement_floor, 0.1);
   EXPECT_EQ(p.support_threshold, 0.35);
   EXPECT_EQ(p.support_iou, 0.45);
+  EXPECT_EQ(p.support_box_weight, 0.6);
   EXPECT_EQ(p.particle_filter.num_particles, 50);
   EXPECT_THROW(
       TrackerParams::fromConfig(ConfigSection::loadString("odamot:\n  reacquire_max_scale: 0.5\n").section("odamot")),

@@ -9,6 +9,7 @@
 #include "odamot/common/config.hpp"
 #include "odamot/flow/flow_field.hpp"
 #include "odamot/tracking/appearance_scorer.hpp"
+#include "odamot/tracking/detections.hpp"
 #include "odamot/tracking/particle_filter.hpp"
 #include "odamot/tracking/tracked_object.hpp"
 
@@ -33,9 +34,9 @@ struct TrackerParams {
   // its last box (in box sizes), of a height between reacquire_min_scale and
   // reacquire_max_scale times its last height (exclusive), whose own
   // probability exceeds the threshold; with detection support on
-  // (support_iou > 0), only proposals the category model accepts
-  // (probability above support_threshold) are candidates, since the own
-  // model alone, like the head it starts from, cannot tell box sizes apart.
+  // (support_iou > 0), only the detections no tracked target took are
+  // candidates (below), since the own model alone, like the head it starts
+  // from, cannot tell box sizes apart.
   double reacquire_threshold = 0.5;
   double reacquire_radius = 1.0;
   double reacquire_min_scale = 0.5;
@@ -78,12 +79,21 @@ struct TrackerParams {
   // step, tracked targets and the frame's detections (proposals whose
   // category probability exceeds support_threshold, after NMS) are matched
   // one to one (Hungarian on IoU, pairs below support_iou forbidden), and a
-  // matched target takes the detection's box and re-centres its particles on
-  // it. The detector localises better than the particle mean; targets
+  // matched target takes the detection's box (support_box_weight) and
+  // re-centres its particles on it. The detector localises better than the particle mean; targets
   // without a detection go on with their particles and their own models.
-  // support_iou 0 switches it off.
+  // With it on, the detections lead the association: a supported target is
+  // not lost in that frame (the detector has just found it there), and a
+  // lost target is re-found only on a detection no tracked target took, one
+  // target per detection (reacquireOnDetections), before new targets start
+  // from the detections left. support_iou 0 switches it off.
   double support_threshold = 0.3;
   double support_iou = 0.0;
+  // A supported target's box is support_box_weight times the detection's
+  // plus the rest times its particle estimate, which carries the previous
+  // frames' boxes forward: a one-frame smoothing of the detector's boxes,
+  // whose size jitters from frame to frame (1: the detection's box).
+  double support_box_weight = 1.0;
   // Seed of every random draw (particles, negatives).
   int seed = 1;
 
@@ -157,9 +167,9 @@ class Tracker {
   struct Target;
   void moveTargets(const FrameInput& in, const AppearanceScorer& scorer,
                    const std::vector<CategoryScore>& proposal_scores);
-  void reacquireLost(const FrameInput& in, const AppearanceScorer& scorer,
-                     const std::vector<CategoryScore>& proposal_scores);
-  void supportWithDetections(const FrameInput& in, const std::vector<CategoryScore>& proposal_scores);
+  void reacquireLost(const FrameInput& in, const AppearanceScorer& scorer);
+  void reacquireOnDetections(const AppearanceScorer& scorer, const std::vector<Detection>& detections, int frame);
+  std::vector<Detection> supportWithDetections(const FrameInput& in, const std::vector<CategoryScore>& proposal_scores);
   void detectNewTargets(const FrameInput& in, const std::vector<CategoryScore>& proposal_scores);
   void mergeOverlapping();
   void verifyWithOwnModels(const AppearanceScorer& scorer);
