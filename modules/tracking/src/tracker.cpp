@@ -12,6 +12,15 @@ namespace {
 
 double centreDistance(const Box& a, const Box& b) { return std::hypot(a.cx() - b.cx(), a.cy() - b.cy()); }
 
+// Paper §4.3's re-finding window: a candidate within reacquire_radius box
+// sizes of the lost target's last box, of a height between the scale bounds
+// (exclusive) times its last height.
+bool inReacquireWindow(const Box& candidate, const Box& last, const TrackerParams& p) {
+  const double scale = candidate.h / last.h;
+  return centreDistance(candidate, last) <= p.reacquire_radius * std::max(last.w, last.h) &&
+         scale > p.reacquire_min_scale && scale < p.reacquire_max_scale;
+}
+
 void saveBox(CheckpointWriter& out, const Box& b) {
   const double values[4] = {b.x, b.y, b.w, b.h};
   out.f64s(values, 4);
@@ -212,12 +221,8 @@ void Tracker::reacquireOnDetections(const AppearanceScorer& scorer, const std::v
                                                      static_cast<Eigen::Index>(detections.size()), 2.0);
     for (std::size_t k = 0; k < lost.size(); ++k) {
       const Target& t = *lost[k];
-      const double radius = params_.reacquire_radius * std::max(t.box.w, t.box.h);
       for (std::size_t j = 0; j < detections.size(); ++j) {
-        const Box& d = detections[j].box;
-        const double scale = d.h / t.box.h;
-        if (centreDistance(d, t.box) <= radius && scale > params_.reacquire_min_scale &&
-            scale < params_.reacquire_max_scale && scores[k].target[j] > params_.reacquire_threshold) {
+        if (inReacquireWindow(detections[j].box, t.box, params_) && scores[k].target[j] > params_.reacquire_threshold) {
           cost(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(j)) = 1.0 - scores[k].target[j];
         }
       }
@@ -244,14 +249,8 @@ void Tracker::reacquireLost(const FrameInput& in, const AppearanceScorer& scorer
   for (auto& t : targets_) {
     if (t->state != TrackState::kLost) continue;
     ScoringRequest r{t->id, t->component, {}};
-    const double radius = params_.reacquire_radius * std::max(t->box.w, t->box.h);
-    for (std::size_t j = 0; j < in.proposals.size(); ++j) {
-      const Box& p = in.proposals[j];
-      const double scale = p.h / t->box.h;
-      if (centreDistance(p, t->box) <= radius && scale > params_.reacquire_min_scale &&
-          scale < params_.reacquire_max_scale) {
-        r.boxes.push_back(p);
-      }
+    for (const Box& p : in.proposals) {
+      if (inReacquireWindow(p, t->box, params_)) r.boxes.push_back(p);
     }
     lost.push_back(t.get());
     requests.push_back(std::move(r));
