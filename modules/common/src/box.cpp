@@ -87,29 +87,38 @@ class KeptBoxGrid {
   bool suppresses(int i, double iou_threshold) {
     const Box& b = boxes_[i];
     if (!(b.w > 0 && b.h > 0)) return false;  // iou() is 0 with every box
-    const int c0 = col(b.x), c1 = col(b.x2()), r0 = row(b.y), r1 = row(b.y2());
-    for (int r = r0; r <= r1; ++r) {
-      for (int c = c0; c <= c1; ++c) {
-        for (const int k : cells_[static_cast<size_t>(r) * cols_ + c]) {
-          if (seen_by_[k] == i) continue;
-          seen_by_[k] = i;
-          if (iou(b, boxes_[k]) > iou_threshold) return true;
-        }
+    return forEachCellOf(b, [&](std::vector<int>& cell) {
+      for (const int k : cell) {
+        if (seen_by_[k] == i) continue;
+        seen_by_[k] = i;
+        if (iou(b, boxes_[k]) > iou_threshold) return true;
       }
-    }
-    return false;
+      return false;
+    });
   }
 
   void keep(int i) {
     const Box& b = boxes_[i];
     if (!(b.w > 0 && b.h > 0)) return;
-    const int c0 = col(b.x), c1 = col(b.x2()), r0 = row(b.y), r1 = row(b.y2());
-    for (int r = r0; r <= r1; ++r) {
-      for (int c = c0; c <= c1; ++c) cells_[static_cast<size_t>(r) * cols_ + c].push_back(i);
-    }
+    forEachCellOf(b, [&](std::vector<int>& cell) {
+      cell.push_back(i);
+      return false;
+    });
   }
 
  private:
+  // Calls visit(cell) for every cell box `b` touches, until visit returns
+  // true; returns whether one did.
+  template <class Visit>
+  bool forEachCellOf(const Box& b, Visit visit) {
+    const int c0 = col(b.x), c1 = col(b.x2()), r0 = row(b.y), r1 = row(b.y2());
+    for (int r = r0; r <= r1; ++r) {
+      for (int c = c0; c <= c1; ++c) {
+        if (visit(cells_[static_cast<size_t>(r) * cols_ + c])) return true;
+      }
+    }
+    return false;
+  }
   static int cellsAlong(double extent, double side) {
     constexpr double kMaxCells = 64;
     return static_cast<int>(std::clamp(std::ceil(extent / std::max(side, 1e-9)), 1.0, kMaxCells));
