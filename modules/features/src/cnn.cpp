@@ -211,6 +211,10 @@ CnnExtractor::CnnExtractor(const CnnParams& params) : pooler_(params), network_(
           "OpenCV DNN reads other weights for head '" + conv + "' from " + params.weights + " than the Darknet reader");
     }
     network_->outputs.push_back(head.input_layer);
+    // The heads are decoded from their input maps, so their own outputs
+    // are never read (the stride-32 head's 96 -> 255 convolution ran before
+    // the stride-16 head's input was ready).
+    if (params.convolutions == "own") detail::leaveUncomputed(network_->net, conv);
   }
 }
 

@@ -71,6 +71,14 @@ constexpr int kLanes = 16;
 constexpr int kPointwiseBlock = 8;          // output channels at a time
 constexpr int kPointwiseTile = 2 * kLanes;  // pixels at a time
 
+// Depthwise planes of at least this many values (312x96 and larger) are
+// read in place: their padded copy would not stay in cache. Over a copy, the
+// smaller ones need fewer, longer rows of vectors (measured per layer,
+// docs/benchmarks.md).
+constexpr size_t kLargePlane = 16384;
+
+int ceilToLanes(int count) { return (count + kLanes - 1) / kLanes * kLanes; }
+
 // Vec's alignment is a float's, so these are unaligned loads and stores.
 #define ODAMOT_VEC_AT(pointer) (*reinterpret_cast<const Vec*>(pointer))
 #define ODAMOT_VEC_STORE(pointer, value) (*reinterpret_cast<Vec*>(pointer) = (value))
@@ -137,23 +145,19 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void pointwiseAny(c
   }
 }
 
-// One output row of a depthwise convolution at stride s over a zero-padded
-// plane split into s phases of columns (padded column q * s + phase is
-// column q of phase `phase`; at stride 1 the plane itself): tap t = ky * k + kx
-// of output x reads padded[offsets[t] + x], phase kx % s at column x + kx / s
-// of the row ky below the output row's first.
-// acc = bias, then the taps in row-major order; out_cols is a multiple of
-// kLanes and the phases are wide enough to read that far. Four vectors at a
-// time, so that four chains of additions overlap.
-__attribute__((target_clones("avx512f", "avx2", "default"))) void depthwiseRow(const float* padded,
-                                                                               const size_t* offsets, int taps,
-                                                                               const float* w, float bias, float slope,
-                                                                               int out_cols, float* out) {
+// Outputs x in [0, count) of one row of a depthwise convolution: tap t
+// reads tapAt(t)[x], acc = bias, then the taps in row-major order. Every tap
+// can be read a whole vector past count - 1, rounded up to kLanes; only
+// count values are stored. Four vectors at a time, so that four chains of
+// additions overlap.
+template <class TapAt>
+__attribute__((always_inline)) inline void depthwiseRowKernel(TapAt tapAt, int tap_count, const float* w, float bias,
+                                                              float slope, int count, float* out) {
   int x = 0;
-  for (; x + 4 * kLanes <= out_cols; x += 4 * kLanes) {
+  for (; x + 4 * kLanes <= count; x += 4 * kLanes) {
     Vec a0 = Vec{} + bias, a1 = a0, a2 = a0, a3 = a0;
-    for (int t = 0; t < taps; ++t) {
-      const float* at = padded + offsets[t] + x;
+    for (int t = 0; t < tap_count; ++t) {
+      const float* at = tapAt(t) + x;
       const float wk = w[t];
       a0 += ODAMOT_VEC_AT(at) * wk;
       a1 += ODAMOT_VEC_AT(at + kLanes) * wk;
@@ -165,10 +169,38 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void depthwiseRow(c
     ODAMOT_VEC_STORE(out + x + 2 * kLanes, ODAMOT_VEC_LEAKY(a2, slope));
     ODAMOT_VEC_STORE(out + x + 3 * kLanes, ODAMOT_VEC_LEAKY(a3, slope));
   }
-  for (; x < out_cols; x += kLanes) {
+  for (; x < count; x += kLanes) {
     Vec acc = Vec{} + bias;
-    for (int t = 0; t < taps; ++t) acc += ODAMOT_VEC_AT(padded + offsets[t] + x) * w[t];
-    ODAMOT_VEC_STORE(out + x, ODAMOT_VEC_LEAKY(acc, slope));
+    for (int t = 0; t < tap_count; ++t) acc += ODAMOT_VEC_AT(tapAt(t) + x) * w[t];
+    acc = ODAMOT_VEC_LEAKY(acc, slope);
+    if (x + kLanes <= count) {
+      ODAMOT_VEC_STORE(out + x, acc);
+    } else {
+      for (int i = 0; i < count - x; ++i) out[x + i] = acc[i];
+    }
+  }
+}
+
+// Tap t at taps[t] (a plane read in place: each row's taps point anywhere).
+__attribute__((target_clones("avx512f", "avx2", "default"))) void depthwiseRow(const float* const* taps, int tap_count,
+                                                                               const float* w, float bias, float slope,
+                                                                               int count, float* out) {
+  depthwiseRowKernel([taps](int t) { return taps[t]; }, tap_count, w, bias, slope, count, out);
+}
+
+// Tap t at row + offsets[t] (a padded copy: the same offsets for every row).
+__attribute__((target_clones("avx512f", "avx2", "default"))) void depthwiseRowAtOffsets(const float* row,
+                                                                                        const size_t* offsets,
+                                                                                        int tap_count, const float* w,
+                                                                                        float bias, float slope,
+                                                                                        int count, float* out) {
+  depthwiseRowKernel([row, offsets](int t) { return row + offsets[t]; }, tap_count, w, bias, slope, count, out);
+}
+
+// The k x k taps of a depthwise window over k rows, from column `column`.
+void pointTaps(const float* const* rows, int k, int column, const float** taps) {
+  for (int ky = 0; ky < k; ++ky) {
+    for (int kx = 0; kx < k; ++kx) *taps++ = rows[ky] + column + kx;
   }
 }
 
@@ -250,6 +282,7 @@ class OwnConvolution : public cv::dnn::Layer {
     std::vector<cv::Mat> inputs, outputs;
     inputs_array.getMatVector(inputs);
     outputs_array.getMatVector(outputs);
+    if (!computed_) return;
     const cv::Mat& in = inputs[0];
     cv::Mat& out = outputs[0];
     CV_Assert(in.isContinuous() && out.isContinuous() && in.type() == CV_32F && out.type() == CV_32F);
@@ -264,18 +297,90 @@ class OwnConvolution : public cv::dnn::Layer {
     }
   }
 
+  // For a layer whose output nothing reads: forward writes nothing.
+  void leaveUncomputed() { computed_ = false; }
+
  private:
+  void depthwise(const float* src, int rows, int cols, float* dst, int out_rows, int out_cols) const {
+    if (shape_.stride == 1 && static_cast<size_t>(rows) * cols >= kLargePlane) {
+      depthwiseInPlace(src, rows, cols, dst);
+    } else {
+      depthwiseOverACopy(src, rows, cols, dst, out_rows, out_cols);
+    }
+  }
+
+  // Every output vector whose taps all fall inside the plane reads the input
+  // plane itself; rows above and below it read a row of zeros, and the
+  // vectors at the left and right edges a small zero-padded copy of their
+  // k x (kLanes + k - 1) window. The taps see exactly the values of a
+  // zero-padded plane, without copying the plane. Stride 1 only.
+  void depthwiseInPlace(const float* src, int rows, int cols, float* dst) const {
+    const int k = shape_.kernel, p = shape_.pad;
+    const int taps = k * k;
+    const int window = kLanes + k - 1;
+    // Interior vectors start at first_inner and end by inner_end; the edge
+    // vectors are those before and after.
+    const int first_inner = std::min(ceilToLanes(p), cols);
+    int inner_end = first_inner;
+    while (inner_end + kLanes + p <= cols) inner_end += kLanes;
+    cv::parallel_for_(cv::Range(0, shape_.outputs), [&](const cv::Range& range) {
+      // A zero row a vector wider than the plane on both sides; the
+      // thread's, kept from layer to layer.
+      thread_local std::vector<float> zeros;
+      zeros.assign(static_cast<size_t>(cols) + 2 * kLanes, 0.0f);
+      std::vector<const float*> tap_at(static_cast<size_t>(taps));
+      std::vector<const float*> row_at(static_cast<size_t>(k));
+      std::vector<float> edge(static_cast<size_t>(k) * window);
+      std::vector<const float*> edge_at(static_cast<size_t>(k));
+      for (int c = range.start; c < range.end; ++c) {
+        const float* plane = src + static_cast<size_t>(c) * rows * cols;
+        const float* w = weights_.data() + static_cast<size_t>(c) * taps;
+        const float bias = bias_[static_cast<size_t>(c)];
+        float* out_plane = dst + static_cast<size_t>(c) * rows * cols;
+        for (int y = 0; y < rows; ++y) {
+          for (int ky = 0; ky < k; ++ky) {
+            const int row = y + ky - p;
+            row_at[static_cast<size_t>(ky)] =
+                row >= 0 && row < rows ? plane + static_cast<size_t>(row) * cols : zeros.data() + kLanes;
+          }
+          float* out = out_plane + static_cast<size_t>(y) * cols;
+          if (inner_end > first_inner) {
+            pointTaps(row_at.data(), k, first_inner - p, tap_at.data());
+            depthwiseRow(tap_at.data(), taps, w, bias, slope(), inner_end - first_inner, out + first_inner);
+          }
+          for (int x = 0; x < cols; x += kLanes) {
+            if (x == first_inner && inner_end > first_inner) x = inner_end;
+            if (x >= cols) break;
+            // Image column x - p + i is edge column i.
+            const int first = std::max(0, p - x), last = std::min(window, cols - x + p);
+            for (int ky = 0; ky < k; ++ky) {
+              float* to = edge.data() + static_cast<size_t>(ky) * window;
+              const float* from = row_at[static_cast<size_t>(ky)] + x - p;
+              std::fill(to, to + first, 0.0f);
+              std::copy(from + first, from + last, to + first);
+              std::fill(to + last, to + window, 0.0f);
+              edge_at[static_cast<size_t>(ky)] = to;
+            }
+            pointTaps(edge_at.data(), k, 0, tap_at.data());
+            depthwiseRow(tap_at.data(), taps, w, bias, slope(), std::min(kLanes, cols - x), out + x);
+          }
+        }
+      }
+    });
+  }
+
   // One channel at a time over a zero-padded copy of its plane. At stride 2
   // the padded plane is split into its even and odd columns, so that every
-  // tap reads consecutive values: output x, tap kx reads column 2x + kx, that
-  // is column x + kx / 2 of the half of parity kx % 2.
-  void depthwise(const float* src, int rows, int cols, float* dst, int out_rows, int out_cols) const {
+  // tap reads consecutive values: output x, tap kx reads padded column
+  // 2x + kx, that is column x + kx / 2 of the phase of parity kx % 2.
+  void depthwiseOverACopy(const float* src, int rows, int cols, float* dst, int out_rows, int out_cols) const {
     const int k = shape_.kernel, s = shape_.stride, p = shape_.pad;
-    const int vector_cols = (out_cols + kLanes - 1) / kLanes * kLanes;
+    const int vector_cols = ceilToLanes(out_cols);
     const int padded_cols = vector_cols + k;  // per phase
     const int padded_rows = out_rows * s + k;
     const size_t phase_size = static_cast<size_t>(padded_rows) * padded_cols;
-    std::vector<size_t> offsets(static_cast<size_t>(k) * k);
+    const int taps = k * k;
+    std::vector<size_t> offsets(static_cast<size_t>(taps));
     for (int ky = 0; ky < k; ++ky) {
       for (int kx = 0; kx < k; ++kx) {
         offsets[static_cast<size_t>(ky) * k + kx] = static_cast<size_t>(kx % s) * phase_size +
@@ -284,12 +389,11 @@ class OwnConvolution : public cv::dnn::Layer {
     }
     cv::parallel_for_(cv::Range(0, shape_.outputs), [&](const cv::Range& range) {
       // The zeros of the border are the same for every channel: only the
-      // interior is written per channel. The buffers are the thread's, kept
+      // interior is written per channel. The buffer is the thread's, kept
       // from layer to layer (a fresh one of this size would be mapped and
       // faulted in by the kernel every time).
-      thread_local std::vector<float> padded, row_out;
+      thread_local std::vector<float> padded;
       padded.assign(phase_size * s, 0.0f);
-      row_out.resize(static_cast<size_t>(vector_cols));
       for (int c = range.start; c < range.end; ++c) {
         const float* plane = src + static_cast<size_t>(c) * rows * cols;
         for (int y = 0; y < rows; ++y) {
@@ -301,12 +405,12 @@ class OwnConvolution : public cv::dnn::Layer {
             deinterleave(in_row, cols, p, padded_row, phase_size);
           }
         }
-        const float* w = weights_.data() + static_cast<size_t>(c) * k * k;
+        const float* w = weights_.data() + static_cast<size_t>(c) * taps;
         float* out_plane = dst + static_cast<size_t>(c) * out_rows * out_cols;
         for (int oy = 0; oy < out_rows; ++oy) {
-          depthwiseRow(padded.data() + static_cast<size_t>(oy) * s * padded_cols, offsets.data(), k * k, w,
-                       bias_[static_cast<size_t>(c)], slope(), vector_cols, row_out.data());
-          std::copy(row_out.begin(), row_out.begin() + out_cols, out_plane + static_cast<size_t>(oy) * out_cols);
+          depthwiseRowAtOffsets(padded.data() + static_cast<size_t>(oy) * s * padded_cols, offsets.data(), taps, w,
+                                bias_[static_cast<size_t>(c)], slope(), out_cols,
+                                out_plane + static_cast<size_t>(oy) * out_cols);
         }
       }
     });
@@ -365,6 +469,7 @@ class OwnConvolution : public cv::dnn::Layer {
   std::vector<float> bias_;
   float slope_ = 0;
   bool has_activation_ = false;
+  bool computed_ = true;
 };
 
 cv::Ptr<cv::dnn::Layer> createConvolution(cv::dnn::LayerParams& params) {
@@ -374,6 +479,13 @@ cv::Ptr<cv::dnn::Layer> createConvolution(cv::dnn::LayerParams& params) {
 }
 
 }  // namespace
+
+bool leaveUncomputed(cv::dnn::Net& net, const std::string& name) {
+  const cv::Ptr<OwnConvolution> own = net.getLayer(name).dynamicCast<OwnConvolution>();
+  if (own.empty()) return false;
+  own->leaveUncomputed();
+  return true;
+}
 
 cv::dnn::Net readDarknetWithOwnConvolutions(const std::vector<uchar>& cfg, const std::vector<uchar>& weights) {
   static std::mutex registration;

@@ -12,6 +12,7 @@
 // the map is bitwise the same for any thread count and any SIMD width.
 // Other convolutions (the first, 3x3 over RGB at stride 2) stay OpenCV's.
 
+#include <string>
 #include <vector>
 
 #include <opencv2/dnn.hpp>
@@ -24,5 +25,11 @@ namespace odamot::features::detail {
 // runs: another network read later in the process gets OpenCV's layers.
 // `cfg` and `weights` are the files' bytes.
 cv::dnn::Net readDarknetWithOwnConvolutions(const std::vector<uchar>& cfg, const std::vector<uchar>& weights);
+
+// Makes the own convolution `name` of `net` write nothing in the forward
+// pass, for a layer whose output no output asked for needs: OpenCV runs every
+// layer before the last output asked for. False if `name` is not an own
+// convolution (then it still runs).
+bool leaveUncomputed(cv::dnn::Net& net, const std::string& name);
 
 }  // namespace odamot::features::detail
