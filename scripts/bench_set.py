@@ -150,6 +150,8 @@ def memory_growth(run_dir):
 def launch(args, profile, run_id, variables, extra=()):
     argv = [str(args.bin / "odamot-launch"), profile, "--logs", str(args.logs), "--run-id", run_id,
             "--url", args.url, "--prefix", args.prefix]
+    if args.dedicated_channels is not None:
+        argv += ["--dedicated-channels", args.dedicated_channels]
     for key, value in variables.items():
         argv += ["--set", f"{key}={value}"]
     argv += list(extra)
@@ -263,6 +265,9 @@ def main():
     parser.add_argument("--set", dest="launch_sets", action="append", default=[],
                         help="extra NAME=VALUE for both launch profiles (e.g. encoding=png); features_threads=N "
                              "gives odamot-run the same OpenCV threads (runtime.opencv_threads=N)")
+    parser.add_argument("--dedicated-channels", default=None,
+                        help="odamot-launch --dedicated-channels for every set (\"\": everything on one bus, the "
+                             "setting before dedicated buses; default: the profiles')")
     parser.add_argument("--pacing", default="window=3",
                         help="the lockstep run's player pacing: lockstep (frame t+1 once MODELS(t) is in) or "
                              "window=K (K frames in flight, every frame in order, the same outputs)")
@@ -283,8 +288,9 @@ def main():
             raise SystemExit(f"bench-set: --demo: {args.demo_source} not found (Debian package opencv-doc)")
         demo_config = str(Path(args.demo_config).resolve()) if args.demo_config else demo_profile(root)
     args.logs.mkdir(parents=True, exist_ok=True)
-    # A bus of its own: other runs on this host (tests, demos) never see this one.
-    port = 20000 + os.getpid() % 20000
+    # A bus of its own: other runs on this host (tests, demos) never see this one; ports ten apart, so
+    # that the dedicated channels' buses (port + 1 to + 7) of one run are no other run's port.
+    port = 20000 + (os.getpid() % 4000) * 10
     args.url = f"udpm://239.255.76.67:{port}?ttl=0&recv_buf_size=8388608"
     args.prefix = "bench_"
     skip = set(filter(None, args.skip.split(",")))

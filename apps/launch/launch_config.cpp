@@ -1,5 +1,7 @@
 #include "launch_config.hpp"
 
+#include <algorithm>
+
 #include "odamot/transport/transport_params.hpp"
 
 namespace odamot::launch {
@@ -27,7 +29,8 @@ std::string expandVariables(const std::string& text, const std::map<std::string,
 }
 
 LaunchConfig LaunchConfig::load(const std::string& path, const std::map<std::string, std::string>& overrides,
-                                const std::map<std::string, std::string>& builtins) {
+                                const std::map<std::string, std::string>& builtins,
+                                const LaunchOverrides& command_line) {
   const ConfigSection root = ConfigSection::loadFile(path);
   LaunchConfig c;
   root.read("url", c.url);
@@ -45,6 +48,35 @@ LaunchConfig LaunchConfig::load(const std::string& path, const std::map<std::str
   c.url = transport.resolvedUrl();
   variables["url"] = c.url;
   variables["prefix"] = c.channel_prefix;
+
+  const ConfigSection logger = root.section("logger", true);
+  logger.read("enabled", c.logger.enabled);
+  logger.read("channels", c.logger.channels);
+  logger.read("restart", c.logger.restart, {"never", "on-failure"});
+  logger.read("max_restarts", c.logger.max_restarts, Range<int>{0, 1000});
+  logger.read("restart_backoff_s", c.logger.restart_backoff_s, Range<double>{0.0, 600.0});
+  logger.finish();
+  if (command_line.logger_channels) c.logger.channels = *command_line.logger_channels;
+
+  root.read("dedicated_channels", c.dedicated_channels);
+  if (command_line.dedicated_channels) c.dedicated_channels = *command_line.dedicated_channels;
+  const auto joined = [](const std::vector<std::string>& channels) {
+    std::string list;
+    for (const std::string& channel : channels) list += (list.empty() ? "" : ",") + channel;
+    return list;
+  };
+  // Checks the names as the processes will.
+  transport::TransportParams::channelList(joined(c.dedicated_channels), root.where("dedicated_channels"));
+  const auto recorded = [&](const std::string& channel) {
+    return c.logger.enabled &&
+           std::find(c.logger.channels.begin(), c.logger.channels.end(), channel) != c.logger.channels.end();
+  };
+  std::copy_if(c.dedicated_channels.begin(), c.dedicated_channels.end(), std::back_inserter(c.kept_for_recording),
+               recorded);
+  c.dedicated_channels.erase(std::remove_if(c.dedicated_channels.begin(), c.dedicated_channels.end(), recorded),
+                             c.dedicated_channels.end());
+  variables["dedicated_channels"] = joined(c.dedicated_channels);
+
   std::vector<std::string> names;
   const ConfigSection vars = root.section("variables", true);
   vars.read("names", names);
@@ -55,6 +87,9 @@ LaunchConfig LaunchConfig::load(const std::string& path, const std::map<std::str
   }
   vars.finish();
   for (const auto& [name, value] : overrides) {
+    if (name == "dedicated_channels") {
+      throw ConfigError("--set dedicated_channels=...: use --dedicated-channels (the profile's `dedicated_channels`)");
+    }
     if (variables.count(name) == 0 || builtins.count(name) != 0) {
       throw ConfigError("--set " + name + "=...: '" + name + "' is not a variable of " + path +
                         " (its variables.names)");
@@ -65,14 +100,6 @@ LaunchConfig LaunchConfig::load(const std::string& path, const std::map<std::str
   for (const std::string& name : names) {
     variables[name] = expandVariables(variables[name], variables, vars.where(name));
   }
-
-  const ConfigSection logger = root.section("logger", true);
-  logger.read("enabled", c.logger.enabled);
-  logger.read("channels", c.logger.channels);
-  logger.read("restart", c.logger.restart, {"never", "on-failure"});
-  logger.read("max_restarts", c.logger.max_restarts, Range<int>{0, 1000});
-  logger.read("restart_backoff_s", c.logger.restart_backoff_s, Range<double>{0.0, 600.0});
-  logger.finish();
 
   std::vector<std::string> order;
   root.readRequired("start_order", order);

@@ -5,6 +5,7 @@
 // them the run needs.
 
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -69,6 +70,14 @@ struct LoggerSpec {
   double restart_backoff_s = 0.5;
 };
 
+// What the command line replaces in a profile, where it says so.
+struct LaunchOverrides {
+  // --log-channels: logger.channels.
+  std::optional<std::vector<std::string>> logger_channels;
+  // --dedicated-channels: dedicated_channels.
+  std::optional<std::vector<std::string>> dedicated_channels;
+};
+
 struct LaunchConfig {
   // LCM URL of every process; empty: $LCM_DEFAULT_URL, else the ODAMOT default.
   // After load(): the resolved URL.
@@ -80,16 +89,25 @@ struct LaunchConfig {
   // Seconds between SIGINT and SIGKILL when stopping.
   double grace_period_s = 5.0;
   LoggerSpec logger;
+  // Channels on a bus of their own (transport::TransportParams::
+  // dedicated_channels), comma-separated in the variable
+  // ${dedicated_channels} that the profiles pass to every process. After
+  // load(): without the recorded ones (lcm-logger listens on the run's bus).
+  std::vector<std::string> dedicated_channels;
+  // Channels the profile dedicates that stay on the run's bus to be recorded.
+  std::vector<std::string> kept_for_recording;
   // In start order.
   std::vector<ProcessSpec> processes;
 
   // Reads `path`. ${name} in commands and env is replaced by the file's
   // `variables` (as `overrides` set them) and the `builtins` (run_dir, root,
-  // bin). `url` and `prefix` are variables too: the resolved URL and prefix,
-  // where non-empty builtins "url" and "prefix" (the command line) win over
-  // the file's. An unknown variable is a ConfigError naming the key.
+  // bin). `url`, `prefix` and `dedicated_channels` are variables too: the
+  // resolved URL and prefix, where non-empty builtins "url" and "prefix" (the
+  // command line) win over the file's, and the dedicated channels. An
+  // unknown variable is a ConfigError naming the key.
   static LaunchConfig load(const std::string& path, const std::map<std::string, std::string>& overrides,
-                           const std::map<std::string, std::string>& builtins);
+                           const std::map<std::string, std::string>& builtins,
+                           const LaunchOverrides& command_line = {});
 };
 
 // Replaces every ${name}; throws ConfigError(where + ...) for an unknown one.

@@ -77,6 +77,7 @@ Launcher::Launcher(LaunchConfig config, std::string run_dir, std::string bin_dir
   transport::TransportParams params;
   params.url = config_.url;
   params.channel_prefix = config_.channel_prefix;
+  params.dedicated_channels = config_.dedicated_channels;
   node_ = std::make_unique<transport::Node>("launcher", params);
   board_ = std::make_unique<StatusBoard>(*node_);
   // The frames the pipeline output, to name those a restarted recorder missed.

@@ -42,6 +42,10 @@ const odamot::CommandLineSpec& commandLineSpec() {
         .option("log-channels", "L", "channels lcm-logger records, comma-separated", "",
                 "the profile's logger.channels: TRACKS,STATUS,MODEL_SNAPSHOTS; TRACKS,MODELS,STATUS for every frame's "
                 "models")
+        .option("dedicated-channels", "LIST",
+                "channels on a bus of their own, comma-separated (\"\": everything on the run's bus); a recorded "
+                "channel stays on the run's bus",
+                "", "the profile's dedicated_channels")
         .flag("no-status", "no live status line");
     return s;
   }();
@@ -63,7 +67,8 @@ std::string defaultRunId(const std::string& profile) {
 
 // What the command line asks for.
 struct LaunchOptions {
-  std::string profile, run_id, logs, url, prefix, log_channels;
+  std::string profile, run_id, logs, url, prefix;
+  odamot::launch::LaunchOverrides lists;
   std::map<std::string, std::string> overrides;
   bool live = true;
 };
@@ -87,7 +92,16 @@ LaunchOptions parseOptions(const odamot::CommandLine& cl) {
   o.logs = cl.get("logs");
   o.url = cl.get("url");
   o.prefix = cl.get("prefix");
-  o.log_channels = cl.get("log-channels");
+  const auto list = [](const std::string& comma_separated) {
+    std::vector<std::string> items;
+    std::stringstream in(comma_separated);
+    for (std::string item; std::getline(in, item, ',');) {
+      if (!item.empty()) items.push_back(item);
+    }
+    return items;
+  };
+  if (!cl.get("log-channels").empty()) o.lists.logger_channels = list(cl.get("log-channels"));
+  if (cl.has("dedicated-channels")) o.lists.dedicated_channels = list(cl.get("dedicated-channels"));
   return o;
 }
 
@@ -104,7 +118,7 @@ fs::path profileFile(const fs::path& root, const std::string& profile) {
   return file;
 }
 
-// The profile with its variables expanded; --log-channels replaces its logger's channels.
+// The profile with its variables expanded; --log-channels and --dedicated-channels replace its lists.
 LaunchConfig loadConfig(const fs::path& file, const LaunchOptions& o, const fs::path& root, const fs::path& bin,
                         const fs::path& run_dir) {
   const std::map<std::string, std::string> builtins{{"root", root.string()},
@@ -112,15 +126,7 @@ LaunchConfig loadConfig(const fs::path& file, const LaunchOptions& o, const fs::
                                                     {"run_dir", run_dir.string()},
                                                     {"url", o.url},
                                                     {"prefix", o.prefix}};
-  LaunchConfig config = LaunchConfig::load(file.string(), o.overrides, builtins);
-  if (!o.log_channels.empty()) {
-    config.logger.channels.clear();
-    std::stringstream list(o.log_channels);
-    for (std::string c; std::getline(list, c, ',');) {
-      if (!c.empty()) config.logger.channels.push_back(c);
-    }
-  }
-  return config;
+  return LaunchConfig::load(file.string(), o.overrides, builtins, o.lists);
 }
 
 // lcm-logger from the PyPI package in .venv: its binary itself, not the
@@ -146,6 +152,10 @@ int launch(const LaunchOptions& o, const char* argv0) {
                                         (o.run_id.empty() ? defaultRunId(name) : o.run_id));
   fs::create_directories(run_dir);
   const LaunchConfig config = loadConfig(file, o, root, bin, run_dir);
+  for (const std::string& channel : config.kept_for_recording) {
+    std::cerr << "odamot-launch: " << channel
+              << " is recorded, so it stays on the run's bus (lcm-logger listens there)\n";
+  }
   const std::string logger = loggerExecutable(root);
   std::cerr << "odamot-launch: " << name << " on " << config.url
             << (config.channel_prefix.empty() ? "" : " prefix " + config.channel_prefix) << "; run folder "

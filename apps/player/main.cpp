@@ -47,6 +47,10 @@ const odamot::CommandLineSpec& commandLineSpec() {
                 sequence.corrupt_frames)
         .option("url", "URL", "LCM URL", "", "$LCM_DEFAULT_URL, else the ODAMOT default")
         .option("prefix", "P", "channel name prefix")
+        .option("dedicated-channels", "LIST",
+                "channels on a bus of their own, comma-separated (IMAGE goes out there if listed): every process of "
+                "the run needs the same list",
+                "", "transport.dedicated_channels")
         .option("log-channel", "CH", "channel of the images in an LCM log", player.log_channel)
         .flag("quiet", "no progress lines");
     return s;
@@ -132,6 +136,10 @@ Options parse(const odamot::CommandLine& cl) {
   if (cl.has("corrupt-frames")) o.sequence.corrupt_frames = cl.choice("corrupt-frames", {"decode", "skip"});
   if (cl.has("url")) o.transport.url = cl.get("url");
   if (cl.has("prefix")) o.transport.channel_prefix = cl.get("prefix");
+  if (cl.has("dedicated-channels")) {
+    o.transport.dedicated_channels =
+        odamot::transport::TransportParams::channelList(cl.get("dedicated-channels"), "--dedicated-channels");
+  }
   if (cl.has("log-channel")) o.player.log_channel = cl.get("log-channel");
   o.player.check();
   return o;

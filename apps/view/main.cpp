@@ -6,6 +6,8 @@
 // steps one frame, q quits; --headless writes the pictures (PNG files or an
 // MJPEG video) instead of showing a window.
 
+#include <poll.h>
+
 #include <algorithm>
 #include <chrono>
 #include <csignal>
@@ -14,6 +16,7 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <thread>
@@ -45,6 +48,7 @@ using Clock = std::chrono::steady_clock;
 
 struct Options {
   std::string url, prefix, log, source, out;
+  std::vector<std::string> dedicated_channels;
   int trail = 12, frames = 0;
   bool headless = false;
   double fps = 0;
@@ -62,6 +66,9 @@ const CommandLineSpec& commandLineSpec() {
                       "or Esc quits.");
     s.option("url", "URL", "LCM URL", "", "$LCM_DEFAULT_URL, else the nodes' default")
         .option("prefix", "P", "the run's channel prefix")
+        .option("dedicated-channels", "LIST",
+                "the run's channels on a bus of their own, comma-separated (the launch profiles': IMAGE,FEATURES,FLOW)",
+                "", "none")
         .option("log", "FILE", "an lcm-logger log with the TRACKS (and STATUS) of a run, instead of LCM")
         .option("source", "PATH", "with --log: the run's input (sequence folder, video), drawn on")
         .option("trail", "N", "centres kept per track", std::to_string(defaults.trail))
@@ -149,18 +156,28 @@ class Output {
 // stderr and skipped, never the end of the viewer.
 class LiveFeed {
  public:
-  LiveFeed(const std::string& url, const std::string& prefix) : lcm_(url) {
-    if (!lcm_.good()) {
-      throw std::runtime_error("cannot open LCM with URL '" + url + "' (is there a multicast route? ./odamot doctor)");
+  LiveFeed(const transport::TransportParams& transport, const std::string& prefix) : lcm_(transport.resolvedUrl()) {
+    check(lcm_, transport.resolvedUrl());
+    const std::string image_url = transport.channelUrl(transport::channels::kImage);
+    if (image_url != transport.resolvedUrl()) {
+      image_bus_ = std::make_unique<lcm::LCM>(image_url);
+      check(*image_bus_, image_url);
     }
-    subscribe(transport::prefixedChannel(prefix, transport::channels::kImage), &LiveFeed::onImage);
-    subscribe(transport::prefixedChannel(prefix, transport::channels::kTracks), &LiveFeed::onTracks);
-    subscribe(transport::prefixedChannel(prefix, transport::channels::kStatus), &LiveFeed::onStatus);
+    subscribe(image_bus_ ? *image_bus_ : lcm_, transport::prefixedChannel(prefix, transport::channels::kImage),
+              &LiveFeed::onImage);
+    subscribe(lcm_, transport::prefixedChannel(prefix, transport::channels::kTracks), &LiveFeed::onTracks);
+    subscribe(lcm_, transport::prefixedChannel(prefix, transport::channels::kStatus), &LiveFeed::onStatus);
   }
 
   // Handles what has arrived, waiting up to `ms` for the first message.
   void pump(int ms) {
-    for (int wait = ms; lcm_.handleTimeout(wait) > 0; wait = 0) {
+    std::vector<pollfd> fds{{lcm_.getFileno(), POLLIN, 0}};
+    if (image_bus_) fds.push_back({image_bus_->getFileno(), POLLIN, 0});
+    if (::poll(fds.data(), fds.size(), ms) <= 0) return;
+    for (int b = 0; b < static_cast<int>(fds.size()); ++b) {
+      lcm::LCM& bus = b == 0 ? lcm_ : *image_bus_;
+      while ((fds[b].revents & POLLIN) != 0 && bus.handleTimeout(0) > 0) {
+      }
     }
   }
 
@@ -199,8 +216,13 @@ class LiveFeed {
   };
   using Handler = void (LiveFeed::*)(const lcm::ReceiveBuffer*);
 
-  void subscribe(const std::string& channel, Handler handler) {
-    auto* sub = lcm_.subscribeFunction(channel, &LiveFeed::dispatch, this);
+  static void check(lcm::LCM& bus, const std::string& url) {
+    if (!bus.good()) {
+      throw std::runtime_error("cannot open LCM with URL '" + url + "' (is there a multicast route? ./odamot doctor)");
+    }
+  }
+  void subscribe(lcm::LCM& bus, const std::string& channel, Handler handler) {
+    auto* sub = bus.subscribeFunction(channel, &LiveFeed::dispatch, this);
     handlers_[channel] = handler;
     sub->setQueueCapacity(200);
   }
@@ -234,6 +256,8 @@ class LiveFeed {
   }
 
   lcm::LCM lcm_;
+  // IMAGE's bus when it has one of its own (--dedicated-channels).
+  std::unique_ptr<lcm::LCM> image_bus_;
   std::map<std::string, Handler> handlers_;
   std::string sequence_;
   std::map<int, Arrived> images_;
@@ -244,8 +268,9 @@ class LiveFeed {
 int runLive(const Options& o, Output& output) {
   transport::TransportParams transport;
   transport.url = o.url;
+  transport.dedicated_channels = o.dedicated_channels;
   const std::string url = transport.resolvedUrl();
-  LiveFeed feed(url, o.prefix);
+  LiveFeed feed(transport, o.prefix);
   std::cerr << "odamot-view: listening on " << url << " (prefix '" << o.prefix << "')\n";
   view::FrameRenderer renderer({o.trail});
   int shown = -1, pictures = 0;
@@ -347,6 +372,7 @@ Options parseOptions(int argc, char** argv) {
   Options o;
   o.url = cl.get("url");
   o.prefix = cl.get("prefix");
+  o.dedicated_channels = transport::TransportParams::channelList(cl.get("dedicated-channels"), "--dedicated-channels");
   o.log = cl.get("log");
   o.source = cl.get("source");
   o.out = cl.get("out");

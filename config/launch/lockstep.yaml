@@ -5,8 +5,9 @@
 #
 # ${name} is replaced by a variable: the ones below (set them with
 # odamot-launch --set name=value), and root (the repository), bin (the folder
-# of odamot-launch), run_dir (logs/<run-id>), url and prefix (the resolved LCM
-# URL and channel prefix).
+# of odamot-launch), run_dir (logs/<run-id>), url, prefix and
+# dedicated_channels (the resolved LCM URL, channel prefix and dedicated
+# channels, below).
 
 # LCM URL of every process; "": $LCM_DEFAULT_URL, else the ODAMOT default
 # (udpm, ttl=0, 8 MiB receive buffer).
@@ -14,6 +15,14 @@ url: ""
 # Prepended to every channel name; parallel runs with different prefixes (or
 # ports) do not see each other.
 channel_prefix: ""
+# Channels on a bus of their own: the url's group at its port + 1 (IMAGE),
+# + 2 (FEATURES), + 3 (FLOW) (transport::dedicatedPortOffset). On one bus
+# every process receives and reassembles every datagram of every message,
+# images and feature maps included; on their own buses only their subscribers
+# do (docs/benchmarks.md, "Dedicated buses"). [] puts everything on the url;
+# a channel the logger records stays there (odamot-launch --dedicated-channels
+# replaces the list). Passed to every process as ${dedicated_channels}.
+dedicated_channels: [IMAGE, FEATURES, FLOW]
 # Seconds a process may take until its heartbeat is on STATUS.
 start_timeout_s: 60
 # Seconds between SIGINT and SIGKILL when the set is stopped.
@@ -75,7 +84,7 @@ start_order: [features, flow, tracker, learner, player]
 processes:
   features:
     # Executable and arguments; a bare name is looked up in ${bin}, then PATH.
-    command: [odamot-features, --config, "${config}", --lcm-url, "${url}", --prefix, "${prefix}", --delivery, in_order, --mode, "${mode}",
+    command: [odamot-features, --config, "${config}", --lcm-url, "${url}", --prefix, "${prefix}", --dedicated-channels, "${dedicated_channels}", --delivery, in_order, --mode, "${mode}",
               --set, "runtime.opencv_threads=${features_threads}"]
     # Its module name on STATUS: started when its heartbeat is seen.
     heartbeat: features
@@ -91,21 +100,21 @@ processes:
     max_restarts: 3
     restart_backoff_s: 0.5
   flow:
-    command: [odamot-flow, --config, "${config}", --lcm-url, "${url}", --prefix, "${prefix}", --delivery, in_order, --mode, "${mode}"]
+    command: [odamot-flow, --config, "${config}", --lcm-url, "${url}", --prefix, "${prefix}", --dedicated-channels, "${dedicated_channels}", --delivery, in_order, --mode, "${mode}"]
     heartbeat: flow
     required: true
     restart: on-failure
     max_restarts: 3
     restart_backoff_s: 0.5
   tracker:
-    command: [odamot-tracker, --config, "${config}", --lcm-url, "${url}", --prefix, "${prefix}", --delivery, in_order, --mode, "${mode}", --state-dir, "${run_dir}/state"]
+    command: [odamot-tracker, --config, "${config}", --lcm-url, "${url}", --prefix, "${prefix}", --dedicated-channels, "${dedicated_channels}", --delivery, in_order, --mode, "${mode}", --state-dir, "${run_dir}/state"]
     heartbeat: tracker
     required: true
     restart: on-failure
     max_restarts: 3
     restart_backoff_s: 0.5
   learner:
-    command: [odamot-learner, --config, "${config}", --lcm-url, "${url}", --prefix, "${prefix}", --delivery, in_order, --mode, "${mode}", --state-dir, "${run_dir}/state",
+    command: [odamot-learner, --config, "${config}", --lcm-url, "${url}", --prefix, "${prefix}", --dedicated-channels, "${dedicated_channels}", --delivery, in_order, --mode, "${mode}", --state-dir, "${run_dir}/state",
               --set, "recording.model_snapshot_every=${model_snapshot_every}"]
     heartbeat: learner
     required: true
@@ -115,7 +124,7 @@ processes:
   player:
     # Starts once the four stages report RUNNING, ends when they report FINISHED.
     command: [odamot-player, --source, "${source}", --mode, "${pacing}", --ack-timeout-ms, "${ack_timeout_ms}", --max-frames, "${max_frames}",
-              --url, "${url}", --prefix, "${prefix}", --wait-for, "features,flow,tracker,learner",
+              --url, "${url}", --prefix, "${prefix}", --dedicated-channels, "${dedicated_channels}", --wait-for, "features,flow,tracker,learner",
               --encoding, "${encoding}"]
     # Environment entries NAME=value added to the launcher's.
     env: []

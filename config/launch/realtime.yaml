@@ -5,8 +5,9 @@
 #
 # ${name} is replaced by a variable: the ones below (set them with
 # odamot-launch --set name=value), and root (the repository), bin (the folder
-# of odamot-launch), run_dir (logs/<run-id>), url and prefix (the resolved LCM
-# URL and channel prefix).
+# of odamot-launch), run_dir (logs/<run-id>), url, prefix and
+# dedicated_channels (the resolved LCM URL, channel prefix and dedicated
+# channels, below).
 
 # LCM URL of every process; "": $LCM_DEFAULT_URL, else the ODAMOT default
 # (udpm, ttl=0, 8 MiB receive buffer).
@@ -14,6 +15,14 @@ url: ""
 # Prepended to every channel name; parallel runs with different prefixes (or
 # ports) do not see each other.
 channel_prefix: ""
+# Channels on a bus of their own: the url's group at its port + 1 (IMAGE),
+# + 2 (FEATURES), + 3 (FLOW) (transport::dedicatedPortOffset). On one bus
+# every process receives and reassembles every datagram of every message,
+# images and feature maps included; on their own buses only their subscribers
+# do (docs/benchmarks.md, "Dedicated buses"). [] puts everything on the url;
+# a channel the logger records stays there (odamot-launch --dedicated-channels
+# replaces the list). Passed to every process as ${dedicated_channels}.
+dedicated_channels: [IMAGE, FEATURES, FLOW]
 # Seconds a process may take until its heartbeat is on STATUS.
 start_timeout_s: 60
 # Seconds between SIGINT and SIGKILL when the set is stopped.
@@ -21,7 +30,7 @@ grace_period_s: 5
 
 variables:
   # The variables of this profile.
-  names: [config, mode, source, max_frames, speed, loop, encoding, model_snapshot_every, features_threads]
+  names: [config, mode, source, max_frames, speed, loop, encoding, model_snapshot_every, features_threads, max_backlog]
   # The pipeline profile every node reads.
   config: ${root}/config/fast.yaml
   # Tracker variant odamot, cit, cft or sort; "": the profile's own `mode`.
@@ -49,6 +58,12 @@ variables:
   # shortens it when the other core has room (KITTI 0017 at 10 Hz on the
   # quiet 2-core machine: 63 drops instead of 102, docs/benchmarks.md).
   features_threads: "2"
+  # Every node's inputs.max_backlog: complete frames a node may fall behind
+  # and still process in order, the oldest first, before it skips to the
+  # newest (0: always the newest). A backlog takes up a frame that was slower
+  # than the period instead of dropping it, for up to a period of latency
+  # per frame behind (docs/benchmarks.md, "Backlog").
+  max_backlog: "0"
 
 logger:
   # Record the output channels into ${run_dir}/outputs.lcmlog.
@@ -73,8 +88,8 @@ start_order: [features, flow, tracker, learner, player]
 processes:
   features:
     # Executable and arguments; a bare name is looked up in ${bin}, then PATH.
-    command: [odamot-features, --config, "${config}", --lcm-url, "${url}", --prefix, "${prefix}", --delivery, newest, --mode, "${mode}",
-              --set, "runtime.opencv_threads=${features_threads}"]
+    command: [odamot-features, --config, "${config}", --lcm-url, "${url}", --prefix, "${prefix}", --dedicated-channels, "${dedicated_channels}", --delivery, newest, --mode, "${mode}",
+              --set, "runtime.opencv_threads=${features_threads}", --set, "inputs.max_backlog=${max_backlog}"]
     # Its module name on STATUS: started when its heartbeat is seen.
     heartbeat: features
     # The run fails if a required process dies unfinished (and is not restarted).
@@ -89,22 +104,22 @@ processes:
     max_restarts: 3
     restart_backoff_s: 0.5
   flow:
-    command: [odamot-flow, --config, "${config}", --lcm-url, "${url}", --prefix, "${prefix}", --delivery, newest, --mode, "${mode}"]
+    command: [odamot-flow, --config, "${config}", --lcm-url, "${url}", --prefix, "${prefix}", --dedicated-channels, "${dedicated_channels}", --delivery, newest, --mode, "${mode}", --set, "inputs.max_backlog=${max_backlog}"]
     heartbeat: flow
     required: true
     restart: on-failure
     max_restarts: 3
     restart_backoff_s: 0.5
   tracker:
-    command: [odamot-tracker, --config, "${config}", --lcm-url, "${url}", --prefix, "${prefix}", --delivery, newest, --mode, "${mode}", --state-dir, "${run_dir}/state"]
+    command: [odamot-tracker, --config, "${config}", --lcm-url, "${url}", --prefix, "${prefix}", --dedicated-channels, "${dedicated_channels}", --delivery, newest, --mode, "${mode}", --state-dir, "${run_dir}/state", --set, "inputs.max_backlog=${max_backlog}"]
     heartbeat: tracker
     required: true
     restart: on-failure
     max_restarts: 3
     restart_backoff_s: 0.5
   learner:
-    command: [odamot-learner, --config, "${config}", --lcm-url, "${url}", --prefix, "${prefix}", --delivery, newest, --mode, "${mode}", --state-dir, "${run_dir}/state",
-              --set, "recording.model_snapshot_every=${model_snapshot_every}"]
+    command: [odamot-learner, --config, "${config}", --lcm-url, "${url}", --prefix, "${prefix}", --dedicated-channels, "${dedicated_channels}", --delivery, newest, --mode, "${mode}", --state-dir, "${run_dir}/state",
+              --set, "recording.model_snapshot_every=${model_snapshot_every}", --set, "inputs.max_backlog=${max_backlog}"]
     heartbeat: learner
     required: true
     restart: on-failure
@@ -113,7 +128,7 @@ processes:
   player:
     # Starts once the four stages report RUNNING, ends when they report FINISHED.
     command: [odamot-player, --source, "${source}", --mode, realtime, --speed, "${speed}", --max-frames, "${max_frames}", --loop, "${loop}",
-              --url, "${url}", --prefix, "${prefix}", --wait-for, "features,flow,tracker,learner",
+              --url, "${url}", --prefix, "${prefix}", --dedicated-channels, "${dedicated_channels}", --wait-for, "features,flow,tracker,learner",
               --encoding, "${encoding}"]
     # Environment entries NAME=value added to the launcher's.
     env: []

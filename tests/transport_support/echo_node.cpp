@@ -24,6 +24,7 @@ odamot::CommandLineSpec commandLineSpec() {
                             "A test stage: answers each IMAGE(t) with an ACK on CONTROL.");
   s.required("url", "URL", "LCM URL")
       .option("prefix", "P", "channel name prefix")
+      .option("dedicated-channels", "LIST", "channels on a bus of their own, comma-separated")
       .option("name", "N", "the node's name", "echo")
       .option("delivery", "D", "in_order or newest", "in_order")
       .option("drop-ack", "FRAME", "withhold the first ACK of FRAME (a lost message)", "-1")
@@ -48,6 +49,8 @@ int main(int argc, char** argv) {
     }
     transport.url = cl.required("url");
     transport.channel_prefix = cl.get("prefix");
+    transport.dedicated_channels =
+        odamot::transport::TransportParams::channelList(cl.get("dedicated-channels"), "--dedicated-channels");
     name = cl.get("name");
     inputs.delivery = cl.choice("delivery", {"in_order", "newest"}) == "newest" ? odamot::transport::Delivery::kNewest
                                                                                 : odamot::transport::Delivery::kInOrder;

@@ -33,7 +33,7 @@ constexpr char kSequence[] = "udpm";
 // This process's end of the bus: publishes images, collects ACKs and statuses.
 class Bus {
  public:
-  Bus() : node_("test", params()) {
+  explicit Bus(std::vector<std::string> dedicated_channels = {}) : node_("test", params(dedicated_channels)) {
     node_.subscribe<module_status_t>(channels::kStatus, [this](const module_status_t& s) {
       if (s.module == "echo") {
         echo_status_ = s;
@@ -47,8 +47,9 @@ class Bus {
     });
   }
 
-  static TransportParams params() {
+  static TransportParams params(std::vector<std::string> dedicated_channels) {
     TransportParams p;
+    p.dedicated_channels = std::move(dedicated_channels);
     p.url = odamot::testing::uniqueTestUrl();
     p.channel_prefix = odamot::testing::uniqueChannelPrefix();
     p.handle_signals = false;
@@ -57,8 +58,11 @@ class Bus {
   }
 
   std::vector<std::string> echoCommand(std::vector<std::string> extra = {}) const {
-    std::vector<std::string> argv{ODAMOT_ECHO_NODE_EXE, "--url", node_.url(), "--prefix",
-                                  node_.params().channel_prefix};
+    std::string dedicated;
+    for (const std::string& c : node_.params().dedicated_channels) dedicated += (dedicated.empty() ? "" : ",") + c;
+    std::vector<std::string> argv{
+        ODAMOT_ECHO_NODE_EXE,   "--url",  node_.url(), "--prefix", node_.params().channel_prefix,
+        "--dedicated-channels", dedicated};
     argv.insert(argv.end(), extra.begin(), extra.end());
     return argv;
   }
@@ -137,6 +141,53 @@ TEST(TransportUdpm, RealRateImagesAllArrive) {
   std::printf("real rate, 10 Hz, 1.4 MB images over %s: %zu of %d acked\n", bus.node().url().c_str(), bus.acks().size(),
               kFrames);
   EXPECT_EQ(bus.acks().size(), static_cast<std::size_t>(kFrames));
+}
+
+// What a process that subscribes to everything on one URL receives, by channel.
+class Listener {
+ public:
+  explicit Listener(const std::string& url) : lcm_(url) { lcm_.subscribeFunction(".*", &Listener::onMessage, this); }
+  void drain() {
+    while (lcm_.handleTimeout(0) > 0) {
+    }
+  }
+  int count(const std::string& channel) const {
+    const auto it = received_.find(channel);
+    return it == received_.end() ? 0 : it->second;
+  }
+
+ private:
+  static void onMessage(const lcm::ReceiveBuffer*, const std::string& channel, Listener* self) {
+    ++self->received_[channel];
+  }
+  lcm::LCM lcm_;
+  std::map<std::string, int> received_;
+};
+
+TEST(TransportUdpm, ADedicatedChannelReachesItsSubscriberAndNotTheRunsBus) {
+  Bus bus({std::string(channels::kImage)});
+  const TransportParams& params = bus.node().params();
+  Listener run_bus(params.resolvedUrl());
+  Listener image_bus(params.channelUrl(channels::kImage));
+  ChildProcess echo(bus.echoCommand({"--delivery", "newest"}));
+  ASSERT_TRUE(bus.waitForEcho()) << "no heartbeat from the echo node on " << bus.node().url();
+  constexpr int kFrames = 5;
+  for (int t = 0; t < kFrames; ++t) {
+    bus.node().publish(channels::kImage, kittiSizedImage(t));
+    ASSERT_TRUE(bus.waitFor([&] { return bus.acks().count(t) > 0; }, milliseconds(3000))) << "no ACK of frame " << t;
+    run_bus.drain();
+    image_bus.drain();
+  }
+  bus.node().sendEndOfSequence(frameHeader(kFrames - 1));
+  EXPECT_EQ(echo.waitExit(milliseconds(3000)), 0);
+  run_bus.drain();
+  image_bus.drain();
+  const std::string image = bus.node().channel(channels::kImage);
+  EXPECT_EQ(image_bus.count(image), kFrames);
+  EXPECT_EQ(run_bus.count(image), 0) << "the images went out on the run's bus too";
+  EXPECT_GT(run_bus.count(bus.node().channel(channels::kStatus)), 0) << "the heartbeats stay on the run's bus";
+  EXPECT_GT(run_bus.count(bus.node().channel(channels::kControl)), 0) << "the ACKs stay on the run's bus";
+  EXPECT_EQ(image_bus.count(bus.node().channel(channels::kStatus)), 0);
 }
 
 TEST(TransportUdpm, GarbageFromAnotherProcessIsCountedAndTheNodeGoesOn) {

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <map>
 
 #include <gmock/gmock.h>
@@ -100,6 +101,40 @@ TEST(LaunchConfig, CommandLineUrlAndPrefixWin) {
   EXPECT_EQ(c.url, "udpm://239.255.76.67:9999?ttl=0");
   EXPECT_EQ(c.channel_prefix, "x_");
   EXPECT_THAT(c.processes[0].command, ::testing::Contains("x_"));
+}
+
+// The argument after `option` in a command, "" if it has none.
+std::string argumentOf(const std::vector<std::string>& command, const std::string& option) {
+  const auto it = std::find(command.begin(), command.end(), option);
+  return it == command.end() || it + 1 == command.end() ? "" : *(it + 1);
+}
+
+TEST(LaunchConfig, EveryProcessGetsTheDedicatedChannelsButARecordedOneStaysOnTheRunsBus) {
+  const std::string path = std::string(ODAMOT_SOURCE_DIR) + "/config/launch/realtime.yaml";
+  const LaunchConfig shipped = LaunchConfig::load(path, {}, kBuiltins);
+  EXPECT_THAT(shipped.dedicated_channels, ::testing::ElementsAre("IMAGE", "FEATURES", "FLOW"));
+  for (const ProcessSpec& p : shipped.processes) {
+    EXPECT_EQ(argumentOf(p.command, "--dedicated-channels"), "IMAGE,FEATURES,FLOW") << p.name;
+  }
+  LaunchOverrides recording_images;
+  recording_images.logger_channels = std::vector<std::string>{"IMAGE", "TRACKS", "STATUS"};
+  const LaunchConfig recorded = LaunchConfig::load(path, {}, kBuiltins, recording_images);
+  EXPECT_THAT(recorded.dedicated_channels, ::testing::ElementsAre("FEATURES", "FLOW"));
+  EXPECT_THAT(recorded.kept_for_recording, ::testing::ElementsAre("IMAGE"));
+  EXPECT_EQ(argumentOf(recorded.processes.back().command, "--dedicated-channels"), "FEATURES,FLOW");
+  LaunchOverrides one_bus;
+  one_bus.dedicated_channels = std::vector<std::string>{};
+  EXPECT_EQ(argumentOf(LaunchConfig::load(path, {}, kBuiltins, one_bus).processes[0].command, "--dedicated-channels"),
+            "");
+  LaunchOverrides status_alone;
+  status_alone.dedicated_channels = std::vector<std::string>{"STATUS"};
+  EXPECT_THAT([&] { LaunchConfig::load(path, {}, kBuiltins, status_alone); },
+              ThrowsMessage<ConfigError>(HasSubstr("'STATUS' cannot have a bus of its own")));
+  EXPECT_THAT(
+      [&] {
+        LaunchConfig::load(path, {{"dedicated_channels", ""}}, kBuiltins);
+      },
+      ThrowsMessage<ConfigError>(HasSubstr("use --dedicated-channels")));
 }
 
 TEST(LaunchConfig, UnknownVariablesAndKeysAreErrorsNamingThem) {

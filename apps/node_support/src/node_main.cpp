@@ -58,6 +58,10 @@ CommandLineSpec nodeCommandLine(const std::string& name, const std::string& what
       .option("url", "URL", "LCM URL", "", "transport.url, else $LCM_DEFAULT_URL, else the ODAMOT default")
       .alias("lcm-url", "url")
       .option("prefix", "P", "channel name prefix", "", "transport.channel_prefix")
+      .option("dedicated-channels", "LIST",
+              "channels on a bus of their own, comma-separated (e.g. IMAGE,FEATURES,FLOW; \"\" for none): every "
+              "process of the run needs the same list",
+              "", "transport.dedicated_channels")
       .option("delivery", "D",
               "in_order (lockstep, windowed: every frame) or newest (real rate: skip to the newest complete frame)", "",
               "inputs.delivery")
@@ -99,6 +103,10 @@ NodeSetup loadNodeSetup(const CommandLine& options) {
     const std::string yaml = "channel_prefix: '" + options.get("prefix") + "'\n";
     setup.transport.channel_prefix =
         transport::TransportParams::fromConfig(ConfigSection::loadString(yaml, "--prefix")).channel_prefix;
+  }
+  if (options.has("dedicated-channels")) {
+    setup.transport.dedicated_channels =
+        transport::TransportParams::channelList(options.get("dedicated-channels"), "--dedicated-channels");
   }
   if (!delivery.empty()) {
     setup.inputs.delivery = delivery == "newest" ? transport::Delivery::kNewest : transport::Delivery::kInOrder;

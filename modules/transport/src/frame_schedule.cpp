@@ -13,6 +13,7 @@ FrameBufferParams FrameBufferParams::fromConfig(const ConfigSection& section) {
   p.delivery = delivery == "in_order" ? Delivery::kInOrder : Delivery::kNewest;
   section.read("first_frame", p.first_frame, Range<int>{0, 1 << 30});
   section.read("max_pending", p.max_pending, Range<int>{1, 100000});
+  section.read("max_backlog", p.max_backlog, Range<int>{0, 1000});
   section.read("end_timeout_s", p.end_timeout_s, Range<double>{0.0, 3600.0});
   section.finish();
   return p;
@@ -143,17 +144,22 @@ std::optional<FrameHandover> FrameSchedule::takeInOrder() {
 }
 
 std::optional<FrameHandover> FrameSchedule::takeNewest() {
+  auto oldest = pending_.end();
   auto newest = pending_.end();
+  int complete_frames = 0;
   for (auto it = pending_.begin(); it != pending_.end(); ++it) {
     if (complete(it->first, it->second)) {
+      if (complete_frames++ == 0) oldest = it;
       newest = it;
     }
   }
   if (newest == pending_.end() || finished()) {
     return takeInOrder();
   }
-  const std::string superseded = "superseded by frame " + std::to_string(newest->first);
-  for (auto it = pending_.begin(); it != newest;) {
+  // Within the backlog the oldest complete frame goes next (in order); beyond it, the newest.
+  const auto taken = complete_frames - 1 <= params_.max_backlog ? oldest : newest;
+  const std::string superseded = "superseded by frame " + std::to_string(taken->first);
+  for (auto it = pending_.begin(); it != taken;) {
     if (it->first > next_) {
       giveUp(next_, it->first - 1, "no input arrived");
     }
@@ -162,10 +168,10 @@ std::optional<FrameHandover> FrameSchedule::takeNewest() {
     next_ = it->first + 1;
     it = pending_.erase(it);
   }
-  if (newest->first > next_) {
-    giveUp(next_, newest->first - 1, "no input arrived");
+  if (taken->first > next_) {
+    giveUp(next_, taken->first - 1, "no input arrived");
   }
-  return handOver(newest);
+  return handOver(taken);
 }
 
 std::optional<FrameHandover> FrameSchedule::take() {

@@ -63,6 +63,14 @@ Node::Node(std::string name, TransportParams params)
     throw TransportError(name_ + ": cannot open LCM with URL '" + url_ +
                          "' (for udpm: is there a multicast route, e.g. `ip route add 224.0.0.0/4 dev lo`?)");
   }
+  for (const std::string& channel : params_.dedicated_channels) {
+    const std::string url = params_.channelUrl(channel);
+    auto bus = std::make_unique<lcm::LCM>(url);
+    if (!bus->good()) {
+      throw TransportError(name_ + ": cannot open LCM with URL '" + url + "' (the bus of channel " + channel + ")");
+    }
+    dedicated_buses_.push_back({channel, std::move(bus), false});
+  }
   if (params_.handle_signals) {
     installShutdownHandlers();
   }
@@ -73,6 +81,16 @@ Node::Node(std::string name, TransportParams params)
 
 Node::~Node() = default;
 
+lcm::LCM& Node::busFor(std::string_view base, bool subscribing) {
+  for (DedicatedBus& bus : dedicated_buses_) {
+    if (bus.channel == base) {
+      bus.subscribed = bus.subscribed || subscribing;
+      return *bus.lcm;
+    }
+  }
+  return *lcm_;
+}
+
 void Node::subscribeRaw(std::string_view base, int queue_capacity, const char* type_name, RawHandler handler) {
   auto s = std::make_unique<Subscriber>();
   s->node = this;
@@ -80,7 +98,7 @@ void Node::subscribeRaw(std::string_view base, int queue_capacity, const char* t
   s->type_name = type_name;
   s->capacity = queue_capacity > 0 ? queue_capacity : params_.queue_capacity;
   s->handler = std::move(handler);
-  s->subscription = lcm_->subscribe(s->channel, &Subscriber::onMessage, s.get());
+  s->subscription = busFor(base, true).subscribe(s->channel, &Subscriber::onMessage, s.get());
   if (s->subscription == nullptr) {
     throw TransportError(name_ + ": cannot subscribe to '" + s->channel + "'");
   }
@@ -123,9 +141,9 @@ void Node::resumeAfter(const header_t& last_frame, const NodeCounters& counters)
 
 void Node::publishRaw(std::string_view base, const void* data, std::size_t size) {
   const std::string full = channel(base);
-  if (lcm_->publish(full, data, static_cast<unsigned int>(size)) != 0) {
-    throw TransportError(name_ + ": publishing " + std::to_string(size) + " bytes on '" + full + "' via '" + url_ +
-                         "' failed");
+  if (busFor(base, false).publish(full, data, static_cast<unsigned int>(size)) != 0) {
+    throw TransportError(name_ + ": publishing " + std::to_string(size) + " bytes on '" + full + "' via '" +
+                         params_.channelUrl(base) + "' failed");
   }
 }
 
@@ -282,9 +300,15 @@ bool Node::spinOnce(int timeout_ms) {
   const int wait_ms =
       static_cast<int>(timeout_ms < 0 ? until_heartbeat : std::min<int64_t>(timeout_ms, until_heartbeat));
 
-  pollfd fds[2] = {{lcm_->getFileno(), POLLIN, 0}, {shutdownFd(), POLLIN, 0}};
-  const nfds_t count = params_.handle_signals && shutdownFd() >= 0 ? 2 : 1;
-  const int ready = ::poll(fds, count, wait_ms);
+  std::vector<pollfd> fds{{lcm_->getFileno(), POLLIN, 0}};
+  std::vector<lcm::LCM*> polled{lcm_.get()};
+  for (DedicatedBus& bus : dedicated_buses_) {
+    if (!bus.subscribed) continue;
+    fds.push_back({bus.lcm->getFileno(), POLLIN, 0});
+    polled.push_back(bus.lcm.get());
+  }
+  if (params_.handle_signals && shutdownFd() >= 0) fds.push_back({shutdownFd(), POLLIN, 0});
+  const int ready = ::poll(fds.data(), fds.size(), wait_ms);
   if (ready < 0 && errno != EINTR) {
     throw TransportError(name_ + ": poll failed: " + std::strerror(errno));
   }
@@ -292,9 +316,10 @@ bool Node::spinOnce(int timeout_ms) {
     publishStatus();
     return false;
   }
-  if (ready > 0 && (fds[0].revents & POLLIN) != 0) {
+  for (std::size_t b = 0; ready > 0 && b < polled.size(); ++b) {
+    if ((fds[b].revents & POLLIN) == 0) continue;
     for (int handled = 0; handled < kMaxMessagesPerSpin && !stop_; ++handled) {
-      if (lcm_->handleTimeout(0) <= 0) {
+      if (polled[b]->handleTimeout(0) <= 0) {
         break;
       }
     }

@@ -1,6 +1,11 @@
 #include "odamot/transport/transport_params.hpp"
 
+#include <algorithm>
 #include <cstdlib>
+#include <sstream>
+#include <stdexcept>
+
+#include "odamot/transport/channels.hpp"
 
 namespace odamot::transport {
 namespace {
@@ -15,6 +20,16 @@ bool isChannelPrefix(const std::string& s) {
   return true;
 }
 
+void checkDedicable(const std::vector<std::string>& channels, const std::string& where) {
+  for (const std::string& c : channels) {
+    try {
+      dedicatedPortOffset(c);
+    } catch (const std::invalid_argument& e) {
+      throw ConfigError(where + ": " + e.what());
+    }
+  }
+}
+
 }  // namespace
 
 TransportParams TransportParams::fromConfig(const ConfigSection& section) {
@@ -25,7 +40,9 @@ TransportParams TransportParams::fromConfig(const ConfigSection& section) {
   section.read("heartbeat_period_s", p.heartbeat_period_s, Range<double>{0.01, 3600.0});
   section.read("sequence", p.sequence);
   section.read("handle_signals", p.handle_signals);
+  section.read("dedicated_channels", p.dedicated_channels);
   section.finish();
+  checkDedicable(p.dedicated_channels, section.where("dedicated_channels"));
   // LCM subscribes by regular expression: a prefix with '.' or '*' would match
   // other runs' channels.
   if (!isChannelPrefix(p.channel_prefix)) {
@@ -44,6 +61,44 @@ std::string TransportParams::resolvedUrl() const {
     return env;
   }
   return kDefaultLcmUrl;
+}
+
+std::vector<std::string> TransportParams::channelList(const std::string& comma_separated, const std::string& where) {
+  std::vector<std::string> channels;
+  std::stringstream list(comma_separated);
+  for (std::string c; std::getline(list, c, ',');) {
+    if (!c.empty()) channels.push_back(c);
+  }
+  checkDedicable(channels, where);
+  return channels;
+}
+
+std::string TransportParams::channelUrl(std::string_view base) const {
+  const std::string main = resolvedUrl();
+  if (std::find(dedicated_channels.begin(), dedicated_channels.end(), base) == dedicated_channels.end()) return main;
+  return udpmUrlWithPortOffset(main, dedicatedPortOffset(base));
+}
+
+std::string udpmUrlWithPortOffset(const std::string& url, int port_offset) {
+  const std::string scheme = "udpm://";
+  const std::size_t colon = url.find(':', scheme.size());
+  const std::size_t end = url.find('?');
+  const std::string port_text =
+      colon == std::string::npos ? "" : url.substr(colon + 1, end == std::string::npos ? end : end - colon - 1);
+  const bool digits = !port_text.empty() && port_text.size() <= 5 &&
+                      std::all_of(port_text.begin(), port_text.end(), [](char c) { return c >= '0' && c <= '9'; });
+  if (url.compare(0, scheme.size(), scheme) != 0 || !digits) {
+    throw ConfigError(
+        "transport.dedicated_channels: needs a udpm://GROUP:PORT URL to derive the channels' ports from, "
+        "got '" +
+        url + "'");
+  }
+  const int port = std::stoi(port_text) + port_offset;
+  if (port > 65535) {
+    throw ConfigError("transport.dedicated_channels: port " + port_text + " + " + std::to_string(port_offset) +
+                      " is beyond 65535 (URL '" + url + "')");
+  }
+  return url.substr(0, colon + 1) + std::to_string(port) + (end == std::string::npos ? "" : url.substr(end));
 }
 
 }  // namespace odamot::transport

@@ -201,6 +201,57 @@ TEST(FrameBuffer, NewestDeliverySkipsToTheNewestCompleteFrameAndCountsDrops) {
   EXPECT_EQ(buffer.schedule().dropped(), 4);
 }
 
+TEST(FrameBuffer, NewestDeliveryWithABacklogCatchesUpInOrderUntilTooFarBehind) {
+  FrameBufferParams params;
+  params.delivery = Delivery::kNewest;
+  params.max_backlog = 2;
+  FrameBuffer<std::string> buffer(std::array<FrameInput, 1>{{{"IMAGE", 0}}}, params);
+  std::vector<int> taken;
+  const auto takeAll = [&] {
+    while (const auto f = buffer.take()) taken.push_back(f->frame);
+  };
+  // One slow frame: 0 is being processed while 1 and 2 arrive; both are within the backlog.
+  buffer.offer<0>(0, "I0", 0);
+  ASSERT_EQ(buffer.take()->frame, 0);
+  buffer.offer<0>(1, "I1", 0);
+  buffer.offer<0>(2, "I2", 0);
+  ASSERT_EQ(buffer.take()->frame, 1);
+  // Frame 3 came while 1 was processed: 2 and 3 wait, still within the backlog.
+  buffer.offer<0>(3, "I3", 0);
+  takeAll();
+  EXPECT_THAT(taken, ElementsAre(2, 3));
+  EXPECT_EQ(buffer.schedule().dropped(), 0);
+  // Four complete frames wait: three behind the oldest, more than the backlog allows, so the newest goes next.
+  for (int t : {4, 5, 6, 7}) buffer.offer<0>(t, "I" + std::to_string(t), 0);
+  ASSERT_EQ(buffer.take()->frame, 7);
+  EXPECT_EQ(buffer.schedule().dropped(), 3);
+  const std::vector<FrameGap> gaps = buffer.schedule().takeGaps();
+  ASSERT_EQ(gaps.size(), 1u);
+  EXPECT_EQ(gaps[0].first, 4);
+  EXPECT_EQ(gaps[0].last, 6);
+  EXPECT_EQ(gaps[0].reason, "superseded by frame 7");
+}
+
+TEST(FrameBuffer, NewestDeliveryWithABacklogStillGivesUpAnIncompleteFrameBeforeTheOneTaken) {
+  FrameBufferParams params;
+  params.delivery = Delivery::kNewest;
+  params.max_backlog = 1;
+  TrackerBuffer buffer(kTrackerInputs, params);
+  EXPECT_THAT(feed(buffer, {{0, 0}, {1, 0}}), ElementsAre("0:F0|W0|-"));
+  // While frame 0 was processed: the features stage dropped frame 1 (no FEATURES(1) will come), 2 and 3 came.
+  for (const Message& m : std::vector<Message>{{1, 1}, {2, 0}, {0, 2}, {1, 2}, {2, 1}, {0, 3}, {1, 3}, {2, 2}}) {
+    offerMessage(buffer, m);
+  }
+  std::vector<std::string> handed;
+  while (const auto f = buffer.take()) handed.push_back(describe(*f));
+  EXPECT_THAT(handed, ElementsAre("2:F2|W2|M1", "3:F3|W3|M2"));
+  EXPECT_EQ(buffer.schedule().dropped(), 1);
+  const std::vector<FrameGap> gaps = buffer.schedule().takeGaps();
+  ASSERT_EQ(gaps.size(), 1u);
+  EXPECT_EQ(gaps[0].first, 1);
+  EXPECT_EQ(gaps[0].reason, "missing FEATURES");
+}
+
 TEST(FrameBuffer, EndOfSequenceFlushesAndFinishes) {
   TrackerBuffer buffer(kTrackerInputs, {});
   // Frame 2's FLOW never comes; the sequence ends at frame 3.
@@ -287,9 +338,16 @@ TEST(FrameSchedule, ARestartedStageAdoptsTheFirstFrameItGetsAndAgainAnEarlierOne
 
 TEST(FrameBufferParams, ReadsConfigStrictly) {
   const auto p = FrameBufferParams::fromConfig(
-      ConfigSection::loadString("inputs:\n  delivery: newest\n  max_pending: 8\n").section("inputs"));
+      ConfigSection::loadString("inputs:\n  delivery: newest\n  max_pending: 8\n  max_backlog: 2\n").section("inputs"));
   EXPECT_EQ(p.delivery, Delivery::kNewest);
   EXPECT_EQ(p.max_pending, 8);
+  EXPECT_EQ(p.max_backlog, 2);
+  EXPECT_EQ(FrameBufferParams{}.max_backlog, 0);
+  EXPECT_THROW(
+      FrameBufferParams::fromConfig(ConfigSection::loadString("inputs:\n  max_backlog: -1\n").section("inputs")),
+      ConfigError);
+  EXPECT_THROW(FrameBufferParams::fromConfig(ConfigSection::loadString("inputs:\n  backlog: 1\n").section("inputs")),
+               ConfigError);
   EXPECT_EQ(p.first_frame, 0);
   try {
     FrameBufferParams::fromConfig(

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <string>
@@ -256,6 +257,44 @@ TEST(TransportParams, ReadsConfigAndResolvesTheUrl) {
   EXPECT_EQ(q.resolvedUrl(), "udpm://239.255.76.67:7999?ttl=0");
   ::unsetenv("LCM_DEFAULT_URL");
   EXPECT_EQ(q.resolvedUrl(), kDefaultLcmUrl);
+}
+
+TEST(TransportParams, ADedicatedChannelTravelsOnTheSameGroupAtItsOwnPort) {
+  const auto p = TransportParams::fromConfig(
+      ConfigSection::loadString("transport:\n  url: 'udpm://239.255.76.67:7667?ttl=0&recv_buf_size=8388608'\n"
+                                "  dedicated_channels: [IMAGE, FLOW]\n")
+          .section("transport"));
+  EXPECT_EQ(p.channelUrl(channels::kImage), "udpm://239.255.76.67:7668?ttl=0&recv_buf_size=8388608");
+  EXPECT_EQ(p.channelUrl(channels::kFlow), "udpm://239.255.76.67:7670?ttl=0&recv_buf_size=8388608");
+  EXPECT_EQ(p.channelUrl(channels::kFeatures), p.url);
+  EXPECT_EQ(p.channelUrl(channels::kStatus), p.url);
+  EXPECT_EQ(udpmUrlWithPortOffset("udpm://239.255.76.67:7667", 2), "udpm://239.255.76.67:7669");
+  // Every port offset is a distinct one, so no two dedicated channels share a bus.
+  std::vector<int> offsets;
+  for (std::string_view c : {channels::kImage, channels::kFeatures, channels::kFlow, channels::kTracks,
+                             channels::kSamples, channels::kModels, channels::kModelSnapshots}) {
+    offsets.push_back(dedicatedPortOffset(c));
+  }
+  std::sort(offsets.begin(), offsets.end());
+  EXPECT_EQ(std::adjacent_find(offsets.begin(), offsets.end()), offsets.end());
+  EXPECT_GE(offsets.front(), 1);
+
+  try {
+    TransportParams::fromConfig(
+        ConfigSection::loadString("transport:\n  dedicated_channels: [IMAGE, STATUS]\n", "n.yaml")
+            .section("transport"));
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("n.yaml"));
+    EXPECT_THAT(e.what(), HasSubstr("'STATUS' cannot have a bus of its own"));
+  }
+  EXPECT_THROW(TransportParams::channelList("IMAGE,PICTURES", "--dedicated-channels"), ConfigError);
+  EXPECT_THAT(TransportParams::channelList("IMAGE,,FEATURES", "--dedicated-channels"),
+              ::testing::ElementsAre("IMAGE", "FEATURES"));
+  TransportParams memq = memqParams();
+  memq.dedicated_channels = {"IMAGE"};
+  EXPECT_THROW(memq.channelUrl(channels::kImage), ConfigError);
+  EXPECT_THROW(udpmUrlWithPortOffset("udpm://239.255.76.67:65535", 1), ConfigError);
 }
 
 TEST(Node, BadUrlIsAClearError) {

@@ -21,6 +21,13 @@ inline constexpr std::string_view kStatus = "STATUS";    // module_status_t, hea
 inline constexpr std::string_view kControl = "CONTROL";  // control_t, end of sequence and ACKs
 }  // namespace channels
 
+// The port offset of a channel on a bus of its own (TransportParams::dedicated_channels):
+// 1 + its place among IMAGE, FEATURES, FLOW, TRACKS, SAMPLES, MODELS, MODEL_SNAPSHOTS, so
+// that every process derives the same port from the run's URL. STATUS and CONTROL have none:
+// the launcher, lcm-logger and every process need them on the run's own bus. Throws
+// std::invalid_argument for those and for names that are no channel.
+int dedicatedPortOffset(std::string_view base);
+
 // `prefix` + `base`, e.g. "test7_" + "IMAGE".
 std::string prefixedChannel(std::string_view prefix, std::string_view base);
 

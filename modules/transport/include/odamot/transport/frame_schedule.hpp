@@ -24,7 +24,8 @@ enum class Delivery {
   // Every frame, in frame order: lockstep and windowed runs.
   kInOrder,
   // Real rate: a stage that fell behind takes the newest complete frame and
-  // drops the older ones, counting them.
+  // drops the older ones, counting them; up to FrameBufferParams::max_backlog
+  // complete frames behind it still takes them in order.
   kNewest,
 };
 
@@ -39,6 +40,12 @@ struct FrameBufferParams {
   // the waiting frame is given up and reported as a gap. Must exceed the
   // player's window, or in-order runs would give up frames that are on the way.
   int max_pending = 64;
+  // Real rate (newest) only: complete frames that may wait behind the one
+  // taken. While at most this many wait, the stage takes the oldest first
+  // (a frame that took longer than the period is caught up on, not dropped);
+  // beyond it, it skips to the newest and drops the others. 0: always the
+  // newest. Each frame of backlog adds up to a frame period of latency.
+  int max_backlog = 0;
   // Seconds a node waits at the end of the sequence for the last frames'
   // inputs before it gives them up and finishes.
   double end_timeout_s = 10.0;

@@ -46,9 +46,9 @@ struct SubscribeOptions {
   int queue_capacity = 0;
 };
 
-// The base of every ODAMOT process: one LCM connection with typed subscribe
-// and publish, a status heartbeat on STATUS (1 Hz and on every error), the
-// CONTROL protocol (end of sequence, ACK) and a clean stop on SIGINT/SIGTERM.
+// The base of every ODAMOT process: an LCM connection (and one per dedicated
+// channel, TransportParams::dedicated_channels) with typed subscribe and publish, a status heartbeat on STATUS (1 Hz
+// and on every error), the CONTROL protocol (end of sequence, ACK) and a clean stop on SIGINT/SIGTERM.
 //
 // Every received message is decoded here, not by LCM's typed handler, then
 // validated (transport::validate for its type, or the subscriber's own
@@ -144,10 +144,21 @@ class Node {
   int run();
   bool stopping() const;
 
+  // The run's own bus (STATUS, CONTROL and the channels not dedicated).
   lcm::LCM& lcm() { return *lcm_; }
 
  private:
   struct Subscriber;
+  // A dedicated channel's bus. Only a bus with a subscription is polled:
+  // LCM's udpm joins the group on the first subscribe or fileno request, and
+  // a bus this node only publishes on must not receive anything.
+  struct DedicatedBus {
+    std::string channel;
+    std::unique_ptr<lcm::LCM> lcm;
+    bool subscribed = false;
+  };
+  // The bus channel `base` travels on; marks it subscribed when `subscribing`.
+  lcm::LCM& busFor(std::string_view base, bool subscribing);
   using RawHandler = std::function<void(const void* data, std::size_t size)>;
 
   void subscribeRaw(std::string_view base, int queue_capacity, const char* type_name, RawHandler handler);
@@ -163,6 +174,7 @@ class Node {
   TransportParams params_;
   std::string url_;
   std::unique_ptr<lcm::LCM> lcm_;
+  std::vector<DedicatedBus> dedicated_buses_;
   std::vector<std::unique_ptr<Subscriber>> subscribers_;
   bool control_subscribed_ = false;
   std::vector<std::function<void(const header_t&)>> end_handlers_;

@@ -1,6 +1,8 @@
 #pragma once
 
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include "odamot/common/config.hpp"
 
@@ -29,11 +31,31 @@ struct TransportParams {
   std::string sequence;
   // Install SIGINT/SIGTERM handlers that make the node's loop return.
   bool handle_signals = true;
+  // Channels (without the prefix, e.g. [IMAGE, FEATURES, FLOW]) that travel on
+  // a bus of their own: the URL's group at its port + dedicatedPortOffset().
+  // udpm hands every datagram of a group and port to every process listening
+  // there, and LCM reassembles a fragmented message before it looks for a
+  // subscriber (a 1.4 MB image is about 1000 datagrams), so on the shared bus
+  // every process pays for every image. On its own bus only its subscribers
+  // receive it. Every process of a run needs the same list (the launch
+  // profiles pass theirs, `dedicated_channels`); udpm URLs with a port only.
+  std::vector<std::string> dedicated_channels;
 
   static TransportParams fromConfig(const ConfigSection& section);
+  // "IMAGE,FEATURES" (a command line's list) as dedicated_channels, checked;
+  // `where` names the option in the error.
+  static std::vector<std::string> channelList(const std::string& comma_separated, const std::string& where);
 
   // The URL a node connects to (see `url`).
   std::string resolvedUrl() const;
+  // The URL channel `base` travels on: resolvedUrl(), or for a dedicated
+  // channel the same group and options at its own port. Throws ConfigError
+  // when a dedicated channel's URL is not udpm://GROUP:PORT.
+  std::string channelUrl(std::string_view base) const;
 };
+
+// `url` (udpm://GROUP:PORT[?options]) with its port moved by `port_offset`.
+// Throws ConfigError for another URL or a port beyond 65535.
+std::string udpmUrlWithPortOffset(const std::string& url, int port_offset);
 
 }  // namespace odamot::transport
