@@ -115,6 +115,16 @@ LaunchConfig LaunchConfig::load(const std::string& path, const std::map<std::str
     s.read("restart", p.restart, {"never", "on-failure"});
     s.read("max_restarts", p.max_restarts, Range<int>{0, 1000});
     s.read("restart_backoff_s", p.restart_backoff_s, Range<double>{0.0, 600.0});
+    std::string nice = "0";
+    s.read("nice", nice);
+    nice = expandVariables(nice, variables, s.where("nice"));
+    try {
+      std::size_t used = 0;
+      p.nice = std::stoi(nice, &used);
+      if (used != nice.size() || p.nice < -20 || p.nice > 19) throw std::invalid_argument(nice);
+    } catch (const std::logic_error&) {
+      throw ConfigError(s.where("nice") + ": expected an integer in -20..19, got '" + nice + "'");
+    }
     s.finish();
     p.role = p.heartbeat.empty() ? ProcessRole::kTool : ProcessRole::kNode;
     if (p.command.empty()) throw ConfigError(s.where("command") + ": empty command");

@@ -52,6 +52,10 @@ struct ProcessSpec {
   int max_restarts = 3;
   // Seconds before the first restart, doubled for each further one.
   double restart_backoff_s = 0.5;
+  // Added to the process's nice value (-20..19; a ${variable} may give it):
+  // when the cores are full, a process of higher nice yields them to the
+  // others. Raising it needs no privilege, lowering it does (CAP_SYS_NICE).
+  int nice = 0;
 };
 
 struct LoggerSpec {

@@ -22,6 +22,7 @@ void ManagedProcess::start(std::vector<std::string> argv) {
   // Its own process group: a Ctrl-C reaches the launcher only, which stops
   // the processes in order; signals to the group reach a process's children.
   options.own_process_group = true;
+  options.nice = spec_.nice;
   try {
     child_ = std::make_unique<process::ChildProcess>(std::move(argv), options);
   } catch (const std::exception& e) {

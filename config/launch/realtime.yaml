@@ -30,7 +30,7 @@ grace_period_s: 5
 
 variables:
   # The variables of this profile.
-  names: [config, mode, source, max_frames, speed, loop, encoding, model_snapshot_every, features_threads, max_backlog]
+  names: [config, mode, source, max_frames, speed, loop, encoding, model_snapshot_every, features_threads, max_backlog, features_nice]
   # The pipeline profile every node reads.
   config: ${root}/config/fast.yaml
   # Tracker variant odamot, cit, cft or sort; "": the profile's own `mode`.
@@ -64,6 +64,10 @@ variables:
   # than the period instead of dropping it, for up to a period of latency
   # per frame behind (docs/benchmarks.md, "Backlog").
   max_backlog: "0"
+  # The features process's nice value (processes.features.nice): above 0 it
+  # yields the cores to the short stages (flow, tracker, learner, player)
+  # when they are full, so that they run as soon as their inputs are there.
+  features_nice: "0"
 
 logger:
   # Record the output channels into ${run_dir}/outputs.lcmlog.
@@ -103,6 +107,8 @@ processes:
     restart: on-failure
     max_restarts: 3
     restart_backoff_s: 0.5
+    # Added to its nice value (-20..19; below 0 needs CAP_SYS_NICE).
+    nice: "${features_nice}"
   flow:
     command: [odamot-flow, --config, "${config}", --lcm-url, "${url}", --prefix, "${prefix}", --dedicated-channels, "${dedicated_channels}", --delivery, newest, --mode, "${mode}", --set, "inputs.max_backlog=${max_backlog}"]
     heartbeat: flow

@@ -137,6 +137,20 @@ TEST(LaunchConfig, EveryProcessGetsTheDedicatedChannelsButARecordedOneStaysOnThe
       ThrowsMessage<ConfigError>(HasSubstr("use --dedicated-channels")));
 }
 
+TEST(LaunchConfig, ANiceValueMayComeFromAVariableAndIsChecked) {
+  const std::string path = std::string(ODAMOT_SOURCE_DIR) + "/config/launch/realtime.yaml";
+  EXPECT_EQ(LaunchConfig::load(path, {{"features_nice", "4"}}, kBuiltins).processes.front().nice, 4);
+  EXPECT_EQ(LaunchConfig::load(path, {{"features_nice", "4"}}, kBuiltins).processes[1].nice, 0);
+  for (const char* bad : {"high", "4x", "20"}) {
+    EXPECT_THAT(
+        [&] {
+          LaunchConfig::load(path, {{"features_nice", bad}}, kBuiltins);
+        },
+        ThrowsMessage<ConfigError>(HasSubstr("processes.features.nice': expected an integer in -20..19")))
+        << bad;
+  }
+}
+
 TEST(LaunchConfig, UnknownVariablesAndKeysAreErrorsNamingThem) {
   const std::string bad_var =
       writeFile("bad_var.yaml", "start_order: [a]\nprocesses:\n  a:\n    command: [x, '${nope}']\n");

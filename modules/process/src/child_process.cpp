@@ -106,7 +106,11 @@ ChildProcess::ChildProcess(std::vector<std::string> argv, SpawnOptions options)
       ::dup2(out->write, STDOUT_FILENO);
       ::dup2(err->write, STDERR_FILENO);
     }
-    ::execve(args[0], args.data(), envp.data());
+    errno = 0;
+    const int niceness = ::getpriority(PRIO_PROCESS, 0);
+    if (options.nice == 0 || (errno == 0 && ::setpriority(PRIO_PROCESS, 0, niceness + options.nice) == 0)) {
+      ::execve(args[0], args.data(), envp.data());
+    }
     const int error = errno;
     [[maybe_unused]] const ssize_t written = ::write(exec_error.write, &error, sizeof error);
     ::_exit(127);
@@ -120,7 +124,9 @@ ChildProcess::ChildProcess(std::vector<std::string> argv, SpawnOptions options)
   if (got == static_cast<ssize_t>(sizeof error)) {
     int status = 0;
     ::waitpid(pid_, &status, 0);
-    throw std::runtime_error("cannot start " + argv_[0] + ": " + std::strerror(error));
+    throw std::runtime_error("cannot start " + argv_[0] +
+                             (options.nice != 0 ? " at nice " + std::to_string(options.nice) : std::string()) + ": " +
+                             std::strerror(error));
   }
   if (options.capture_output) {
     out->closeWrite();

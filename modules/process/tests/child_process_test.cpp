@@ -2,8 +2,10 @@
 // environment, process groups, the kill-on-destruction guarantee, and the
 // end of a child whose parent is killed.
 #include <signal.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <fstream>
@@ -114,6 +116,19 @@ TEST(ChildProcess, AddsItsEnvironmentToOurs) {
   options.env = {"ODAMOT_PROCESS_TEST_ADDED=added"};
   ChildProcess child(shell("echo $ODAMOT_PROCESS_TEST_INHERITED $ODAMOT_PROCESS_TEST_ADDED"), options);
   EXPECT_EQ(readAll(child, child.output()), std::vector<std::string>{"inherited added"});
+}
+
+TEST(ChildProcess, StartsAtTheNiceValueAskedFor) {
+  SpawnOptions options;
+  options.capture_output = true;
+  options.nice = 3;
+  // nice(1) without arguments prints the niceness it runs at.
+  ChildProcess child({"/usr/bin/nice"}, options);
+  errno = 0;
+  const int ours = ::getpriority(PRIO_PROCESS, 0);
+  ASSERT_EQ(errno, 0);
+  EXPECT_EQ(readAll(child, child.output()), std::vector<std::string>{std::to_string(std::min(ours + 3, 19))});
+  EXPECT_EQ(child.waitExit(seconds(10)), 0);
 }
 
 TEST(ChildProcess, OwnGroupSignalsReachItsChildren) {

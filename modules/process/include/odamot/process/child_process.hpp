@@ -52,6 +52,9 @@ struct SpawnOptions {
   // manager by default: a killed odamot-launch (or test) leaves no node
   // running with nobody to stop it. The child's own children are not covered.
   int parent_death_signal = SIGKILL;
+  // Added to the child's nice value before exec (0: unchanged). A child that
+  // may not take it (below 0 without CAP_SYS_NICE) is not started.
+  int nice = 0;
 };
 
 // A running child process (fork and exec). It is never waited for behind the
