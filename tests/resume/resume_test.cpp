@@ -67,6 +67,10 @@ KilledRun lockstepKilling(const std::string& name, const std::string& launch_pro
   params.url = uniqueTestUrl();
   params.channel_prefix = out.run.prefix;
   params.handle_signals = false;
+  // The run's large channels on their own buses, as the shipped profiles put them; this
+  // watcher listens where the nodes publish.
+  const std::string dedicated = "IMAGE,FEATURES,FLOW";
+  params.dedicated_channels = transport::TransportParams::channelList(dedicated, "dedicated");
   transport::Node bus("resume-test", params);
   std::map<std::string, int> last_frame;
   auto track = [&](const std::string& module, const header_t& header) {
@@ -83,9 +87,9 @@ KilledRun lockstepKilling(const std::string& name, const std::string& launch_pro
     return it == last_frame.end() ? -1 : it->second;
   };
   process::ChildProcess launcher({binPath("odamot-launch"), launch_profile, "--logs", scratchDir().string(), "--run-id",
-                                  name, "--url", uniqueTestUrl(), "--prefix", out.run.prefix, "--no-status", "--set",
-                                  "config=" + profile, "--set", "source=" + source, "--set",
-                                  "max_frames=" + std::to_string(frames)});
+                                  name, "--url", uniqueTestUrl(), "--prefix", out.run.prefix, "--dedicated-channels",
+                                  dedicated, "--no-status", "--set", "config=" + profile, "--set", "source=" + source,
+                                  "--set", "max_frames=" + std::to_string(frames)});
   for (const Kill& kill : schedule) {
     const auto deadline = std::chrono::steady_clock::now() + seconds(120);
     while (finished(kill.watched) < kill.after && std::chrono::steady_clock::now() < deadline && launcher.running()) {
