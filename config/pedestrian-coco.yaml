@@ -102,6 +102,16 @@ tracker:
     # Lost when the category model's P at the estimate falls below 0.5, as
     # when the own model's does.
     lost_category_threshold: 0.5
+    # A proposal is a detection (new targets, support, re-finding) only if
+    # YOLO's own score sigmoid(objectness) * sigmoid(class logit) is also
+    # >= 0.6, the SORT-style baseline's operating point above (not tuned for
+    # ODAMOT). The fitted linear P over-scores boxes YOLO itself doubts: most
+    # of TUD-Campus's false tracks were people behind a window, YOLO 0.47, P
+    # 0.7 (docs/results.md).
+    generic_detection_threshold: 0.6
+    # Lost after more than T = 3 frames in a row (paper §4.3's T) without a
+    # supporting detection, even if its own model still accepts its box.
+    max_unsupported_frames: 3
 
 learner:
   # Eq. (3) with the pre-trained heads counted as 10 instance models, so that

@@ -185,7 +185,8 @@ TrackFrame TrackerStage::process(const FeatureFrame& features, const FlowFrame& 
                                    features.image_height,
                                    boxes,
                                    flow.previous_frame >= 0 ? &flow.field : nullptr,
-                                   components};
+                                   components,
+                                   features.proposalScores()};
   tracking::FrameOutput result = tracker_.update(input, scorer);
   out.tracks = std::move(result.tracks);
   out.samples = std::move(result.samples);

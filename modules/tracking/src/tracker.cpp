@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "odamot/common/assignment.hpp"
 #include "odamot/common/random.hpp"
@@ -19,6 +21,21 @@ bool inReacquireWindow(const Box& candidate, const Box& last, const TrackerParam
   const double scale = candidate.h / last.h;
   return centreDistance(candidate, last) <= p.reacquire_radius * std::max(last.w, last.h) &&
          scale > p.reacquire_min_scale && scale < p.reacquire_max_scale;
+}
+
+// The category scores of the proposals, with those the generic detector's own
+// score rejects (below generic_detection_threshold) set to 0: no detection.
+std::vector<CategoryScore> scoresAsDetections(std::vector<CategoryScore> scores, const FrameInput& in,
+                                              const TrackerParams& p) {
+  if (p.generic_detection_threshold <= 0 || in.proposal_generic_scores.empty()) return scores;
+  if (in.proposal_generic_scores.size() != scores.size()) {
+    throw std::invalid_argument("Tracker: " + std::to_string(in.proposal_generic_scores.size()) +
+                                " generic scores for " + std::to_string(scores.size()) + " proposals");
+  }
+  for (std::size_t j = 0; j < scores.size(); ++j) {
+    if (in.proposal_generic_scores[j] < p.generic_detection_threshold) scores[j].probability = 0;
+  }
+  return scores;
 }
 
 void saveBox(CheckpointWriter& out, const Box& b) {
@@ -51,6 +68,7 @@ TrackerParams TrackerParams::fromConfig(const ConfigSection& s) {
   s.read("reacquire_min_scale", p.reacquire_min_scale, Range<double>{0.0, 1.0});
   s.read("reacquire_max_scale", p.reacquire_max_scale, Range<double>{1.0, 100.0});
   s.read("max_lost_frames", p.max_lost_frames, Range<int>{0, 1000});
+  s.read("max_unsupported_frames", p.max_unsupported_frames, Range<int>{-1, 1000});
   s.read("merge_iou", p.merge_iou, Range<double>{0.0, 1.0});
   s.read("merge_frames", p.merge_frames, Range<int>{0, 1000});
   s.read("negatives_near", p.negatives_near, Range<int>{0, 10000});
@@ -66,6 +84,7 @@ TrackerParams TrackerParams::fromConfig(const ConfigSection& s) {
   s.read("support_threshold", p.support_threshold, Range<double>{0.0, 1.0});
   s.read("support_iou", p.support_iou, Range<double>{0.0, 1.0});
   s.read("support_box_weight", p.support_box_weight, Range<double>{0.0, 1.0});
+  s.read("generic_detection_threshold", p.generic_detection_threshold, Range<double>{0.0, 1.0});
   s.read("seed", p.seed, Range<int>{0, 2147483647});
   s.finish();
   return p;
@@ -79,9 +98,22 @@ struct Tracker::Target {
   Box box;
   double score = 0;
   int lost_frames = 0;
+  // Tracked frames in a row without a detection (TrackerParams::max_unsupported_frames).
+  int unsupported_frames = 0;
   bool is_new = true;
   // Of this frame only: matched to a detection, or re-found on one.
   bool supported = false;
+
+  // Re-found on `at` (paper §4.3): tracked again, its particles scattered
+  // around the new box as at a target's start (§4.2).
+  void refind(const Box& at, double new_score, int frame) {
+    box = at;
+    filter.reset(box, frame);
+    state = TrackState::kTracked;
+    score = new_score;
+    lost_frames = 0;
+    unsupported_frames = 0;
+  }
 };
 
 Tracker::Tracker(TrackerParams params) : params_(std::move(params)) {}
@@ -99,12 +131,13 @@ FrameOutput Tracker::update(const FrameInput& in, const AppearanceScorer& scorer
   }
   const std::vector<CategoryScore> proposal_scores = scorer.scoreCategory(in.proposals, in.proposal_components);
   moveTargets(in, scorer, proposal_scores);
+  const std::vector<CategoryScore> detection_scores = scoresAsDetections(proposal_scores, in, params_);
   if (params_.support_iou > 0) {
-    reacquireOnDetections(scorer, supportWithDetections(in, proposal_scores), in.frame);
+    reacquireOnDetections(scorer, supportWithDetections(in, detection_scores), in.frame);
   } else {
     reacquireLost(in, scorer);
   }
-  detectNewTargets(in, proposal_scores);
+  detectNewTargets(in, detection_scores);
   mergeOverlapping();
   verifyWithOwnModels(scorer);
   FrameOutput out;
@@ -113,10 +146,6 @@ FrameOutput Tracker::update(const FrameInput& in, const AppearanceScorer& scorer
   return out;
 }
 
-// One Sequential Importance Sampling step per tracked target (paper §4.2):
-// predict with the flow, weigh by the observation likelihood, estimate, and
-// resample when degenerate. The step is split into these calls so that the
-// particles of every target are scored in one batch between predict and weigh.
 double boxAgreement(const Box& box, const std::vector<Box>& proposals, const std::vector<double>& probabilities,
                     double floor) {
   double best = floor;
@@ -126,6 +155,10 @@ double boxAgreement(const Box& box, const std::vector<Box>& proposals, const std
   return best;
 }
 
+// One Sequential Importance Sampling step per tracked target (paper §4.2):
+// predict with the flow, weigh by the observation likelihood, estimate, and
+// resample when degenerate. The step is split into these calls so that the
+// particles of every target are scored in one batch between predict and weigh.
 void Tracker::moveTargets(const FrameInput& in, const AppearanceScorer& scorer,
                           const std::vector<CategoryScore>& proposal_scores) {
   // Only proposals above the floor can raise a particle's box term.
@@ -229,11 +262,7 @@ void Tracker::reacquireOnDetections(const AppearanceScorer& scorer, const std::v
     }
     for (const auto& [k, j] : matchWithGate(cost, 1.0 - params_.reacquire_threshold)) {
       Target& t = *lost[k];
-      t.box = detections[j].box;
-      t.filter.reset(t.box, frame);
-      t.state = TrackState::kTracked;
-      t.score = observationLikelihood(scores[k].target[j], scores[k].category[j]);
-      t.lost_frames = 0;
+      t.refind(detections[j].box, observationLikelihood(scores[k].target[j], scores[k].category[j]), frame);
       t.supported = true;
       refound[k] = 1;
     }
@@ -267,11 +296,8 @@ void Tracker::reacquireLost(const FrameInput& in, const AppearanceScorer& scorer
       }
     }
     if (best >= 0) {
-      t.box = requests[k].boxes[best];
-      t.filter.reset(t.box, in.frame);
-      t.state = TrackState::kTracked;
-      t.score = observationLikelihood(scores[k].target[best], scores[k].category[best]);
-      t.lost_frames = 0;
+      t.refind(requests[k].boxes[best], observationLikelihood(scores[k].target[best], scores[k].category[best]),
+               in.frame);
     } else if (++t.lost_frames > params_.max_lost_frames) {
       t.state = TrackState::kEnded;
     }
@@ -290,7 +316,7 @@ void Tracker::detectNewTargets(const FrameInput& in, const std::vector<CategoryS
     auto t = std::unique_ptr<Target>(
         new Target{id, d.component,
                    ParticleFilter(params_.particle_filter, box, static_cast<uint64_t>(params_.seed), id, in.frame),
-                   TrackState::kTracked, box, d.score, 0, true});
+                   TrackState::kTracked, box, d.score, 0, 0, true});
     targets_.push_back(std::move(t));
   }
 }
@@ -330,7 +356,11 @@ void Tracker::verifyWithOwnModels(const AppearanceScorer& scorer) {
     Target& t = *checked[k];
     const double own = scores[k].target[0];
     t.score = observationLikelihood(own, scores[k].category[0]);
-    const bool rejected = own < params_.lost_threshold || scores[k].category[0] < params_.lost_category_threshold;
+    t.unsupported_frames = t.supported ? 0 : t.unsupported_frames + 1;
+    const bool unconfirmed =
+        params_.max_unsupported_frames >= 0 && t.unsupported_frames > params_.max_unsupported_frames;
+    const bool rejected =
+        own < params_.lost_threshold || scores[k].category[0] < params_.lost_category_threshold || unconfirmed;
     // The detector's word outweighs the models' in a frame it finds the
     // target (only detection support marks a tracked target supported).
     if (rejected && !t.supported) {
@@ -444,6 +474,7 @@ void Tracker::saveState(CheckpointWriter& out) const {
     saveBox(out, t->box);
     out.f64(t->score);
     out.i32(t->lost_frames);
+    out.i32(t->unsupported_frames);
     out.u8(t->is_new ? 1 : 0);
     t->filter.saveState(out);
   }
@@ -470,10 +501,12 @@ void Tracker::restoreState(CheckpointReader& in) {
     const Box box = restoreBox(in, "target box");
     const double score = in.f64("target score");
     const int lost_frames = in.i32("target lost frames", 0, 1 << 30);
+    const int unsupported_frames = in.i32("target unsupported frames", 0, 1 << 30);
     const bool is_new = in.u8("target is new") != 0;
     ParticleFilter filter = ParticleFilter::restoreState(params_.particle_filter, in);
-    targets.push_back(std::unique_ptr<Target>(
-        new Target{id, component, std::move(filter), static_cast<TrackState>(state), box, score, lost_frames, is_new}));
+    targets.push_back(
+        std::unique_ptr<Target>(new Target{id, component, std::move(filter), static_cast<TrackState>(state), box, score,
+                                           lost_frames, unsupported_frames, is_new}));
   }
   next_id_ = next_id;
   overlap_frames_ = std::move(overlaps);

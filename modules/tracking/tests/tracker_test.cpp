@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <set>
 
 #include <gmock/gmock.h>
@@ -98,7 +99,7 @@ ScriptRun runScript(TrackerParams params, std::vector<Box> objects, int frames, 
     for (std::size_t i = 0; i < objects.size(); ++i) {
       if (!hidden(f, static_cast<int>(i))) scorer.visible.push_back(objects[i]);
     }
-    FrameInput in{f, 640, 240, proposalsFor(scorer.visible, f), f > 0 ? &flow : nullptr, {}};
+    FrameInput in{f, 640, 240, proposalsFor(scorer.visible, f), f > 0 ? &flow : nullptr, {}, {}};
     run.frames.push_back(tracker.update(in, scorer));
     if (f == restart_after) {
       CheckpointWriter saved;
@@ -158,7 +159,7 @@ TEST(Tracker, ARestoredStateSavesToTheSameBytesAndABadOneIsACheckpointError) {
   scorer.visible = {{100, 40, 40, 80}, {300, 60, 50, 100}};
   const auto flow = uniformFlow(0, 0);
   for (int f = 0; f < 3; ++f)
-    tracker.update({f, 640, 240, proposalsFor(scorer.visible, f), f ? &flow : nullptr, {}}, scorer);
+    tracker.update({f, 640, 240, proposalsFor(scorer.visible, f), f ? &flow : nullptr, {}, {}}, scorer);
   CheckpointWriter saved;
   tracker.saveState(saved);
   Tracker restored(TrackerParams{});
@@ -236,7 +237,7 @@ TEST(Tracker, MergesTracksThatOverlapForMoreThanTFrames) {
     // Two detections of one object in frame 0 only.
     std::vector<Box> proposals;
     if (f == 0) proposals = {{100, 40, 40, 80}, {104, 40, 40, 80}};
-    FrameInput in{f, 640, 240, proposals, f > 0 ? &flow : nullptr, {}};
+    FrameInput in{f, 640, 240, proposals, f > 0 ? &flow : nullptr, {}, {}};
     const FrameOutput out = tracker.update(in, scorer);
     tracked_count.push_back(static_cast<int>(std::count_if(
         out.tracks.begin(), out.tracks.end(), [](const auto& t) { return t.state == TrackState::kTracked; })));
@@ -318,7 +319,7 @@ TEST(Tracker, HardNegativesAreTheCategoryModelsBestWindowsAwayFromTargets) {
   scorer.visible = {{100, 60, 40, 80}};
   std::vector<Box> proposals = scorer.visible;
   for (int k = 0; k < 10; ++k) proposals.push_back({200.0 + 30 * k, 100, 30, 60});
-  const FrameOutput out = tracker.update({0, 640, 240, proposals, nullptr, {}}, scorer);
+  const FrameOutput out = tracker.update({0, 640, 240, proposals, nullptr, {}, {}}, scorer);
   ASSERT_EQ(out.samples.size(), 1u);
   EXPECT_EQ(out.samples[0].negatives, (std::vector<Box>{proposals[10], proposals[9], proposals[8]}));
 }
@@ -350,7 +351,7 @@ TEST(Tracker, DetectionSupportTakesTheDetectorsBox) {
     for (int f = 0; f < 8; ++f) {
       object.x = 20 + 6 * f;
       scorer.visible = {object};
-      FrameInput in{f, 640, 240, proposalsFor(scorer.visible, f), f > 0 ? &still : nullptr, {}};
+      FrameInput in{f, 640, 240, proposalsFor(scorer.visible, f), f > 0 ? &still : nullptr, {}, {}};
       const FrameOutput out = tracker.update(in, scorer);
       EXPECT_EQ(out.tracks.size(), 1u) << "frame " << f;
       if (!out.tracks.empty()) tracked = out.tracks[0].box;
@@ -374,11 +375,11 @@ TEST(Tracker, SupportBoxWeightBlendsTheDetectionWithTheEstimate) {
     OverlapScorer scorer;
     const auto still = uniformFlow(0, 0);
     scorer.visible = {{100, 40, 40, 80}};
-    tracker.update({0, 640, 240, scorer.visible, nullptr, {}}, scorer);
+    tracker.update({0, 640, 240, scorer.visible, nullptr, {}, {}}, scorer);
     scorer.visible = {{108, 40, 40, 80}};
     // The particles all sit on the old box (no noise, no flow): so does
     // their estimate.
-    const FrameOutput out = tracker.update({1, 640, 240, scorer.visible, &still, {}}, scorer);
+    const FrameOutput out = tracker.update({1, 640, 240, scorer.visible, &still, {}, {}}, scorer);
     return out.tracks.at(0).box.x;
   };
   EXPECT_NEAR(supportedX(1.0), 108, 1e-9);
@@ -411,7 +412,7 @@ TEST(Tracker, ASupportedTargetIsNotLostInThatFrame) {
       if (f > 0) object.x += 4;
       scorer.visible = {object};
       const FrameOutput out =
-          tracker.update({f, 640, 240, proposalsFor(scorer.visible, f), f ? &flow : nullptr, {}}, scorer);
+          tracker.update({f, 640, 240, proposalsFor(scorer.visible, f), f ? &flow : nullptr, {}, {}}, scorer);
       state = out.tracks.at(0).state;
     }
     return state;
@@ -437,7 +438,7 @@ TEST(Tracker, ADetectionReFindsOneLostTargetAndStartsNoNewOne) {
     if (f < 3) scorer.visible = {a, b};
     if (f == 3) scorer.visible = {};
     if (f >= 4) scorer.visible = {{115, 40, 40, 80}};
-    const FrameOutput out = tracker.update({f, 640, 240, scorer.visible, f ? &still : nullptr, {}}, scorer);
+    const FrameOutput out = tracker.update({f, 640, 240, scorer.visible, f ? &still : nullptr, {}, {}}, scorer);
     std::set<int> tracked;
     for (const auto& t : out.tracks) {
       if (t.state == TrackState::kTracked) tracked.insert(t.id);
@@ -451,6 +452,77 @@ TEST(Tracker, ADetectionReFindsOneLostTargetAndStartsNoNewOne) {
       EXPECT_LE(*tracked.begin(), 2) << "frame " << f;
     }
   }
+}
+
+// A proposal counts as a detection only when the generic detector's own
+// score reaches generic_detection_threshold too: below it, it starts no
+// target, whatever the category model says.
+TEST(Tracker, AProposalTheGenericDetectorRejectsStartsNoTarget) {
+  auto targetsStarted = [](double generic_threshold, double generic_score) {
+    TrackerParams params;
+    params.support_iou = 0.3;
+    params.generic_detection_threshold = generic_threshold;
+    Tracker tracker(params);
+    OverlapScorer scorer;
+    scorer.visible = {{100, 40, 40, 80}};
+    const std::vector<Box> proposals = proposalsFor(scorer.visible, 0);
+    const FrameOutput out = tracker.update(
+        {0, 640, 240, proposals, nullptr, {}, std::vector<double>(proposals.size(), generic_score)}, scorer);
+    return out.tracks.size();
+  };
+  EXPECT_EQ(targetsStarted(0.0, 0.5), 1u);
+  EXPECT_EQ(targetsStarted(0.6, 0.5), 0u);
+  EXPECT_EQ(targetsStarted(0.6, 0.7), 1u);
+}
+
+// The detector finds the object in frames 0-1 and never again; its own and
+// the category model go on accepting it where it is.
+class DetectorSilentAfterFrame1 : public OverlapScorer {
+ public:
+  int frame = 0;
+  std::vector<CategoryScore> scoreCategory(const std::vector<Box>& boxes,
+                                           const std::vector<int>& components) const override {
+    std::vector<CategoryScore> out = OverlapScorer::scoreCategory(boxes, components);
+    if (frame > 1) {
+      for (auto& s : out) s.probability = 0;
+    }
+    return out;
+  }
+};
+
+// With max_unsupported_frames N, a target no detection supports is lost in
+// the (N+1)-th such frame in a row, also after a restart from its checkpoint;
+// negative: it goes on with its own model.
+TEST(Tracker, ATargetNoDetectionSupportsForMoreThanNFramesIsLost) {
+  auto firstLostFrame = [](int max_unsupported_frames, int restart_after) {
+    TrackerParams params;
+    params.support_iou = 0.3;
+    params.max_unsupported_frames = max_unsupported_frames;
+    auto tracker = std::make_unique<Tracker>(params);
+    DetectorSilentAfterFrame1 scorer;
+    const auto flow = uniformFlow(4, 0);
+    Box object{20, 40, 40, 80};
+    for (int f = 0; f < 10; ++f) {
+      if (f > 0) object.x += 4;
+      scorer.frame = f;
+      scorer.visible = {object};
+      const FrameOutput out =
+          tracker->update({f, 640, 240, proposalsFor(scorer.visible, f), f ? &flow : nullptr, {}, {}}, scorer);
+      if (out.tracks.at(0).state != TrackState::kTracked) return f;
+      if (f == restart_after) {
+        CheckpointWriter saved;
+        tracker->saveState(saved);
+        tracker = std::make_unique<Tracker>(params);
+        CheckpointReader reader(saved.payload(), "tracker state");
+        tracker->restoreState(reader);
+      }
+    }
+    return -1;
+  };
+  EXPECT_EQ(firstLostFrame(3, -1), 5);  // unsupported in frames 2, 3, 4; lost in 5
+  EXPECT_EQ(firstLostFrame(3, 3), 5);
+  EXPECT_EQ(firstLostFrame(0, -1), 2);
+  EXPECT_EQ(firstLostFrame(-1, -1), -1);
 }
 
 TEST(TrackerParams, ReadsEveryKeyOfItsSection) {
@@ -467,6 +539,8 @@ TEST(TrackerParams, ReadsEveryKeyOfItsSection) {
   support_threshold: 0.35
   support_iou: 0.45
   support_box_weight: 0.6
+  generic_detection_threshold: 0.55
+  max_unsupported_frames: 4
   particle_filter:
     num_particles: 50
 )")
@@ -483,6 +557,8 @@ TEST(TrackerParams, ReadsEveryKeyOfItsSection) {
   EXPECT_EQ(p.support_threshold, 0.35);
   EXPECT_EQ(p.support_iou, 0.45);
   EXPECT_EQ(p.support_box_weight, 0.6);
+  EXPECT_EQ(p.generic_detection_threshold, 0.55);
+  EXPECT_EQ(p.max_unsupported_frames, 4);
   EXPECT_EQ(p.particle_filter.num_particles, 50);
   EXPECT_THROW(
       TrackerParams::fromConfig(ConfigSection::loadString("odamot:\n  reacquire_max_scale: 0.5\n").section("odamot")),

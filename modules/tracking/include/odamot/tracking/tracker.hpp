@@ -44,6 +44,12 @@ struct TrackerParams {
   // T (paper §4.3): a lost target ends after more than T failed frames; two
   // tracks overlapping by more than `merge_iou` for more than T frames merge.
   int max_lost_frames = 3;
+  // With detection support on, a tracked target that no detection supported
+  // for more than this many frames in a row is lost, as one its models reject
+  // (negative: off). The particles and the own model bridge the detector's
+  // gaps, but a target the detector never confirms again is not followed on
+  // the own model alone.
+  int max_unsupported_frames = -1;
   double merge_iou = 0.3;
   int merge_frames = 3;
   // Negatives per target and frame (paper §3.2, "no teleportation, no
@@ -94,6 +100,10 @@ struct TrackerParams {
   // frames' boxes forward: a one-frame smoothing of the detector's boxes,
   // whose size jitters from frame to frame (1: the detection's box).
   double support_box_weight = 1.0;
+  // A proposal counts as a detection (new targets, support, re-finding on
+  // detections) only if the generic detector's own score for it
+  // (FrameInput::proposal_generic_scores) also reaches this (0: off).
+  double generic_detection_threshold = 0.0;
   // Seed of every random draw (particles, negatives).
   int seed = 1;
 
@@ -120,6 +130,9 @@ struct FrameInput {
   // Empty, or per proposal the category component that alone scores it
   // (proposals::Proposal::component; -1: every component).
   std::vector<int> proposal_components;
+  // Empty, or per proposal the proposal method's own score (for the heads:
+  // YOLO's sigma(objectness) * sigma(class logit)).
+  std::vector<double> proposal_generic_scores;
 };
 
 // The particle likelihood of paper §4.1: P(z_t | x_t) is proportional to
