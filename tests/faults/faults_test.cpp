@@ -61,8 +61,11 @@ features_t validFeatures(const std::string& sequence, int frame) {
 TEST(Faults, ANodeFedGarbageKeepsRunningAndCountsEveryBadMessage) {
   const std::string prefix = uniqueChannelPrefix() + "garbage_";
   Bus bus(prefix);
+  process::SpawnOptions capture;
+  capture.capture_output = true;
   ChildProcess tracker({binPath("odamot-tracker"), "--config", syntheticInputs().profile, "--lcm-url", uniqueTestUrl(),
-                        "--prefix", prefix});
+                        "--prefix", prefix},
+                       capture);
   ASSERT_TRUE(bus.spinUntil([&] { return !bus.statuses("tracker").empty(); }, seconds(30))) << "no heartbeat";
 
   auto publish = [&](std::string_view channel, const std::vector<uint8_t>& bytes) {
@@ -109,6 +112,15 @@ TEST(Faults, ANodeFedGarbageKeepsRunningAndCountsEveryBadMessage) {
   EXPECT_EQ(bus.statuses("tracker").back().errors, kBad);
   tracker.signal(SIGINT);
   EXPECT_EQ(tracker.waitExit(seconds(10)), 0);
+  // STATUS holds the last error only; the log (stderr) holds every one.
+  std::vector<std::string> logged;
+  const auto deadline = std::chrono::steady_clock::now() + seconds(10);
+  while (tracker.errors()->open() && std::chrono::steady_clock::now() < deadline) {
+    tracker.errors()->drain([&](const std::string& line) {
+      if (line.find("tracker: error: ") != std::string::npos) logged.push_back(line);
+    });
+  }
+  EXPECT_EQ(logged.size(), static_cast<size_t>(kBad)) << all;
 }
 
 // odamot-launch's command line: `profile` at real rate on the synthetic

@@ -239,6 +239,8 @@ void Node::countDropped(int64_t frames, const std::string& why) {
 void Node::reportError(const std::string& what) {
   ++counters_.errors;
   counters_.last_error = what;
+  // STATUS keeps only the last error; stderr (the process's log) keeps each.
+  std::fprintf(stderr, "%s: error: %s\n", name_.c_str(), what.c_str());
   publishStatus();
 }
 
