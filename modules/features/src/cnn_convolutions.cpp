@@ -1,7 +1,11 @@
 #include "cnn_convolutions.hpp"
 
+#include <immintrin.h>
+
 #include <algorithm>
+#include <cmath>
 #include <mutex>
+#include <stdexcept>
 #include <vector>
 
 #include <opencv2/core/utility.hpp>
@@ -13,7 +17,9 @@ namespace {
 
 // A convolution that the kernels below handle: depthwise (one filter per
 // channel, any odd square kernel, stride 1 or 2, "same" padding as Darknet
-// pads) or 1x1 over all channels at stride 1 without padding.
+// pads), dense (over all channels, the same kernels, strides and padding:
+// Yolo-Fastest's first layer) or 1x1 over all channels at stride 1 without
+// padding.
 struct ConvolutionShape {
   int outputs = 0;  // K
   int inputs = 0;   // C
@@ -21,6 +27,7 @@ struct ConvolutionShape {
   int stride = 1;
   int pad = 0;
   bool depthwise = false;
+  bool dense = false;  // k x k over all channels (k > 1)
 };
 
 int intParam(const cv::dnn::LayerParams& p, const std::string& key, int fallback) {
@@ -52,12 +59,16 @@ bool ownShape(const cv::dnn::LayerParams& p, ConvolutionShape& shape) {
     shape.inputs = w.size[1];
     return true;
   }
+  if (group == 1 && shape.kernel > 1 && shape.kernel % 2 == 1 && shape.pad == shape.kernel / 2 &&
+      (shape.stride == 1 || shape.stride == 2)) {
+    shape.dense = true;
+    shape.inputs = w.size[1];
+    return true;
+  }
   return false;
 }
 
-// The products of one output value are added in this order, one rounding
-// each (no FMA: -ffp-contract=off on this file), whatever the SIMD width: a
-// vector lane computes exactly what the scalar loop computes.
+// The leaky ReLU as the vector kernels apply it (ODAMOT_VEC_LEAKY).
 inline void applyActivation(float* values, int count, float slope) {
   for (int i = 0; i < count; ++i) {
     const float scaled = values[i] * slope;  // unconditional, so the loop vectorises
@@ -70,6 +81,8 @@ using Vec = float __attribute__((vector_size(64), aligned(4), may_alias));
 constexpr int kLanes = 16;
 constexpr int kPointwiseBlock = 8;          // output channels at a time
 constexpr int kPointwiseTile = 2 * kLanes;  // pixels at a time
+constexpr int kDenseBlock = 8;              // output channels at a time
+constexpr int kDenseTile = 2 * kLanes;      // pixels at a time
 
 // Depthwise planes of at least this many values (312x96 and larger) are
 // read in place: their padded copy would not stay in cache. Over a copy, the
@@ -85,116 +98,80 @@ int ceilToLanes(int count) { return (count + kLanes - 1) / kLanes * kLanes; }
 // The leaky ReLU of every lane (slope 1: none).
 #define ODAMOT_VEC_LEAKY(value, slope) ((value) > 0 ? (value) : (value) * (slope))
 
-// Block outputs x Vectors * kLanes pixels, all in registers:
-// dst[j][i] = bias[j] + sum over c of w[j * channels + c] * src[c * pixels + i].
-template <int Block, int Vectors>
-__attribute__((always_inline)) inline void pointwiseKernel(const float* src, size_t pixels, int channels,
-                                                           const float* w, const float* bias, float slope, float* dst) {
-  Vec acc[Block][Vectors];
-  for (int j = 0; j < Block; ++j) {
-    for (int v = 0; v < Vectors; ++v) acc[j][v] = Vec{} + bias[j];
-  }
-  for (int c = 0; c < channels; ++c) {
-    const float* a = src + static_cast<size_t>(c) * pixels;
-    // The next tiles of this channel: one read stream per channel is more
-    // than the hardware prefetcher follows.
-    __builtin_prefetch(a + 2 * Vectors * kLanes);
-    Vec in[Vectors];
-    for (int v = 0; v < Vectors; ++v) in[v] = ODAMOT_VEC_AT(a + v * kLanes);
-    for (int j = 0; j < Block; ++j) {
-      const float wj = w[static_cast<size_t>(j) * channels + c];
-      for (int v = 0; v < Vectors; ++v) acc[j][v] += in[v] * wj;
-    }
-  }
-  for (int j = 0; j < Block; ++j) {
-    for (int v = 0; v < Vectors; ++v) {
-      ODAMOT_VEC_STORE(dst + static_cast<size_t>(j) * pixels + v * kLanes, ODAMOT_VEC_LEAKY(acc[j][v], slope));
-    }
-  }
+// The arithmetic kernels, compiled for AVX-512, for AVX2 and for the x86-64
+// baseline (chosen per CPU at the layer's creation). A fused multiply-add is
+// exactly rounded on every one of them (the baseline calls std::fma, which
+// is slow without FMA hardware but exact), so the map does not depend on
+// which one runs; -ffp-contract=off keeps the compiler from fusing anything
+// else.
+#pragma GCC push_options
+#pragma GCC target("avx512f,fma")
+namespace avx512 {
+inline Vec multiplyAdd(Vec a, Vec b, Vec c) {
+  return reinterpret_cast<Vec>(
+      _mm512_fmadd_ps(reinterpret_cast<__m512>(a), reinterpret_cast<__m512>(b), reinterpret_cast<__m512>(c)));
 }
+#include "cnn_convolution_kernels.inc"
+}  // namespace avx512
+#pragma GCC pop_options
 
-// 8 outputs x 32 pixels, and 4 outputs x 64 pixels (layers of 4 filters).
-__attribute__((target_clones("avx512f", "avx2", "default"))) void pointwiseBlock(const float* src, size_t pixels,
-                                                                                 int channels, const float* w,
-                                                                                 const float* bias, float slope,
-                                                                                 float* dst) {
-  pointwiseKernel<kPointwiseBlock, kPointwiseTile / kLanes>(src, pixels, channels, w, bias, slope, dst);
+#pragma GCC push_options
+#pragma GCC target("avx2,fma")
+namespace avx2 {
+using Half = float __attribute__((vector_size(32)));
+inline Half lowHalf(Vec v) { return __builtin_shufflevector(v, v, 0, 1, 2, 3, 4, 5, 6, 7); }
+inline Half highHalf(Vec v) { return __builtin_shufflevector(v, v, 8, 9, 10, 11, 12, 13, 14, 15); }
+inline Vec multiplyAdd(Vec a, Vec b, Vec c) {
+  const Half low =
+      reinterpret_cast<Half>(_mm256_fmadd_ps(reinterpret_cast<__m256>(lowHalf(a)), reinterpret_cast<__m256>(lowHalf(b)),
+                                             reinterpret_cast<__m256>(lowHalf(c))));
+  const Half high = reinterpret_cast<Half>(_mm256_fmadd_ps(reinterpret_cast<__m256>(highHalf(a)),
+                                                           reinterpret_cast<__m256>(highHalf(b)),
+                                                           reinterpret_cast<__m256>(highHalf(c))));
+  return __builtin_shufflevector(low, high, 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
 }
+#include "cnn_convolution_kernels.inc"
+}  // namespace avx2
+#pragma GCC pop_options
 
-__attribute__((target_clones("avx512f", "avx2", "default"))) void pointwiseHalfBlock(const float* src, size_t pixels,
-                                                                                     int channels, const float* w,
-                                                                                     const float* bias, float slope,
-                                                                                     float* dst) {
-  pointwiseKernel<kPointwiseBlock / 2, 2 * kPointwiseTile / kLanes>(src, pixels, channels, w, bias, slope, dst);
+namespace baseline {
+inline Vec multiplyAdd(Vec a, Vec b, Vec c) {
+  Vec sum;
+  for (int i = 0; i < kLanes; ++i) sum[i] = std::fma(a[i], b[i], c[i]);
+  return sum;
 }
+#include "cnn_convolution_kernels.inc"
+}  // namespace baseline
 
-// The same sums for any block of outputs and pixels (the edges).
-__attribute__((target_clones("avx512f", "avx2", "default"))) void pointwiseAny(const float* __restrict src,
-                                                                               size_t pixels, int channels,
-                                                                               const float* __restrict w,
-                                                                               const float* bias, int outputs,
-                                                                               int count, float* __restrict dst) {
-  for (int j = 0; j < outputs; ++j) {
-    float* __restrict out = dst + static_cast<size_t>(j) * pixels;
-    std::fill(out, out + count, bias[j]);
-    for (int c = 0; c < channels; ++c) {
-      const float wj = w[static_cast<size_t>(j) * channels + c];
-      const float* a = src + static_cast<size_t>(c) * pixels;
-      for (int i = 0; i < count; ++i) out[i] += a[i] * wj;
-    }
+// One instruction set's kernels.
+struct Kernels {
+  decltype(&baseline::pointwiseBlock) pointwiseBlock;
+  decltype(&baseline::pointwiseHalfBlock) pointwiseHalfBlock;
+  decltype(&baseline::pointwiseAny) pointwiseAny;
+  decltype(&baseline::depthwiseRow) depthwiseRow;
+  decltype(&baseline::depthwiseRowAtOffsets) depthwiseRowAtOffsets;
+  decltype(&baseline::denseBlock) denseBlock;
+  decltype(&baseline::denseSingle) denseSingle;
+};
+
+#define ODAMOT_KERNELS_OF(isa)                                                                                      \
+  Kernels {                                                                                                         \
+    isa::pointwiseBlock, isa::pointwiseHalfBlock, isa::pointwiseAny, isa::depthwiseRow, isa::depthwiseRowAtOffsets, \
+        isa::denseBlock, isa::denseSingle                                                                           \
   }
-}
+const Kernels kAvx512Kernels = ODAMOT_KERNELS_OF(avx512);
+const Kernels kAvx2Kernels = ODAMOT_KERNELS_OF(avx2);
+const Kernels kBaselineKernels = ODAMOT_KERNELS_OF(baseline);
+#undef ODAMOT_KERNELS_OF
 
-// Outputs x in [0, count) of one row of a depthwise convolution: tap t
-// reads tapAt(t)[x], acc = bias, then the taps in row-major order. Every tap
-// can be read a whole vector past count - 1, rounded up to kLanes; only
-// count values are stored. Four vectors at a time, so that four chains of
-// additions overlap.
-template <class TapAt>
-__attribute__((always_inline)) inline void depthwiseRowKernel(TapAt tapAt, int tap_count, const float* w, float bias,
-                                                              float slope, int count, float* out) {
-  int x = 0;
-  for (; x + 4 * kLanes <= count; x += 4 * kLanes) {
-    Vec a0 = Vec{} + bias, a1 = a0, a2 = a0, a3 = a0;
-    for (int t = 0; t < tap_count; ++t) {
-      const float* at = tapAt(t) + x;
-      const float wk = w[t];
-      a0 += ODAMOT_VEC_AT(at) * wk;
-      a1 += ODAMOT_VEC_AT(at + kLanes) * wk;
-      a2 += ODAMOT_VEC_AT(at + 2 * kLanes) * wk;
-      a3 += ODAMOT_VEC_AT(at + 3 * kLanes) * wk;
-    }
-    ODAMOT_VEC_STORE(out + x, ODAMOT_VEC_LEAKY(a0, slope));
-    ODAMOT_VEC_STORE(out + x + kLanes, ODAMOT_VEC_LEAKY(a1, slope));
-    ODAMOT_VEC_STORE(out + x + 2 * kLanes, ODAMOT_VEC_LEAKY(a2, slope));
-    ODAMOT_VEC_STORE(out + x + 3 * kLanes, ODAMOT_VEC_LEAKY(a3, slope));
+const Kernels& kernelsFor(KernelIsa isa) {
+  if (!kernelIsaAvailable(isa)) throw std::invalid_argument("cnn: this CPU cannot run the requested kernels");
+  if (isa == KernelIsa::kBest) {
+    isa = kernelIsaAvailable(KernelIsa::kAvx512) ? KernelIsa::kAvx512
+          : kernelIsaAvailable(KernelIsa::kAvx2) ? KernelIsa::kAvx2
+                                                 : KernelIsa::kBaseline;
   }
-  for (; x < count; x += kLanes) {
-    Vec acc = Vec{} + bias;
-    for (int t = 0; t < tap_count; ++t) acc += ODAMOT_VEC_AT(tapAt(t) + x) * w[t];
-    acc = ODAMOT_VEC_LEAKY(acc, slope);
-    if (x + kLanes <= count) {
-      ODAMOT_VEC_STORE(out + x, acc);
-    } else {
-      for (int i = 0; i < count - x; ++i) out[x + i] = acc[i];
-    }
-  }
-}
-
-// Tap t at taps[t] (a plane read in place: each row's taps point anywhere).
-__attribute__((target_clones("avx512f", "avx2", "default"))) void depthwiseRow(const float* const* taps, int tap_count,
-                                                                               const float* w, float bias, float slope,
-                                                                               int count, float* out) {
-  depthwiseRowKernel([taps](int t) { return taps[t]; }, tap_count, w, bias, slope, count, out);
-}
-
-// Tap t at row + offsets[t] (a padded copy: the same offsets for every row).
-__attribute__((target_clones("avx512f", "avx2", "default"))) void depthwiseRowAtOffsets(const float* row,
-                                                                                        const size_t* offsets,
-                                                                                        int tap_count, const float* w,
-                                                                                        float bias, float slope,
-                                                                                        int count, float* out) {
-  depthwiseRowKernel([row, offsets](int t) { return row + offsets[t]; }, tap_count, w, bias, slope, count, out);
+  return isa == KernelIsa::kAvx512 ? kAvx512Kernels : isa == KernelIsa::kAvx2 ? kAvx2Kernels : kBaselineKernels;
 }
 
 // The k x k taps of a depthwise window over k rows, from column `column`.
@@ -220,7 +197,8 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void deinterleave(c
 
 class OwnConvolution : public cv::dnn::Layer {
  public:
-  OwnConvolution(const cv::dnn::LayerParams& params, const ConvolutionShape& shape) : Layer(params), shape_(shape) {
+  OwnConvolution(const cv::dnn::LayerParams& params, const ConvolutionShape& shape, const Kernels& kernels)
+      : Layer(params), shape_(shape), kernels_(kernels) {
     const cv::Mat& w = params.blobs[0];
     own_weights_.assign(w.ptr<float>(), w.ptr<float>() + w.total());
     own_bias_.assign(static_cast<size_t>(shape_.outputs), 0.0f);
@@ -291,6 +269,8 @@ class OwnConvolution : public cv::dnn::Layer {
       float* dst = out.ptr<float>(n);
       if (shape_.depthwise) {
         depthwise(src, in.size[2], in.size[3], dst, out.size[2], out.size[3]);
+      } else if (shape_.dense) {
+        dense(src, in.size[2], in.size[3], dst, out.size[2], out.size[3]);
       } else {
         pointwise(src, in.size[2] * in.size[3], dst);
       }
@@ -346,7 +326,7 @@ class OwnConvolution : public cv::dnn::Layer {
           float* out = out_plane + static_cast<size_t>(y) * cols;
           if (inner_end > first_inner) {
             pointTaps(row_at.data(), k, first_inner - p, tap_at.data());
-            depthwiseRow(tap_at.data(), taps, w, bias, slope(), inner_end - first_inner, out + first_inner);
+            kernels_.depthwiseRow(tap_at.data(), taps, w, bias, slope(), inner_end - first_inner, out + first_inner);
           }
           for (int x = 0; x < cols; x += kLanes) {
             if (x == first_inner && inner_end > first_inner) x = inner_end;
@@ -362,7 +342,7 @@ class OwnConvolution : public cv::dnn::Layer {
               edge_at[static_cast<size_t>(ky)] = to;
             }
             pointTaps(edge_at.data(), k, 0, tap_at.data());
-            depthwiseRow(tap_at.data(), taps, w, bias, slope(), std::min(kLanes, cols - x), out + x);
+            kernels_.depthwiseRow(tap_at.data(), taps, w, bias, slope(), std::min(kLanes, cols - x), out + x);
           }
         }
       }
@@ -408,9 +388,81 @@ class OwnConvolution : public cv::dnn::Layer {
         const float* w = weights_.data() + static_cast<size_t>(c) * taps;
         float* out_plane = dst + static_cast<size_t>(c) * out_rows * out_cols;
         for (int oy = 0; oy < out_rows; ++oy) {
-          depthwiseRowAtOffsets(padded.data() + static_cast<size_t>(oy) * s * padded_cols, offsets.data(), taps, w,
-                                bias_[static_cast<size_t>(c)], slope(), out_cols,
-                                out_plane + static_cast<size_t>(oy) * out_cols);
+          kernels_.depthwiseRowAtOffsets(padded.data() + static_cast<size_t>(oy) * s * padded_cols, offsets.data(),
+                                         taps, w, bias_[static_cast<size_t>(c)], slope(), out_cols,
+                                         out_plane + static_cast<size_t>(oy) * out_cols);
+        }
+      }
+    });
+  }
+
+  // Output rows on OpenCV's threads; per row, each tap's input row (channel
+  // c, kernel row ky) zero-padded and, at stride 2, split into its even and
+  // odd columns (as in depthwiseOverACopy), so that every tap reads
+  // consecutive values. Blocks of kDenseBlock outputs x kDenseTile pixels.
+  void dense(const float* src, int rows, int cols, float* dst, int out_rows, int out_cols) const {
+    const int k = shape_.kernel, s = shape_.stride, p = shape_.pad, channels = shape_.inputs;
+    const int vector_cols = (out_cols + kDenseTile - 1) / kDenseTile * kDenseTile;
+    const int phase_cols = vector_cols + k;
+    const size_t padded_row = static_cast<size_t>(phase_cols) * s;  // every phase of one input row
+    const int taps = channels * k * k;
+    const size_t out_plane = static_cast<size_t>(out_rows) * out_cols;
+    cv::parallel_for_(cv::Range(0, out_rows), [&](const cv::Range& range) {
+      // The zeros around each row stay: every row writes the same columns.
+      thread_local std::vector<float> padded, zeros, edge;
+      padded.assign(padded_row * channels * k, 0.0f);
+      zeros.assign(padded_row, 0.0f);
+      edge.assign(static_cast<size_t>(kDenseBlock) * kDenseTile, 0.0f);
+      std::vector<const float*> tap_at(static_cast<size_t>(taps));
+      for (int oy = range.start; oy < range.end; ++oy) {
+        for (int c = 0; c < channels; ++c) {
+          for (int ky = 0; ky < k; ++ky) {
+            const int y = oy * s + ky - p;
+            const size_t row_index = static_cast<size_t>(c) * k + ky;
+            const float* row = zeros.data();
+            if (y >= 0 && y < rows) {
+              float* to = padded.data() + row_index * padded_row;
+              const float* from = src + (static_cast<size_t>(c) * rows + y) * cols;
+              if (s == 1) {
+                std::copy(from, from + cols, to + p);
+              } else {
+                deinterleave(from, cols, p, to, static_cast<size_t>(phase_cols));
+              }
+              row = to;
+            }
+            for (int kx = 0; kx < k; ++kx) {
+              tap_at[row_index * k + kx] = row + static_cast<size_t>(kx % s) * phase_cols + kx / s;
+            }
+          }
+        }
+        float* out_row = dst + static_cast<size_t>(oy) * out_cols;
+        for (int x = 0; x < out_cols; x += kDenseTile) {
+          if (x > 0) {
+            for (const float*& tap : tap_at) tap += kDenseTile;
+          }
+          // The last tile of a row not a multiple of kDenseTile goes through
+          // `edge`: a whole tile would run into the next row.
+          const bool whole = x + kDenseTile <= out_cols;
+          for (int k0 = 0; k0 < shape_.outputs;) {
+            const bool block = k0 + kDenseBlock <= shape_.outputs;
+            const float* w = weights_.data() + static_cast<size_t>(k0) * taps;
+            float* to = whole ? out_row + static_cast<size_t>(k0) * out_plane + x : edge.data();
+            const size_t stride = whole ? out_plane : static_cast<size_t>(kDenseTile);
+            if (block) {
+              kernels_.denseBlock(tap_at.data(), taps, w, bias_.data() + k0, slope(), to, stride);
+            } else {
+              kernels_.denseSingle(tap_at.data(), taps, w, bias_.data() + k0, slope(), to, stride);
+            }
+            const int done = block ? kDenseBlock : 1;
+            if (!whole) {
+              for (int j = 0; j < done; ++j) {
+                std::copy(edge.data() + static_cast<size_t>(j) * kDenseTile,
+                          edge.data() + static_cast<size_t>(j) * kDenseTile + (out_cols - x),
+                          out_row + static_cast<size_t>(k0 + j) * out_plane + x);
+              }
+            }
+            k0 += done;
+          }
         }
       }
     });
@@ -438,12 +490,12 @@ class OwnConvolution : public cv::dnn::Layer {
           const float* b = bias_.data() + k0;
           float* out = dst + static_cast<size_t>(k0) * n + p0;
           if (count == kTile && block == kPointwiseBlock) {
-            pointwiseBlock(src + p0, n, channels, w, b, slope(), out);
-            pointwiseBlock(src + p0 + kPointwiseTile, n, channels, w, b, slope(), out + kPointwiseTile);
+            kernels_.pointwiseBlock(src + p0, n, channels, w, b, slope(), out);
+            kernels_.pointwiseBlock(src + p0 + kPointwiseTile, n, channels, w, b, slope(), out + kPointwiseTile);
           } else if (count == kTile && block == kPointwiseBlock / 2) {
-            pointwiseHalfBlock(src + p0, n, channels, w, b, slope(), out);
+            kernels_.pointwiseHalfBlock(src + p0, n, channels, w, b, slope(), out);
           } else {
-            pointwiseAny(src + p0, n, channels, w, b, block, count, out);
+            kernels_.pointwiseAny(src + p0, n, channels, w, b, block, count, out);
             for (int j = 0; j < block; ++j) applyActivation(out + static_cast<size_t>(j) * n, count, slope());
           }
           k0 += block;
@@ -463,6 +515,7 @@ class OwnConvolution : public cv::dnn::Layer {
   float slope() const { return has_activation_ ? slope_ : 1.0f; }
 
   ConvolutionShape shape_;
+  const Kernels& kernels_;
   std::vector<float> own_weights_;  // K x (C or 1) x k x k, as read
   std::vector<float> own_bias_;
   std::vector<float> weights_;  // the same with the batch normalisation folded in
@@ -472,9 +525,13 @@ class OwnConvolution : public cv::dnn::Layer {
   bool computed_ = true;
 };
 
+// The kernels of the network being read (set under the registration lock:
+// LayerFactory takes a plain function).
+const Kernels* kernels_of_the_network_read = nullptr;
+
 cv::Ptr<cv::dnn::Layer> createConvolution(cv::dnn::LayerParams& params) {
   ConvolutionShape shape;
-  if (ownShape(params, shape)) return cv::makePtr<OwnConvolution>(params, shape);
+  if (ownShape(params, shape)) return cv::makePtr<OwnConvolution>(params, shape, *kernels_of_the_network_read);
   return cv::dnn::ConvolutionLayer::create(params);
 }
 
@@ -487,9 +544,25 @@ bool leaveUncomputed(cv::dnn::Net& net, const std::string& name) {
   return true;
 }
 
-cv::dnn::Net readDarknetWithOwnConvolutions(const std::vector<uchar>& cfg, const std::vector<uchar>& weights) {
+bool kernelIsaAvailable(KernelIsa isa) {
+  switch (isa) {
+    case KernelIsa::kAvx512:
+      return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("fma");
+    case KernelIsa::kAvx2:
+      return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+    case KernelIsa::kBest:
+    case KernelIsa::kBaseline:
+      return true;
+  }
+  return false;
+}
+
+cv::dnn::Net readDarknetWithOwnConvolutions(const std::vector<uchar>& cfg, const std::vector<uchar>& weights,
+                                            KernelIsa isa) {
+  const Kernels& kernels = kernelsFor(isa);
   static std::mutex registration;
   const std::lock_guard<std::mutex> lock(registration);
+  kernels_of_the_network_read = &kernels;
   cv::dnn::LayerFactory::registerLayer("Convolution", createConvolution);
   struct Unregister {
     ~Unregister() { cv::dnn::LayerFactory::unregisterLayer("Convolution"); }

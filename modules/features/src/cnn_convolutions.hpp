@@ -8,8 +8,9 @@
 // profile spends its time"). These layers compute the same convolutions, with
 // the following batch normalisation and leaky/linear activation folded in as
 // OpenCV folds them, and add every product in a fixed order per output value
-// (bias, then channel by channel and tap by tap, no fused multiply-add), so
-// the map is bitwise the same for any thread count and any SIMD width.
+// (bias, then channel by channel and tap by tap, each by one exactly rounded
+// fused multiply-add), so the map is bitwise the same for any thread count
+// and any SIMD width.
 // Other convolutions (the first, 3x3 over RGB at stride 2) stay OpenCV's.
 
 #include <string>
@@ -19,12 +20,22 @@
 
 namespace odamot::features::detail {
 
+// The instruction set the own kernels run on. Each one adds every product
+// with one fused multiply-add (the baseline through std::fma) in the same
+// order, so all of them give the same map; kBest is the fastest this CPU has.
+enum class KernelIsa { kBest, kAvx512, kAvx2, kBaseline };
+
+// Whether this CPU can run `isa` (kBest and kBaseline: always).
+bool kernelIsaAvailable(KernelIsa isa);
+
 // cv::dnn::readNetFromDarknet with the depthwise and the 1x1 (stride 1, no
 // padding) convolutions replaced by the kernels above. Every layer is
 // created before returning, so the replacement is registered only while this
 // runs: another network read later in the process gets OpenCV's layers.
-// `cfg` and `weights` are the files' bytes.
-cv::dnn::Net readDarknetWithOwnConvolutions(const std::vector<uchar>& cfg, const std::vector<uchar>& weights);
+// `cfg` and `weights` are the files' bytes. Throws std::invalid_argument if
+// the CPU cannot run `isa`.
+cv::dnn::Net readDarknetWithOwnConvolutions(const std::vector<uchar>& cfg, const std::vector<uchar>& weights,
+                                            KernelIsa isa = KernelIsa::kBest);
 
 // Makes the own convolution `name` of `net` write nothing in the forward
 // pass, for a layer whose output no output asked for needs: OpenCV runs every
