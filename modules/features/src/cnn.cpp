@@ -216,6 +216,7 @@ CnnExtractor::CnnExtractor(const CnnParams& params) : pooler_(params), network_(
     // the stride-16 head's input was ready).
     if (params.convolutions == "own") detail::leaveUncomputed(network_->net, conv);
   }
+  if (params.convolutions == "own") detail::fuseBlocks(network_->net, network_->outputs);
 }
 
 CnnExtractor::~CnnExtractor() = default;

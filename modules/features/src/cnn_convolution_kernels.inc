@@ -6,16 +6,18 @@
 // the same floats.
 
 // Block outputs x Vectors * kLanes pixels, all in registers:
-// dst[j][i] = bias[j] + sum over c of w[j * channels + c] * src[c * pixels + i].
+// dst[j * dst_stride + i] = bias[j] + sum over c of
+// w[j * channels + c] * src[c * src_stride + i].
 template <int Block, int Vectors>
-__attribute__((always_inline)) inline void pointwiseKernel(const float* src, size_t pixels, int channels,
-                                                           const float* w, const float* bias, float slope, float* dst) {
+__attribute__((always_inline)) inline void pointwiseKernel(const float* src, size_t src_stride, int channels,
+                                                           const float* w, const float* bias, float slope, float* dst,
+                                                           size_t dst_stride) {
   Vec acc[Block][Vectors];
   for (int j = 0; j < Block; ++j) {
     for (int v = 0; v < Vectors; ++v) acc[j][v] = Vec{} + bias[j];
   }
   for (int c = 0; c < channels; ++c) {
-    const float* a = src + static_cast<size_t>(c) * pixels;
+    const float* a = src + static_cast<size_t>(c) * src_stride;
     // The next tiles of this channel: one read stream per channel is more
     // than the hardware prefetcher follows.
     __builtin_prefetch(a + 2 * Vectors * kLanes);
@@ -28,31 +30,32 @@ __attribute__((always_inline)) inline void pointwiseKernel(const float* src, siz
   }
   for (int j = 0; j < Block; ++j) {
     for (int v = 0; v < Vectors; ++v) {
-      ODAMOT_VEC_STORE(dst + static_cast<size_t>(j) * pixels + v * kLanes, ODAMOT_VEC_LEAKY(acc[j][v], slope));
+      ODAMOT_VEC_STORE(dst + static_cast<size_t>(j) * dst_stride + v * kLanes, ODAMOT_VEC_LEAKY(acc[j][v], slope));
     }
   }
 }
 
 // 8 outputs x 32 pixels, and 4 outputs x 64 pixels (layers of 4 filters).
-void pointwiseBlock(const float* src, size_t pixels, int channels, const float* w, const float* bias, float slope,
-                    float* dst) {
-  pointwiseKernel<kPointwiseBlock, kPointwiseTile / kLanes>(src, pixels, channels, w, bias, slope, dst);
+void pointwiseBlock(const float* src, size_t src_stride, int channels, const float* w, const float* bias, float slope,
+                    float* dst, size_t dst_stride) {
+  pointwiseKernel<kPointwiseBlock, kPointwiseTile / kLanes>(src, src_stride, channels, w, bias, slope, dst, dst_stride);
 }
 
-void pointwiseHalfBlock(const float* src, size_t pixels, int channels, const float* w, const float* bias, float slope,
-                        float* dst) {
-  pointwiseKernel<kPointwiseBlock / 2, 2 * kPointwiseTile / kLanes>(src, pixels, channels, w, bias, slope, dst);
+void pointwiseHalfBlock(const float* src, size_t src_stride, int channels, const float* w, const float* bias,
+                        float slope, float* dst, size_t dst_stride) {
+  pointwiseKernel<kPointwiseBlock / 2, 2 * kPointwiseTile / kLanes>(src, src_stride, channels, w, bias, slope, dst,
+                                                                    dst_stride);
 }
 
 // The same sums for any block of outputs and pixels (the edges).
-void pointwiseAny(const float* __restrict src, size_t pixels, int channels, const float* __restrict w,
-                  const float* bias, int outputs, int count, float* __restrict dst) {
+void pointwiseAny(const float* __restrict src, size_t src_stride, int channels, const float* __restrict w,
+                  const float* bias, int outputs, int count, float* __restrict dst, size_t dst_stride) {
   for (int j = 0; j < outputs; ++j) {
-    float* __restrict out = dst + static_cast<size_t>(j) * pixels;
+    float* __restrict out = dst + static_cast<size_t>(j) * dst_stride;
     std::fill(out, out + count, bias[j]);
     for (int c = 0; c < channels; ++c) {
       const float wj = w[static_cast<size_t>(j) * channels + c];
-      const float* a = src + static_cast<size_t>(c) * pixels;
+      const float* a = src + static_cast<size_t>(c) * src_stride;
       for (int i = 0; i < count; ++i) out[i] = __builtin_fmaf(a[i], wj, out[i]);
     }
   }

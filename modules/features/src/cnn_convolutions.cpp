@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <mutex>
+#include <set>
 #include <stdexcept>
 #include <vector>
 
@@ -81,13 +83,18 @@ using Vec = float __attribute__((vector_size(64), aligned(4), may_alias));
 constexpr int kLanes = 16;
 constexpr int kPointwiseBlock = 8;          // output channels at a time
 constexpr int kPointwiseTile = 2 * kLanes;  // pixels at a time
-constexpr int kDenseBlock = 8;              // output channels at a time
-constexpr int kDenseTile = 2 * kLanes;      // pixels at a time
+constexpr int kPointwiseRangeTile = 2 * kPointwiseTile;
+// A fused block's stripe: its expanded and depthwise rows in about 768 kB,
+// within the 1 MB L2 cache per core of the machine measured.
+constexpr size_t kBlockStripeFloats = 196608;
+constexpr int kDenseBlock = 8;          // output channels at a time
+constexpr int kDenseTile = 2 * kLanes;  // pixels at a time
 
 // Depthwise planes of at least this many values (312x96 and larger) are
-// read in place: their padded copy would not stay in cache. Over a copy, the
-// smaller ones need fewer, longer rows of vectors (measured per layer,
-// docs/benchmarks.md).
+// read in place, and the blocks of fuseBlocks run as one: their padded copy
+// and intermediate maps would not stay in cache. Over a copy and layer by
+// layer, the smaller ones need fewer, longer rows of vectors (measured per
+// layer, docs/benchmarks.md).
 constexpr size_t kLargePlane = 16384;
 
 int ceilToLanes(int count) { return (count + kLanes - 1) / kLanes * kLanes; }
@@ -264,6 +271,23 @@ class OwnConvolution : public cv::dnn::Layer {
     const cv::Mat& in = inputs[0];
     cv::Mat& out = outputs[0];
     CV_Assert(in.isContinuous() && out.isContinuous() && in.type() == CV_32F && out.type() == CV_32F);
+    // Smaller planes stay in cache anyway, and run faster layer by layer.
+    const bool as_block =
+        block_role_ != BlockRole::kNone && in.dims == 4 && static_cast<size_t>(in.size[2]) * in.size[3] >= kLargePlane;
+    if (as_block && block_role_ == BlockRole::kDepthwise) return;
+    if (as_block && block_role_ == BlockRole::kExpand) {
+      block_input_ = in;
+      return;
+    }
+    if (as_block && block_role_ == BlockRole::kProject) {
+      const cv::Mat& block_input = block_expand_->block_input_;
+      CV_Assert(block_input.dims == 4 && block_input.size[0] == in.size[0] && block_input.size[2] == in.size[2] &&
+                block_input.size[3] == in.size[3]);
+      for (int n = 0; n < in.size[0]; ++n)
+        fusedBlock(block_input.ptr<float>(n), in.size[2], in.size[3], out.ptr<float>(n));
+      block_expand_->block_input_.release();
+      return;
+    }
     for (int n = 0; n < in.size[0]; ++n) {
       const float* src = in.ptr<float>(n);
       float* dst = out.ptr<float>(n);
@@ -279,6 +303,20 @@ class OwnConvolution : public cv::dnn::Layer {
 
   // For a layer whose output nothing reads: forward writes nothing.
   void leaveUncomputed() { computed_ = false; }
+
+  const ConvolutionShape& shape() const { return shape_; }
+
+  // This layer (a 1x1 one) computes the block expand -> depthwise -> this
+  // from expand's input, which must stay unchanged until this layer has run;
+  // expand and depthwise compute nothing, so nothing else may read their
+  // outputs.
+  void computeBlock(const cv::Ptr<OwnConvolution>& expand, const cv::Ptr<OwnConvolution>& depthwise) {
+    expand->block_role_ = BlockRole::kExpand;
+    depthwise->block_role_ = BlockRole::kDepthwise;
+    block_role_ = BlockRole::kProject;
+    block_expand_ = expand;
+    block_depthwise_ = depthwise;
+  }
 
  private:
   void depthwise(const float* src, int rows, int cols, float* dst, int out_rows, int out_cols) const {
@@ -296,26 +334,15 @@ class OwnConvolution : public cv::dnn::Layer {
   // zero-padded plane, without copying the plane. Stride 1 only.
   void depthwiseInPlace(const float* src, int rows, int cols, float* dst) const {
     const int k = shape_.kernel, p = shape_.pad;
-    const int taps = k * k;
-    const int window = kLanes + k - 1;
-    // Interior vectors start at first_inner and end by inner_end; the edge
-    // vectors are those before and after.
-    const int first_inner = std::min(ceilToLanes(p), cols);
-    int inner_end = first_inner;
-    while (inner_end + kLanes + p <= cols) inner_end += kLanes;
     cv::parallel_for_(cv::Range(0, shape_.outputs), [&](const cv::Range& range) {
       // A zero row a vector wider than the plane on both sides; the
       // thread's, kept from layer to layer.
       thread_local std::vector<float> zeros;
       zeros.assign(static_cast<size_t>(cols) + 2 * kLanes, 0.0f);
-      std::vector<const float*> tap_at(static_cast<size_t>(taps));
+      InPlaceScratch scratch(k);
       std::vector<const float*> row_at(static_cast<size_t>(k));
-      std::vector<float> edge(static_cast<size_t>(k) * window);
-      std::vector<const float*> edge_at(static_cast<size_t>(k));
       for (int c = range.start; c < range.end; ++c) {
         const float* plane = src + static_cast<size_t>(c) * rows * cols;
-        const float* w = weights_.data() + static_cast<size_t>(c) * taps;
-        const float bias = bias_[static_cast<size_t>(c)];
         float* out_plane = dst + static_cast<size_t>(c) * rows * cols;
         for (int y = 0; y < rows; ++y) {
           for (int ky = 0; ky < k; ++ky) {
@@ -323,30 +350,53 @@ class OwnConvolution : public cv::dnn::Layer {
             row_at[static_cast<size_t>(ky)] =
                 row >= 0 && row < rows ? plane + static_cast<size_t>(row) * cols : zeros.data() + kLanes;
           }
-          float* out = out_plane + static_cast<size_t>(y) * cols;
-          if (inner_end > first_inner) {
-            pointTaps(row_at.data(), k, first_inner - p, tap_at.data());
-            kernels_.depthwiseRow(tap_at.data(), taps, w, bias, slope(), inner_end - first_inner, out + first_inner);
-          }
-          for (int x = 0; x < cols; x += kLanes) {
-            if (x == first_inner && inner_end > first_inner) x = inner_end;
-            if (x >= cols) break;
-            // Image column x - p + i is edge column i.
-            const int first = std::max(0, p - x), last = std::min(window, cols - x + p);
-            for (int ky = 0; ky < k; ++ky) {
-              float* to = edge.data() + static_cast<size_t>(ky) * window;
-              const float* from = row_at[static_cast<size_t>(ky)] + x - p;
-              std::fill(to, to + first, 0.0f);
-              std::copy(from + first, from + last, to + first);
-              std::fill(to + last, to + window, 0.0f);
-              edge_at[static_cast<size_t>(ky)] = to;
-            }
-            pointTaps(edge_at.data(), k, 0, tap_at.data());
-            kernels_.depthwiseRow(tap_at.data(), taps, w, bias, slope(), std::min(kLanes, cols - x), out + x);
-          }
+          depthwiseRowInPlace(row_at.data(), cols, c, out_plane + static_cast<size_t>(y) * cols, scratch);
         }
       }
     });
+  }
+
+  // One thread's buffers for depthwiseRowInPlace.
+  struct InPlaceScratch {
+    explicit InPlaceScratch(int k)
+        : tap_at(static_cast<size_t>(k) * k), edge(static_cast<size_t>(k) * (kLanes + k - 1)), edge_at(k) {}
+    std::vector<const float*> tap_at;
+    std::vector<float> edge;
+    std::vector<const float*> edge_at;
+  };
+
+  // One output row of channel c (stride 1) from the k input rows at row_at,
+  // each readable over columns [0, cols) (a row of zeros: [-kLanes,
+  // cols + kLanes)).
+  void depthwiseRowInPlace(const float* const* row_at, int cols, int c, float* out, InPlaceScratch& scratch) const {
+    const int k = shape_.kernel, p = shape_.pad, taps = k * k, window = kLanes + k - 1;
+    const float* w = weights_.data() + static_cast<size_t>(c) * taps;
+    const float bias = bias_[static_cast<size_t>(c)];
+    // Interior vectors, [first_inner, inner_end), read the rows themselves;
+    // the edge vectors before and after them a zero-padded window.
+    const int first_inner = std::min(ceilToLanes(p), cols);
+    const int inner_end =
+        cols - first_inner - p >= kLanes ? first_inner + (cols - first_inner - p) / kLanes * kLanes : first_inner;
+    if (inner_end > first_inner) {
+      pointTaps(row_at, k, first_inner - p, scratch.tap_at.data());
+      kernels_.depthwiseRow(scratch.tap_at.data(), taps, w, bias, slope(), inner_end - first_inner, out + first_inner);
+    }
+    for (int x = 0; x < cols; x += kLanes) {
+      if (x == first_inner && inner_end > first_inner) x = inner_end;
+      if (x >= cols) break;
+      // Image column x - p + i is edge column i.
+      const int first = std::max(0, p - x), last = std::min(window, cols - x + p);
+      for (int ky = 0; ky < k; ++ky) {
+        float* to = scratch.edge.data() + static_cast<size_t>(ky) * window;
+        const float* from = row_at[ky] + x - p;
+        std::fill(to, to + first, 0.0f);
+        std::copy(from + first, from + last, to + first);
+        std::fill(to + last, to + window, 0.0f);
+        scratch.edge_at[static_cast<size_t>(ky)] = to;
+      }
+      pointTaps(scratch.edge_at.data(), k, 0, scratch.tap_at.data());
+      kernels_.depthwiseRow(scratch.tap_at.data(), taps, w, bias, slope(), std::min(kLanes, cols - x), out + x);
+    }
   }
 
   // One channel at a time over a zero-padded copy of its plane. At stride 2
@@ -471,37 +521,112 @@ class OwnConvolution : public cv::dnn::Layer {
   // out(k, p) = b(k) + sum over c in order of w(k, c) in(c, p), in blocks of
   // kPointwiseBlock outputs x kPointwiseTile pixels held in registers.
   void pointwise(const float* src, int pixels, float* dst) const {
-    const int channels = shape_.inputs, outputs = shape_.outputs;
-    // Tiles of two kPointwiseTile, each done as two full blocks, or as one
-    // half block over the whole tile for the last 4 outputs.
-    constexpr int kTile = 2 * kPointwiseTile;
-    const int tiles = (pixels + kTile - 1) / kTile;
     const size_t n = static_cast<size_t>(pixels);
+    const int tiles = (pixels + kPointwiseRangeTile - 1) / kPointwiseRangeTile;
     cv::parallel_for_(cv::Range(0, tiles), [&](const cv::Range& range) {
-      for (int t = range.start; t < range.end; ++t) {
-        const int p0 = t * kTile;
-        const int count = std::min(kTile, pixels - p0);
-        for (int k0 = 0; k0 < outputs;) {
-          const int left = outputs - k0;
-          const int block = left >= kPointwiseBlock       ? kPointwiseBlock
-                            : left >= kPointwiseBlock / 2 ? kPointwiseBlock / 2
-                                                          : left;
-          const float* w = weights_.data() + static_cast<size_t>(k0) * channels;
-          const float* b = bias_.data() + k0;
-          float* out = dst + static_cast<size_t>(k0) * n + p0;
-          if (count == kTile && block == kPointwiseBlock) {
-            kernels_.pointwiseBlock(src + p0, n, channels, w, b, slope(), out);
-            kernels_.pointwiseBlock(src + p0 + kPointwiseTile, n, channels, w, b, slope(), out + kPointwiseTile);
-          } else if (count == kTile && block == kPointwiseBlock / 2) {
-            kernels_.pointwiseHalfBlock(src + p0, n, channels, w, b, slope(), out);
-          } else {
-            kernels_.pointwiseAny(src + p0, n, channels, w, b, block, count, out);
-            for (int j = 0; j < block; ++j) applyActivation(out + static_cast<size_t>(j) * n, count, slope());
-          }
-          k0 += block;
-        }
-      }
+      const int p0 = range.start * kPointwiseRangeTile;
+      const int p1 = std::min(pixels, range.end * kPointwiseRangeTile);
+      pointwiseRange(src + p0, n, dst + p0, n, p1 - p0);
     });
+  }
+
+  // Pixels [0, count) of the planes at src (channel stride src_stride) into
+  // those at dst (dst_stride), on the calling thread: tiles of two
+  // kPointwiseTile, each done as two full blocks, or as one half block over
+  // the whole tile for the last 4 outputs; the last tile, and outputs left
+  // over, one value at a time.
+  void pointwiseRange(const float* src, size_t src_stride, float* dst, size_t dst_stride, int count) const {
+    const int channels = shape_.inputs, outputs = shape_.outputs;
+    for (int p0 = 0; p0 < count; p0 += kPointwiseRangeTile) {
+      const int tile = std::min(kPointwiseRangeTile, count - p0);
+      for (int k0 = 0; k0 < outputs;) {
+        const int left = outputs - k0;
+        const int block = left >= kPointwiseBlock       ? kPointwiseBlock
+                          : left >= kPointwiseBlock / 2 ? kPointwiseBlock / 2
+                                                        : left;
+        const float* w = weights_.data() + static_cast<size_t>(k0) * channels;
+        const float* b = bias_.data() + k0;
+        const float* in = src + p0;
+        float* out = dst + static_cast<size_t>(k0) * dst_stride + p0;
+        if (tile == kPointwiseRangeTile && block == kPointwiseBlock) {
+          kernels_.pointwiseBlock(in, src_stride, channels, w, b, slope(), out, dst_stride);
+          kernels_.pointwiseBlock(in + kPointwiseTile, src_stride, channels, w, b, slope(), out + kPointwiseTile,
+                                  dst_stride);
+        } else if (tile == kPointwiseRangeTile && block == kPointwiseBlock / 2) {
+          kernels_.pointwiseHalfBlock(in, src_stride, channels, w, b, slope(), out, dst_stride);
+        } else {
+          kernels_.pointwiseAny(in, src_stride, channels, w, b, block, tile, out, dst_stride);
+          for (int j = 0; j < block; ++j) applyActivation(out + static_cast<size_t>(j) * dst_stride, tile, slope());
+        }
+        k0 += block;
+      }
+    }
+  }
+
+  // The block of computeBlock over stripes of output rows: the expanded
+  // rows a stripe needs (its rows and k / 2 more on each side), the
+  // depthwise rows, then this layer's, so that the two intermediate maps
+  // (up to 96 channels at 156x48, 3 MB each) stay in cache instead of going
+  // to memory and back. Each value is the same sum as computed layer by
+  // layer. A thread's stripes are consecutive: the expanded rows a stripe
+  // shares with the next are moved, not computed again.
+  void fusedBlock(const float* src, int rows, int cols, float* dst) const {
+    const OwnConvolution& expand = *block_expand_;
+    const OwnConvolution& depthwise = *block_depthwise_;
+    const int channels = expand.shape_.outputs, p = depthwise.shape_.pad, k = depthwise.shape_.kernel;
+    CV_Assert(depthwise.shape_.outputs == channels && shape_.inputs == channels && depthwise.shape_.stride == 1);
+    const size_t plane = static_cast<size_t>(rows) * cols;
+    const size_t row_floats = static_cast<size_t>(channels) * cols;
+    const long budget_rows = static_cast<long>(kBlockStripeFloats / row_floats);
+    const int stripe = static_cast<int>(std::clamp((budget_rows - 2 * p) / 2, 1L, static_cast<long>(rows)));
+    const int stripes = (rows + stripe - 1) / stripe;
+    const size_t expanded_stride = static_cast<size_t>(stripe + 2 * p) * cols;  // per channel
+    const size_t depthwise_stride = static_cast<size_t>(stripe) * cols;
+    cv::parallel_for_(
+        cv::Range(0, stripes),
+        [&](const cv::Range& range) {
+          thread_local std::vector<float> expanded, depthwise_rows, zeros;
+          expanded.resize(expanded_stride * channels);
+          depthwise_rows.resize(depthwise_stride * channels);
+          zeros.assign(static_cast<size_t>(cols) + 2 * kLanes, 0.0f);
+          InPlaceScratch scratch(k);
+          std::vector<const float*> row_at(static_cast<size_t>(k));
+          for (int s = range.start; s < range.end; ++s) {
+            const int y0 = s * stripe, count = std::min(stripe, rows - y0);
+            // Expanded row i of a channel is image row y0 - p + i.
+            int first_new = y0 - p;
+            if (s > range.start) {
+              for (int c = 0; c < channels; ++c) {
+                float* at = expanded.data() + c * expanded_stride;
+                std::copy(at + depthwise_stride, at + depthwise_stride + 2 * p * cols, at);
+              }
+              first_new += 2 * p;
+            }
+            const int from = std::max(first_new, 0), to = std::min(y0 + count + p, rows);
+            if (to > from) {
+              expand.pointwiseRange(src + static_cast<size_t>(from) * cols, plane,
+                                    expanded.data() + static_cast<size_t>(from - (y0 - p)) * cols, expanded_stride,
+                                    (to - from) * cols);
+            }
+            for (int c = 0; c < channels; ++c) {
+              const float* channel = expanded.data() + c * expanded_stride;
+              for (int y = y0; y < y0 + count; ++y) {
+                for (int ky = 0; ky < k; ++ky) {
+                  const int row = y + ky - p;
+                  row_at[static_cast<size_t>(ky)] = row >= 0 && row < rows
+                                                        ? channel + static_cast<size_t>(row - (y0 - p)) * cols
+                                                        : zeros.data() + kLanes;
+                }
+                depthwise.depthwiseRowInPlace(
+                    row_at.data(), cols, c,
+                    depthwise_rows.data() + c * depthwise_stride + static_cast<size_t>(y - y0) * cols, scratch);
+              }
+            }
+            pointwiseRange(depthwise_rows.data(), depthwise_stride, dst + static_cast<size_t>(y0) * cols, plane,
+                           count * cols);
+          }
+        },
+        cv::getNumThreads());
   }
 
   void unfuse() {
@@ -523,6 +648,11 @@ class OwnConvolution : public cv::dnn::Layer {
   float slope_ = 0;
   bool has_activation_ = false;
   bool computed_ = true;
+  // computeBlock's roles; the project layer holds the other two.
+  enum class BlockRole { kNone, kExpand, kDepthwise, kProject };
+  BlockRole block_role_ = BlockRole::kNone;
+  cv::Ptr<OwnConvolution> block_expand_, block_depthwise_;
+  cv::Mat block_input_;  // expand's input of the forward pass under way
 };
 
 // The kernels of the network being read (set under the registration lock:
@@ -555,6 +685,56 @@ bool kernelIsaAvailable(KernelIsa isa) {
       return true;
   }
   return false;
+}
+
+int fuseBlocks(cv::dnn::Net& net, const std::vector<std::string>& outputs) {
+  // The layers that read each layer's output, by id (OpenCV's ids follow the
+  // order the layers run in).
+  const std::vector<std::string> names = net.getLayerNames();
+  std::map<int, std::vector<int>> readers;
+  std::map<int, std::string> type_of;
+  for (const std::string& name : names) {
+    const int id = net.getLayerId(name);
+    type_of[id] = net.getLayer(id)->type;
+    for (const cv::Ptr<cv::dnn::Layer>& input : net.getLayerInputs(id))
+      readers[net.getLayerId(input->name)].push_back(id);
+  }
+  std::set<int> asked;
+  for (const std::string& name : outputs) asked.insert(net.getLayerId(name));
+  // A convolution's output as the next layers see it: after the batch
+  // normalisation and activation that it folds in.
+  auto outputOf = [&](int id) {
+    while (readers[id].size() == 1 && (type_of[readers[id][0]] == "BatchNorm" || type_of[readers[id][0]] == "ReLU")) {
+      id = readers[id][0];
+    }
+    return id;
+  };
+  auto own = [&](int id) { return net.getLayer(id).dynamicCast<OwnConvolution>(); };
+  auto onlyReader = [&](int id) {
+    const int out = outputOf(id);
+    return readers[out].size() == 1 && asked.count(out) == 0 ? readers[out][0] : -1;
+  };
+  int fused = 0;
+  for (const std::string& name : names) {
+    const int expand_id = net.getLayerId(name);
+    const cv::Ptr<OwnConvolution> expand = own(expand_id);
+    if (expand.empty() || expand->shape().depthwise || expand->shape().dense) continue;
+    const int depthwise_id = onlyReader(expand_id);
+    const cv::Ptr<OwnConvolution> depthwise = depthwise_id < 0 ? nullptr : own(depthwise_id);
+    if (depthwise.empty() || !depthwise->shape().depthwise || depthwise->shape().stride != 1) continue;
+    const int project_id = onlyReader(depthwise_id);
+    const cv::Ptr<OwnConvolution> project = project_id < 0 ? nullptr : own(project_id);
+    if (project.empty() || project->shape().depthwise || project->shape().dense) continue;
+    // The block's input must outlive the project layer: another reader after
+    // it keeps OpenCV from reusing its memory before then.
+    const std::vector<cv::Ptr<cv::dnn::Layer>> inputs = net.getLayerInputs(expand_id);
+    if (inputs.size() != 1) continue;
+    const std::vector<int>& input_readers = readers[net.getLayerId(inputs[0]->name)];
+    if (std::none_of(input_readers.begin(), input_readers.end(), [&](int id) { return id > project_id; })) continue;
+    project->computeBlock(expand, depthwise);
+    ++fused;
+  }
+  return fused;
 }
 
 cv::dnn::Net readDarknetWithOwnConvolutions(const std::vector<uchar>& cfg, const std::vector<uchar>& weights,

@@ -43,4 +43,13 @@ cv::dnn::Net readDarknetWithOwnConvolutions(const std::vector<uchar>& cfg, const
 // convolution (then it still runs).
 bool leaveUncomputed(cv::dnn::Net& net, const std::string& name);
 
+// Lets each block of own convolutions 1x1 -> depthwise (stride 1) -> 1x1
+// run as one over stripes of rows, its two intermediate maps kept in cache
+// (the same floats as layer by layer). A block qualifies when nothing but
+// the next layer reads either intermediate map, none of `outputs` (the
+// layers to be asked for) is one, and a layer after the block also reads the
+// block's input (the residual blocks of Yolo-Fastest), so that OpenCV keeps
+// that input until the block has run. Returns the number of blocks.
+int fuseBlocks(cv::dnn::Net& net, const std::vector<std::string>& outputs);
+
 }  // namespace odamot::features::detail

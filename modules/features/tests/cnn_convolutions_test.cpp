@@ -197,6 +197,96 @@ TEST(CnnConvolutions, PointwiseGivesTheReferenceSums) {
   }
 }
 
+// A residual block as Yolo-Fastest's: a 1x1 convolution (the block's input),
+// then 1x1 to `expanded` channels, depthwise k x k, 1x1 back, and the
+// shortcut adding the block's input.
+struct ResidualBlock {
+  int channels = 1;
+  int rows = 1;
+  int cols = 1;
+  int expanded = 1;
+  int size = 3;
+  bool shortcut = true;
+};
+
+cv::Mat runResidualBlock(const ResidualBlock& b, bool fused, detail::KernelIsa isa, int threads, int& blocks_fused) {
+  std::string cfg = "[net]\nwidth=" + std::to_string(b.cols) + "\nheight=" + std::to_string(b.rows) +
+                    "\nchannels=" + std::to_string(b.channels) + "\n";
+  auto conv = [&](int filters, int size, int groups, const char* activation) {
+    cfg += "\n[convolutional]\nfilters=" + std::to_string(filters) + "\nsize=" + std::to_string(size) +
+           "\nstride=1\npad=" + (size > 1 ? "1" : "0") + "\ngroups=" + std::to_string(groups) +
+           "\nactivation=" + activation + "\n";
+  };
+  conv(b.channels, 1, 1, "linear");
+  conv(b.expanded, 1, 1, "leaky");
+  conv(b.expanded, b.size, b.expanded, "leaky");
+  conv(b.channels, 1, 1, "linear");
+  if (b.shortcut) cfg += "\n[shortcut]\nfrom=-4\nactivation=linear\n";
+  std::mt19937 rng(static_cast<unsigned>(b.rows * 131 + b.cols));
+  std::vector<float> values;
+  for (const auto& [filters, per_filter] : {std::pair{b.channels, b.channels},
+                                            {b.expanded, b.channels},
+                                            {b.expanded, b.size * b.size},
+                                            {b.channels, b.expanded}}) {
+    const std::vector<float> layer = randomValues(static_cast<size_t>(filters) * (1 + per_filter), rng);
+    values.insert(values.end(), layer.begin(), layer.end());
+  }
+  cv::dnn::Net net =
+      detail::readDarknetWithOwnConvolutions(std::vector<uchar>(cfg.begin(), cfg.end()), weightsOf({}, values), isa);
+  net.setPreferableBackend(cv::dnn::DNN_BACKEND_OPENCV);
+  const std::vector<std::string> output{net.getLayerNames().back()};
+  blocks_fused = fused ? detail::fuseBlocks(net, output) : 0;
+  std::vector<float> input = randomValues(static_cast<size_t>(b.channels) * b.rows * b.cols, rng);
+  const int sizes[] = {1, b.channels, b.rows, b.cols};
+  net.setInput(cv::Mat(4, sizes, CV_32F, input.data()));
+  const int before = cv::getNumThreads();
+  cv::setNumThreads(threads);
+  cv::Mat out = net.forward(output[0]).clone();
+  cv::setNumThreads(before);
+  return out;
+}
+
+TEST(CnnConvolutions, AResidualBlockRunAsOneGivesTheLayerByLayerFloats) {
+  // Planes of 16384 values and more run as one block; smaller ones layer by
+  // layer even when fused.
+  for (const ResidualBlock& b : {ResidualBlock{5, 127, 131, 13, 3}, ResidualBlock{3, 113, 150, 8, 5},
+                                 ResidualBlock{4, 1030, 17, 9, 3}, ResidualBlock{2, 11, 37, 7, 3}}) {
+    for (const detail::KernelIsa isa :
+         {detail::KernelIsa::kAvx512, detail::KernelIsa::kAvx2, detail::KernelIsa::kBaseline}) {
+      if (!detail::kernelIsaAvailable(isa)) continue;
+      int fused = 0;
+      const cv::Mat layer_by_layer = runResidualBlock(b, false, isa, 1, fused);
+      for (const int threads : {1, 2}) {
+        const cv::Mat block = runResidualBlock(b, true, isa, threads, fused);
+        EXPECT_EQ(fused, 1);
+        ASSERT_EQ(block.total(), layer_by_layer.total());
+        EXPECT_EQ(std::memcmp(block.ptr(), layer_by_layer.ptr(), block.total() * sizeof(float)), 0)
+            << b.rows << "x" << b.cols << ", " << nameOf(isa) << ", " << threads << " threads";
+      }
+    }
+  }
+}
+
+TEST(CnnConvolutions, ABlockWhoseInputNothingReadsLaterIsNotFused) {
+  ResidualBlock b{3, 130, 130, 6, 3};
+  b.shortcut = false;
+  int fused = -1;
+  runResidualBlock(b, true, detail::KernelIsa::kBest, 1, fused);
+  EXPECT_EQ(fused, 0);
+}
+
+TEST(CnnConvolutions, YoloFastestFusesItsResidualBlocks) {
+  const std::string dir = std::string(ODAMOT_SOURCE_DIR) + "/config/models/yolo-fastest-1.1/";
+  std::ifstream cfg_file(dir + "yolo-fastest-1.1.cfg", std::ios::binary),
+      weights_file(dir + "yolo-fastest-1.1.weights", std::ios::binary);
+  const std::vector<uchar> cfg((std::istreambuf_iterator<char>(cfg_file)), std::istreambuf_iterator<char>());
+  const std::vector<uchar> weights((std::istreambuf_iterator<char>(weights_file)), std::istreambuf_iterator<char>());
+  cv::dnn::Net net = detail::readDarknetWithOwnConvolutions(cfg, weights);
+  // 18 residual blocks with a stride-1 depthwise layer; the heads' inputs
+  // (bn_128, bn_119) end blocks whose input nothing else reads.
+  EXPECT_EQ(detail::fuseBlocks(net, {"bn_128", "bn_119"}), 18);
+}
+
 // The whole Yolo-Fastest network on a small random input: the heads' input
 // maps are the same floats on every instruction set.
 TEST(CnnConvolutions, YoloFastestGivesTheSameMapOnEveryInstructionSet) {
