@@ -17,7 +17,7 @@ url: ""
 channel_prefix: ""
 # Channels on a bus of their own: the url's group at its port + 1 (IMAGE),
 # + 2 (FEATURES), + 3 (FLOW) (transport::dedicatedPortOffset). On one bus
-# every process receives and reassembles every datagram of every message,
+# every process receives and reads in every datagram of every message,
 # images and feature maps included; on their own buses only their subscribers
 # do (docs/benchmarks.md, "Dedicated buses"). [] puts everything on the url;
 # a channel the logger records stays there (odamot-launch --dedicated-channels

@@ -34,10 +34,10 @@ struct TransportParams {
   // Channels (without the prefix, e.g. [IMAGE, FEATURES, FLOW]) that travel on
   // a bus of their own: the URL's group at its port + dedicatedPortOffset().
   // udpm hands every datagram of a group and port to every process listening
-  // there, and LCM reassembles a fragmented message before it looks for a
-  // subscriber (a 1.4 MB image is about 1000 datagrams), so on the shared bus
-  // every process pays for every image. On its own bus only its subscribers
-  // receive it. Every process of a run needs the same list (the launch
+  // there, and LCM reads each one in (a 1.4 MB image is 22 datagrams of
+  // 64 kB) before it can tell whether it has a subscriber, so on the shared
+  // bus every process pays for every image. On its own bus only its
+  // subscribers receive it. Every process of a run needs the same list (the launch
   // profiles pass theirs, `dedicated_channels`); udpm URLs with a port only.
   std::vector<std::string> dedicated_channels;
 
