@@ -16,6 +16,20 @@ int16_t toQuantum(double value, double scale) {
   return static_cast<int16_t>(std::clamp(q, -double{kMaxQuantum}, double{kMaxQuantum}));
 }
 
+// Names the first non-finite pixel of block (br, bc).
+[[noreturn]] void throwAtNonFinitePixel(const FlowField& flow, int br, int bc, int step) {
+  for (int y = br * step; y < std::min((br + 1) * step, flow.image_height); ++y) {
+    const auto* row = flow.vectors.ptr<cv::Point2f>(y);
+    for (int x = bc * step; x < std::min((bc + 1) * step, flow.image_width); ++x) {
+      if (!std::isfinite(row[x].x) || !std::isfinite(row[x].y)) {
+        throw std::invalid_argument("quantize: flow at pixel (x " + std::to_string(x) + ", y " + std::to_string(y) +
+                                    ") is not finite");
+      }
+    }
+  }
+  throw std::logic_error("quantize: a non-finite block sum without a non-finite pixel");
+}
+
 void requireField(bool ok, const std::string& what) {
   if (!ok) throw InputError("flow message: " + what);
 }
@@ -44,16 +58,26 @@ QuantizedFlow quantize(const FlowField& flow, int step, float scale) {
     std::fill(sum_x.begin(), sum_x.end(), 0.0);
     std::fill(sum_y.begin(), sum_y.end(), 0.0);
     const int y0 = br * step, y1 = std::min(y0 + step, flow.image_height);
+    // Each block sums its pixels in the order a pixel loop would (row by row, left to right), but the
+    // blocks of a row go through the k-th pixel of each block together: independent sums, no
+    // division per pixel.
+    const int full_blocks = flow.image_width / step;
     for (int y = y0; y < y1; ++y) {
       const auto* row = flow.vectors.ptr<cv::Point2f>(y);
-      for (int x = 0; x < flow.image_width; ++x) {
-        if (!std::isfinite(row[x].x) || !std::isfinite(row[x].y)) {
-          throw std::invalid_argument("quantize: flow at pixel (x " + std::to_string(x) + ", y " + std::to_string(y) +
-                                      ") is not finite");
+      for (int k = 0; k < step; ++k) {
+        for (int bc = 0; bc < full_blocks; ++bc) {
+          sum_x[bc] += row[bc * step + k].x;
+          sum_y[bc] += row[bc * step + k].y;
         }
-        sum_x[x / step] += row[x].x;
-        sum_y[x / step] += row[x].y;
       }
+      for (int x = full_blocks * step; x < flow.image_width; ++x) {
+        sum_x[full_blocks] += row[x].x;
+        sum_y[full_blocks] += row[x].y;
+      }
+    }
+    for (int bc = 0; bc < q.cols; ++bc) {
+      // Sums of finite floats stay finite in double, so a non-finite sum means a non-finite pixel.
+      if (!std::isfinite(sum_x[bc]) || !std::isfinite(sum_y[bc])) throwAtNonFinitePixel(flow, br, bc, step);
     }
     for (int bc = 0; bc < q.cols; ++bc) {
       const int x0 = bc * step, x1 = std::min(x0 + step, flow.image_width);

@@ -1,4 +1,7 @@
+#include <algorithm>
 #include <cmath>
+#include <tuple>
+#include <vector>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -56,6 +59,41 @@ TEST(QuantizedFlow, ErrorIsAtMostHalfAQuantumOfTheBlockMean) {
   }
   EXPECT_LE(worst, scale / 2 + 1e-6);
   EXPECT_GT(worst, scale / 8);  // the values really were rounded
+}
+
+// Each block's mean summed pixel by pixel over the whole field, row by row: the order quantize()
+// must keep, so that its quanta do not change with how its loops are arranged.
+std::vector<int16_t> quantaSummedPixelByPixel(const FlowField& f, int step, double scale) {
+  const int rows = (f.image_height + step - 1) / step, cols = (f.image_width + step - 1) / step;
+  std::vector<int16_t> quanta(static_cast<size_t>(rows) * cols * 2);
+  for (int br = 0; br < rows; ++br) {
+    std::vector<double> sx(cols, 0.0), sy(cols, 0.0);
+    const int y1 = std::min((br + 1) * step, f.image_height);
+    for (int y = br * step; y < y1; ++y) {
+      for (int x = 0; x < f.image_width; ++x) {
+        sx[x / step] += f.vectors.at<cv::Point2f>(y, x).x;
+        sy[x / step] += f.vectors.at<cv::Point2f>(y, x).y;
+      }
+    }
+    for (int bc = 0; bc < cols; ++bc) {
+      const double count = static_cast<double>(std::min((bc + 1) * step, f.image_width) - bc * step) * (y1 - br * step);
+      for (int k = 0; k < 2; ++k) {
+        const double q = std::round((k == 0 ? sx[bc] : sy[bc]) / count / scale);
+        quanta[(static_cast<size_t>(br) * cols + bc) * 2 + k] =
+            static_cast<int16_t>(std::clamp(q, -double{kMaxQuantum}, double{kMaxQuantum}));
+      }
+    }
+  }
+  return quanta;
+}
+
+TEST(QuantizedFlow, QuantaEqualThoseOfAPixelByPixelSumBitForBit) {
+  for (const auto& [width, height, step] : {std::tuple{37, 23, 4}, std::tuple{1224, 370, 4}, std::tuple{9, 5, 1}}) {
+    const FlowField field = randomField(width, height, 3.0, 11 + step);
+    const float scale = 0.05f;
+    EXPECT_EQ(quantize(field, step, scale).data, quantaSummedPixelByPixel(field, step, scale))
+        << width << "x" << height << " step " << step;
+  }
 }
 
 TEST(QuantizedFlow, ClampsLargeFlows) {
