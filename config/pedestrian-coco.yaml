@@ -112,6 +112,12 @@ tracker:
     # Lost after more than T = 3 frames in a row (paper §4.3's T) without a
     # supporting detection, even if its own model still accepts its box.
     max_unsupported_frames: 3
+    # A target is lost in its first frame without a detection until
+    # detections supported it in 2 frames: one detection alone does not make
+    # a target. Chosen on KITTI 0017 between 2 and T = 3 (SORT-style's 3 hits;
+    # MOTA 64.16 / 63.90, HOTA 46.47 / 44.38 %; 2 leaves KITTI 0017 as without
+    # the rule), reported on TUD-Campus (63.23 %; 3 would give 64.07).
+    min_supported_frames: 2
 
 learner:
   # Eq. (3) with the pre-trained heads counted as 10 instance models, so that

@@ -69,6 +69,7 @@ TrackerParams TrackerParams::fromConfig(const ConfigSection& s) {
   s.read("reacquire_max_scale", p.reacquire_max_scale, Range<double>{1.0, 100.0});
   s.read("max_lost_frames", p.max_lost_frames, Range<int>{0, 1000});
   s.read("max_unsupported_frames", p.max_unsupported_frames, Range<int>{-1, 1000});
+  s.read("min_supported_frames", p.min_supported_frames, Range<int>{0, 1000});
   s.read("merge_iou", p.merge_iou, Range<double>{0.0, 1.0});
   s.read("merge_frames", p.merge_frames, Range<int>{0, 1000});
   s.read("negatives_near", p.negatives_near, Range<int>{0, 10000});
@@ -100,6 +101,8 @@ struct Tracker::Target {
   int lost_frames = 0;
   // Tracked frames in a row without a detection (TrackerParams::max_unsupported_frames).
   int unsupported_frames = 0;
+  // Frames a detection supported it since it started (up to min_supported_frames).
+  int supported_frames = 0;
   bool is_new = true;
   // Of this frame only: matched to a detection, or re-found on one.
   bool supported = false;
@@ -316,7 +319,7 @@ void Tracker::detectNewTargets(const FrameInput& in, const std::vector<CategoryS
     auto t = std::unique_ptr<Target>(
         new Target{id, d.component,
                    ParticleFilter(params_.particle_filter, box, static_cast<uint64_t>(params_.seed), id, in.frame),
-                   TrackState::kTracked, box, d.score, 0, 0, true});
+                   TrackState::kTracked, box, d.score, 0, 0, 0, true});
     targets_.push_back(std::move(t));
   }
 }
@@ -357,8 +360,10 @@ void Tracker::verifyWithOwnModels(const AppearanceScorer& scorer) {
     const double own = scores[k].target[0];
     t.score = observationLikelihood(own, scores[k].category[0]);
     t.unsupported_frames = t.supported ? 0 : t.unsupported_frames + 1;
+    if (t.supported) t.supported_frames = std::min(t.supported_frames + 1, params_.min_supported_frames);
     const bool unconfirmed =
-        params_.max_unsupported_frames >= 0 && t.unsupported_frames > params_.max_unsupported_frames;
+        (params_.max_unsupported_frames >= 0 && t.unsupported_frames > params_.max_unsupported_frames) ||
+        (!t.supported && t.supported_frames < params_.min_supported_frames);
     const bool rejected =
         own < params_.lost_threshold || scores[k].category[0] < params_.lost_category_threshold || unconfirmed;
     // The detector's word outweighs the models' in a frame it finds the
@@ -475,6 +480,7 @@ void Tracker::saveState(CheckpointWriter& out) const {
     out.f64(t->score);
     out.i32(t->lost_frames);
     out.i32(t->unsupported_frames);
+    out.i32(t->supported_frames);
     out.u8(t->is_new ? 1 : 0);
     t->filter.saveState(out);
   }
@@ -502,11 +508,12 @@ void Tracker::restoreState(CheckpointReader& in) {
     const double score = in.f64("target score");
     const int lost_frames = in.i32("target lost frames", 0, 1 << 30);
     const int unsupported_frames = in.i32("target unsupported frames", 0, 1 << 30);
+    const int supported_frames = in.i32("target supported frames", 0, 1 << 30);
     const bool is_new = in.u8("target is new") != 0;
     ParticleFilter filter = ParticleFilter::restoreState(params_.particle_filter, in);
     targets.push_back(
         std::unique_ptr<Target>(new Target{id, component, std::move(filter), static_cast<TrackState>(state), box, score,
-                                           lost_frames, unsupported_frames, is_new}));
+                                           lost_frames, unsupported_frames, supported_frames, is_new}));
   }
   next_id_ = next_id;
   overlap_frames_ = std::move(overlaps);

@@ -475,54 +475,78 @@ TEST(Tracker, AProposalTheGenericDetectorRejectsStartsNoTarget) {
   EXPECT_EQ(targetsStarted(0.6, 0.7), 1u);
 }
 
-// The detector finds the object in frames 0-1 and never again; its own and
-// the category model go on accepting it where it is.
-class DetectorSilentAfterFrame1 : public OverlapScorer {
+// The detector finds the object up to frame `last_detected` and never again;
+// its own and the category model go on accepting it where it is.
+class DetectorSilentAfter : public OverlapScorer {
  public:
   int frame = 0;
+  int last_detected = 1;
   std::vector<CategoryScore> scoreCategory(const std::vector<Box>& boxes,
                                            const std::vector<int>& components) const override {
     std::vector<CategoryScore> out = OverlapScorer::scoreCategory(boxes, components);
-    if (frame > 1) {
+    if (frame > last_detected) {
       for (auto& s : out) s.probability = 0;
     }
     return out;
   }
 };
 
+// The first frame the target is not tracked (-1: tracked throughout 10
+// frames), with the detector silent after `last_detected`, and the tracker
+// restarted from its checkpoint after frame `restart_after` (-1: never).
+int firstUntrackedFrame(const TrackerParams& params, int last_detected, int restart_after) {
+  auto tracker = std::make_unique<Tracker>(params);
+  DetectorSilentAfter scorer;
+  scorer.last_detected = last_detected;
+  const auto flow = uniformFlow(4, 0);
+  Box object{20, 40, 40, 80};
+  for (int f = 0; f < 10; ++f) {
+    if (f > 0) object.x += 4;
+    scorer.frame = f;
+    scorer.visible = {object};
+    const FrameOutput out =
+        tracker->update({f, 640, 240, proposalsFor(scorer.visible, f), f ? &flow : nullptr, {}, {}}, scorer);
+    if (out.tracks.at(0).state != TrackState::kTracked) return f;
+    if (f == restart_after) {
+      CheckpointWriter saved;
+      tracker->saveState(saved);
+      tracker = std::make_unique<Tracker>(params);
+      CheckpointReader reader(saved.payload(), "tracker state");
+      tracker->restoreState(reader);
+    }
+  }
+  return -1;
+}
+
+TrackerParams supportedWith(int max_unsupported_frames, int min_supported_frames) {
+  TrackerParams params;
+  params.support_iou = 0.3;
+  params.max_unsupported_frames = max_unsupported_frames;
+  params.min_supported_frames = min_supported_frames;
+  return params;
+}
+
 // With max_unsupported_frames N, a target no detection supports is lost in
 // the (N+1)-th such frame in a row, also after a restart from its checkpoint;
 // negative: it goes on with its own model.
 TEST(Tracker, ATargetNoDetectionSupportsForMoreThanNFramesIsLost) {
-  auto firstLostFrame = [](int max_unsupported_frames, int restart_after) {
-    TrackerParams params;
-    params.support_iou = 0.3;
-    params.max_unsupported_frames = max_unsupported_frames;
-    auto tracker = std::make_unique<Tracker>(params);
-    DetectorSilentAfterFrame1 scorer;
-    const auto flow = uniformFlow(4, 0);
-    Box object{20, 40, 40, 80};
-    for (int f = 0; f < 10; ++f) {
-      if (f > 0) object.x += 4;
-      scorer.frame = f;
-      scorer.visible = {object};
-      const FrameOutput out =
-          tracker->update({f, 640, 240, proposalsFor(scorer.visible, f), f ? &flow : nullptr, {}, {}}, scorer);
-      if (out.tracks.at(0).state != TrackState::kTracked) return f;
-      if (f == restart_after) {
-        CheckpointWriter saved;
-        tracker->saveState(saved);
-        tracker = std::make_unique<Tracker>(params);
-        CheckpointReader reader(saved.payload(), "tracker state");
-        tracker->restoreState(reader);
-      }
-    }
-    return -1;
-  };
-  EXPECT_EQ(firstLostFrame(3, -1), 5);  // unsupported in frames 2, 3, 4; lost in 5
-  EXPECT_EQ(firstLostFrame(3, 3), 5);
-  EXPECT_EQ(firstLostFrame(0, -1), 2);
-  EXPECT_EQ(firstLostFrame(-1, -1), -1);
+  EXPECT_EQ(firstUntrackedFrame(supportedWith(3, 0), 1, -1), 5);  // unsupported in frames 2, 3, 4; lost in 5
+  EXPECT_EQ(firstUntrackedFrame(supportedWith(3, 0), 1, 3), 5);
+  EXPECT_EQ(firstUntrackedFrame(supportedWith(0, 0), 1, -1), 2);
+  EXPECT_EQ(firstUntrackedFrame(supportedWith(-1, 0), 1, -1), -1);
+}
+
+// With min_supported_frames N, a target supported in fewer than N frames
+// since it started (it starts in frame 0, is supported from frame 1) is lost
+// in its first frame without a detection; supported in N frames, it goes on
+// with its own model, also after a restart from its checkpoint.
+TEST(Tracker, ATargetSupportedInFewerThanNFramesIsLostWithoutADetection) {
+  EXPECT_EQ(firstUntrackedFrame(supportedWith(-1, 3), 1, -1), 2);
+  EXPECT_EQ(firstUntrackedFrame(supportedWith(-1, 3), 2, -1), 3);
+  EXPECT_EQ(firstUntrackedFrame(supportedWith(-1, 3), 3, -1), -1);
+  EXPECT_EQ(firstUntrackedFrame(supportedWith(-1, 2), 2, -1), -1);
+  EXPECT_EQ(firstUntrackedFrame(supportedWith(-1, 2), 2, 2), -1);
+  EXPECT_EQ(firstUntrackedFrame(supportedWith(-1, 0), 1, -1), -1);
 }
 
 TEST(TrackerParams, ReadsEveryKeyOfItsSection) {
@@ -541,6 +565,7 @@ TEST(TrackerParams, ReadsEveryKeyOfItsSection) {
   support_box_weight: 0.6
   generic_detection_threshold: 0.55
   max_unsupported_frames: 4
+  min_supported_frames: 2
   particle_filter:
     num_particles: 50
 )")
@@ -559,6 +584,7 @@ TEST(TrackerParams, ReadsEveryKeyOfItsSection) {
   EXPECT_EQ(p.support_box_weight, 0.6);
   EXPECT_EQ(p.generic_detection_threshold, 0.55);
   EXPECT_EQ(p.max_unsupported_frames, 4);
+  EXPECT_EQ(p.min_supported_frames, 2);
   EXPECT_EQ(p.particle_filter.num_particles, 50);
   EXPECT_THROW(
       TrackerParams::fromConfig(ConfigSection::loadString("odamot:\n  reacquire_max_scale: 0.5\n").section("odamot")),

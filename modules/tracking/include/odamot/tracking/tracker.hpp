@@ -50,6 +50,11 @@ struct TrackerParams {
   // gaps, but a target the detector never confirms again is not followed on
   // the own model alone.
   int max_unsupported_frames = -1;
+  // ... and a target supported in fewer than this many frames since it
+  // started is lost in its first frame without one (0: off): a new target
+  // rests on one detection, and its own model, warm-started from the
+  // category model that fired, cannot yet vouch for it (as SORT's min_hits).
+  int min_supported_frames = 0;
   double merge_iou = 0.3;
   int merge_frames = 3;
   // Negatives per target and frame (paper §3.2, "no teleportation, no
