@@ -53,6 +53,7 @@ std::vector<uchar> weightsOf(const std::vector<float>& bias, const std::vector<f
                                     {&seen, sizeof seen},
                                     {bias.data(), bias.size() * sizeof(float)},
                                     {weights.data(), weights.size() * sizeof(float)}}) {
+    if (count == 0) continue;  // an empty vector's data() may be null
     std::memcpy(at, from, count);
     at += count;
   }
