@@ -110,9 +110,19 @@ int ceilToLanes(int count) { return (count + kLanes - 1) / kLanes * kLanes; }
 // exactly rounded on every one of them (the baseline calls std::fma, which
 // is slow without FMA hardware but exact), so the map does not depend on
 // which one runs; -ffp-contract=off keeps the compiler from fusing anything
-// else.
-#pragma GCC push_options
-#pragma GCC target("avx512f,fma")
+// else. GCC and Clang spell "compile this region for an instruction set"
+// differently.
+#if defined(__clang__)
+#define ODAMOT_TARGET_BEGIN(isa) \
+  _Pragma(ODAMOT_STRINGIFY(clang attribute push(__attribute__((target(isa))), apply_to = function)))
+#define ODAMOT_TARGET_END _Pragma("clang attribute pop")
+#else
+#define ODAMOT_TARGET_BEGIN(isa) _Pragma("GCC push_options") _Pragma(ODAMOT_STRINGIFY(GCC target(isa)))
+#define ODAMOT_TARGET_END _Pragma("GCC pop_options")
+#endif
+#define ODAMOT_STRINGIFY(text) #text
+
+ODAMOT_TARGET_BEGIN("avx512f,fma")
 namespace avx512 {
 inline Vec multiplyAdd(Vec a, Vec b, Vec c) {
   return reinterpret_cast<Vec>(
@@ -120,10 +130,9 @@ inline Vec multiplyAdd(Vec a, Vec b, Vec c) {
 }
 #include "cnn_convolution_kernels.inc"
 }  // namespace avx512
-#pragma GCC pop_options
+ODAMOT_TARGET_END
 
-#pragma GCC push_options
-#pragma GCC target("avx2,fma")
+ODAMOT_TARGET_BEGIN("avx2,fma")
 namespace avx2 {
 using Half = float __attribute__((vector_size(32)));
 inline Half lowHalf(Vec v) { return __builtin_shufflevector(v, v, 0, 1, 2, 3, 4, 5, 6, 7); }
@@ -139,7 +148,10 @@ inline Vec multiplyAdd(Vec a, Vec b, Vec c) {
 }
 #include "cnn_convolution_kernels.inc"
 }  // namespace avx2
-#pragma GCC pop_options
+ODAMOT_TARGET_END
+#undef ODAMOT_TARGET_BEGIN
+#undef ODAMOT_TARGET_END
+#undef ODAMOT_STRINGIFY
 
 namespace baseline {
 inline Vec multiplyAdd(Vec a, Vec b, Vec c) {
