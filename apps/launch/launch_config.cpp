@@ -66,7 +66,7 @@ LaunchConfig LaunchConfig::load(const std::string& path, const std::map<std::str
     return list;
   };
   // Checks the names as the processes will.
-  transport::TransportParams::channelList(joined(c.dedicated_channels), root.where("dedicated_channels"));
+  transport::TransportParams::checkDedicable(c.dedicated_channels, root.where("dedicated_channels"));
   const auto recorded = [&](const std::string& channel) {
     return c.logger.enabled &&
            std::find(c.logger.channels.begin(), c.logger.channels.end(), channel) != c.logger.channels.end();

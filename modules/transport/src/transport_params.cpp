@@ -20,7 +20,9 @@ bool isChannelPrefix(const std::string& s) {
   return true;
 }
 
-void checkDedicable(const std::vector<std::string>& channels, const std::string& where) {
+}  // namespace
+
+void TransportParams::checkDedicable(const std::vector<std::string>& channels, const std::string& where) {
   for (const std::string& c : channels) {
     try {
       dedicatedPortOffset(c);
@@ -29,8 +31,6 @@ void checkDedicable(const std::vector<std::string>& channels, const std::string&
     }
   }
 }
-
-}  // namespace
 
 TransportParams TransportParams::fromConfig(const ConfigSection& section) {
   TransportParams p;

@@ -45,6 +45,9 @@ struct TransportParams {
   // "IMAGE,FEATURES" (a command line's list) as dedicated_channels, checked;
   // `where` names the option in the error.
   static std::vector<std::string> channelList(const std::string& comma_separated, const std::string& where);
+  // Throws ConfigError, naming `where`, unless every one of `channels` can
+  // have a bus of its own (dedicatedPortOffset).
+  static void checkDedicable(const std::vector<std::string>& channels, const std::string& where);
 
   // The URL a node connects to (see `url`).
   std::string resolvedUrl() const;
