@@ -7,7 +7,10 @@
 // quantisation and the decoded map, pipeline::FeatureStage::process). Frame
 // 0 of KITTI 0017 (1224x370, input 1248x384) and frame 1 of TUD-Campus
 // (640x480, unchanged), from ODAMOT_SHARED_DIR (or $ODAMOT_SHARED); without
-// them the benchmark says so and exits 0. Argument `threads` is
+// them the benchmark says so and exits 0. BM_CnnStageParts times the parts of
+// the stage after the network on one thread, from the map of the frame:
+// part 0 the head proposals (decoding and NMS), part 1 the int16
+// quantisation and the decoded map. Argument `threads` is
 // cv::setNumThreads. CPU time is the process's (every OpenCV thread), wall
 // time is per frame. Counters: the encoded FEATURES and MODELS sizes.
 
@@ -20,9 +23,12 @@
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "odamot/features/cnn.hpp"
+#include "odamot/features/quantization.hpp"
 #include "odamot/nodes/conversions.hpp"
 #include "odamot/pipeline/params.hpp"
 #include "odamot/pipeline/stages.hpp"
+#include "odamot/proposals/head_proposals.hpp"
 #include "odamot_test/benchmark_support.hpp"
 
 namespace {
@@ -88,6 +94,22 @@ void BM_CnnFeatureStage(benchmark::State& state) {
   state.counters["MODELS_bytes"] = static_cast<double>(nodes::toMessage(models).getEncodedSize());
 }
 
+void BM_CnnStageParts(benchmark::State& state) {
+  const cv::Mat& image = frame(static_cast<int>(state.range(0)));
+  cv::setNumThreads(1);
+  const features::FeatureMap map = extractor()->computeMap(image);
+  const auto& cnn = dynamic_cast<const features::CnnExtractor&>(*extractor()).pooler().model();
+  const proposals::HeadProposals heads(profile().features.proposals.yolo_heads, cnn.heads,
+                                       cnn.classIndex(profile().detector.heads.coco_class));
+  for (auto _ : state) {
+    if (state.range(1) == 0) {
+      benchmark::DoNotOptimize(heads.propose({image, &map, 0}));
+    } else {
+      benchmark::DoNotOptimize(features::dequantize(features::quantize(map)));
+    }
+  }
+}
+
 void sizesAndThreads(benchmark::internal::Benchmark* b) {
   b->ArgNames({"frame", "threads"});
   for (const int f : {0, 1}) {
@@ -109,6 +131,13 @@ void sizesThreadsAndConvolutions(benchmark::internal::Benchmark* b) {
 
 BENCHMARK(BM_CnnMap)->Apply(sizesThreadsAndConvolutions);
 BENCHMARK(BM_CnnFeatureStage)->Apply(sizesAndThreads);
+BENCHMARK(BM_CnnStageParts)
+    ->ArgNames({"frame", "part"})
+    ->ArgsProduct({{0, 1}, {0, 1}})
+    ->MeasureProcessCPUTime()
+    ->UseRealTime()
+    ->MinTime(1.0)
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

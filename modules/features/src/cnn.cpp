@@ -291,10 +291,15 @@ FeatureMap CnnExtractor::computeMap(const cv::Mat& image) const {
     level.data.resize(static_cast<size_t>(level.rows) * level.cols * level.channels);
     const float* planes = out.ptr<float>();
     const size_t plane = static_cast<size_t>(level.rows) * level.cols;
-    for (size_t cell = 0; cell < plane; ++cell) {
-      float* dst = &level.data[cell * level.channels];
-      for (int k = 0; k < level.channels; ++k) dst[k] = planes[k * plane + cell];
-    }
+    // Channel planes to cells, a row of cells per task (a copy: any thread
+    // count gives the same map).
+    cv::parallel_for_(cv::Range(0, level.rows), [&](const cv::Range& rows) {
+      for (size_t cell = static_cast<size_t>(rows.start) * level.cols;
+           cell < static_cast<size_t>(rows.end) * level.cols; ++cell) {
+        float* dst = &level.data[cell * level.channels];
+        for (int k = 0; k < level.channels; ++k) dst[k] = planes[k * plane + cell];
+      }
+    });
     map.levels.push_back(std::move(level));
   }
   return map;

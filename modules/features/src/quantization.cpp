@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace odamot::features {
@@ -53,19 +54,44 @@ QuantizedLevel quantizeLevel(const FeatureLevel& level, const std::string& name)
   for (size_t k = 0; k < channels; ++k) q.channel_scale[k] = max_abs[k] / kMaxQuantum;
   q.data.resize(level.data.size());
   int16_t* quanta = q.data.data();
-  const float* scale = q.channel_scale.data();
+  // With a normal scale, |v / scale| is within rounding of 32767 at most,
+  // so the quotient converts to int as it is and its integer clamp is all
+  // the clamping needed: a loop without float comparisons, which vectorises
+  // (compilers do not turn a float comparison that could trap into a
+  // vector select). A channel of zeros has its quotient (by 1) multiplied
+  // by 0; one with a subnormal scale (a largest magnitude below about
+  // 4e-34) is quantised again after, with the clamp before the conversion.
+  std::vector<float> divisor(channels, 1.0f), kept(channels, 0.0f);
+  std::vector<size_t> subnormal;
+  for (size_t k = 0; k < channels; ++k) {
+    const float s = q.channel_scale[k];
+    if (s >= std::numeric_limits<float>::min()) {
+      divisor[k] = s;
+      kept[k] = 1.0f;
+    } else if (s > 0) {
+      subnormal.push_back(k);
+    }
+  }
+  const float* by = divisor.data();
+  const float* keep = kept.data();
   for (size_t cell = 0; cell < cells; ++cell) {
     const float* v = values + cell * channels;
     int16_t* out = quanta + cell * channels;
     for (size_t k = 0; k < channels; ++k) {
-      // std::round(x) (half away from zero), written so that it vectorises:
-      // the channel's largest value maps to about 32767 (clamped against a
-      // denormal scale), so the truncation to int is exact and so is x - t.
-      const float x = std::clamp(scale[k] > 0 ? v[k] / scale[k] : 0.0f, -kMaxQuantum - 1, kMaxQuantum + 1);
+      // std::round(x) (half away from zero): the truncation t is exact, and
+      // so are rest = x - t in (-1, 1) and 2 * rest, whose truncation is 1
+      // from rest >= 0.5 and -1 from rest <= -0.5.
+      const float x = (v[k] / by[k]) * keep[k];
       const int t = static_cast<int>(x);
       const float rest = x - static_cast<float>(t);
-      const int rounded = t + (rest >= 0.5f) - (rest <= -0.5f);
-      out[k] = static_cast<int16_t>(std::clamp(rounded, -32767, 32767));
+      const int rounded = t + static_cast<int>(rest + rest);
+      out[k] = static_cast<int16_t>(std::min(std::max(rounded, -32767), 32767));
+    }
+  }
+  for (const size_t k : subnormal) {
+    for (size_t cell = 0; cell < cells; ++cell) {
+      const float x = std::clamp(values[cell * channels + k] / q.channel_scale[k], -kMaxQuantum, kMaxQuantum);
+      quanta[cell * channels + k] = static_cast<int16_t>(std::round(x));
     }
   }
   return q;

@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iostream>
+#include <limits>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -47,10 +48,11 @@ TEST(Quantization, PerChannelScaleMapsTheLargestMagnitudeToFullRange) {
 TEST(Quantization, QuantaAreTheValueOverTheScaleRoundedHalfAwayFromZero) {
   // Channel 0 spans +-32767 (scale exactly 1): halves such as 2.5 and -2.5
   // must round away from zero, as std::round does; channel 1 holds random
-  // values of another scale, channel 2 a denormal maximum.
+  // values of another scale, channel 2 a denormal maximum (scale 0),
+  // channel 3 values whose scale is subnormal (about 3e-41).
   FeatureLevel level;
   level.rows = 1;
-  level.channels = 3;
+  level.channels = 4;
   std::vector<float> channel0{32767.0f, -32767.0f, 0.5f, -0.5f, 1.5f, -1.5f, 2.5f, -2.5f, 0.49999997f, -0.49999997f};
   Rng rng(7);
   for (int i = 0; i < 200; ++i) channel0.push_back(static_cast<float>(rng.uniform() * 65534.0 - 32767.0));
@@ -59,18 +61,22 @@ TEST(Quantization, QuantaAreTheValueOverTheScaleRoundedHalfAwayFromZero) {
     level.data.push_back(channel0[c]);
     level.data.push_back(static_cast<float>(rng.uniform() * 6.0 - 3.0));
     level.data.push_back(c == 0 ? 1e-42f : 0.0f);
+    level.data.push_back(static_cast<float>((rng.uniform() * 2.0 - 1.0) * 1e-36));
   }
   const QuantizedLevel q = quantize(level);
   ASSERT_EQ(q.channel_scale[0], 1.0f);
+  ASSERT_EQ(q.channel_scale[2], 0.0f);
+  ASSERT_GT(q.channel_scale[3], 0.0f);
+  ASSERT_LT(q.channel_scale[3], std::numeric_limits<float>::min());
   for (std::size_t i = 0; i < level.data.size(); ++i) {
-    const float s = q.channel_scale[i % 3];
+    const float s = q.channel_scale[i % 4];
     const float expected = s > 0 ? std::clamp(std::round(level.data[i] / s), -32767.0f, 32767.0f) : 0.0f;
     EXPECT_EQ(q.data[i], static_cast<int16_t>(expected)) << "value " << i << " = " << level.data[i];
   }
-  EXPECT_EQ(q.data[2 * 3], 1);   // 0.5
-  EXPECT_EQ(q.data[3 * 3], -1);  // -0.5
-  EXPECT_EQ(q.data[6 * 3], 3);   // 2.5
-  EXPECT_EQ(q.data[8 * 3], 0);   // 0.49999997
+  EXPECT_EQ(q.data[2 * 4], 1);   // 0.5
+  EXPECT_EQ(q.data[3 * 4], -1);  // -0.5
+  EXPECT_EQ(q.data[6 * 4], 3);   // 2.5
+  EXPECT_EQ(q.data[8 * 4], 0);   // 0.49999997
 }
 
 TEST(Quantization, RejectsNonFiniteValuesAndCorruptLevels) {

@@ -1,7 +1,10 @@
 #include "odamot/pipeline/stages.hpp"
 
 #include <algorithm>
+#include <exception>
 #include <stdexcept>
+
+#include <opencv2/core/utility.hpp>
 
 #include "odamot/common/error.hpp"
 #include "odamot/detector/dpm_import.hpp"
@@ -131,13 +134,34 @@ FeatureFrame FeatureStage::process(const FrameHeader& header, const cv::Mat& ima
   out.image_width = image.cols;
   out.image_height = image.rows;
   const features::FeatureMap raw = extractor_->computeMap(image);
-  out.proposals = proposer_->propose({image, &raw, static_cast<uint64_t>(header.frame)});
+  // The proposals, and the map's int16 round trip, both only read `raw`:
+  // with two or more OpenCV threads they run side by side, each computed
+  // exactly as alone, so the frame is the same for any thread count.
+  std::exception_ptr failure[2];
+  cv::parallel_for_(
+      cv::Range(0, 2),
+      [&](const cv::Range& parts) {
+        for (int part = parts.start; part < parts.end; ++part) {
+          try {
+            if (part == 0) {
+              out.proposals = proposer_->propose({image, &raw, static_cast<uint64_t>(header.frame)});
+            } else {
+              out.quantized = features::quantize(raw);
+              out.decode();
+            }
+          } catch (...) {
+            failure[part] = std::current_exception();
+          }
+        }
+      },
+      2);
+  for (const std::exception_ptr& f : failure) {
+    if (f) std::rethrow_exception(f);
+  }
   for (proposals::Proposal& p : out.proposals) {
     p.box = toWirePrecision(p.box);
     p.objectness = toWirePrecision(p.objectness);
   }
-  out.quantized = features::quantize(raw);
-  out.decode();
   return out;
 }
 

@@ -4,6 +4,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 #include "odamot/detector/model_file.hpp"
@@ -11,6 +12,7 @@
 #include "odamot/io/kitti_labels.hpp"
 #include "odamot/io/synthetic.hpp"
 #include "odamot/pipeline/in_memory_pipeline.hpp"
+#include "odamot_test/yolo_model.hpp"
 
 namespace odamot::pipeline {
 namespace {
@@ -187,6 +189,42 @@ TEST(InMemoryPipeline, TheSortBaselineThresholdsTheScoreItIsTold) {
   EXPECT_GT(boxesTracked(category), boxesTracked(proposal));
   EXPECT_THAT([] { PipelineParams::load(fastProfile(), {"tracker.sort_detection_score=yolo"}); },
               ::testing::ThrowsMessage<ConfigError>(::testing::HasSubstr("sort_detection_score")));
+}
+
+// With two or more OpenCV threads the features stage computes the proposals
+// and the map's int16 round trip side by side: the CNN profile's frame is
+// the same, byte for byte, as on one thread.
+TEST(FeatureStage, TheCnnFrameDoesNotDependOnTheThreadCount) {
+  const cv::Mat image = testing::vtestFrame(10);
+  ASSERT_FALSE(image.empty()) << testing::kVtestVideo;
+  const PipelineParams params = PipelineParams::load(std::string(ODAMOT_SOURCE_DIR) + "/config/pedestrian-coco.yaml");
+  const FeatureStage stage(params, createExtractor(params.features));
+  const int before = cv::getNumThreads();
+  std::vector<FeatureFrame> frames;
+  for (const int threads : {1, 2, 1}) {
+    cv::setNumThreads(threads);
+    frames.push_back(stage.process({0, "vtest", 10}, image));
+  }
+  cv::setNumThreads(before);
+  const FeatureFrame& one = frames[0];
+  ASSERT_GT(one.proposals.size(), 100u);
+  ASSERT_EQ(one.quantized.levels.size(), 2u);
+  for (std::size_t f = 1; f < frames.size(); ++f) {
+    const FeatureFrame& other = frames[f];
+    ASSERT_EQ(other.proposals.size(), one.proposals.size()) << "run " << f;
+    for (std::size_t i = 0; i < one.proposals.size(); ++i) {
+      const proposals::Proposal &a = one.proposals[i], &b = other.proposals[i];
+      EXPECT_TRUE(a.box.x == b.box.x && a.box.y == b.box.y && a.box.w == b.box.w && a.box.h == b.box.h &&
+                  a.objectness == b.objectness && a.component == b.component)
+          << "run " << f << ", proposal " << i;
+    }
+    ASSERT_EQ(other.quantized.levels.size(), one.quantized.levels.size());
+    for (std::size_t l = 0; l < one.quantized.levels.size(); ++l) {
+      EXPECT_EQ(other.quantized.levels[l].channel_scale, one.quantized.levels[l].channel_scale) << "level " << l;
+      EXPECT_EQ(other.quantized.levels[l].data, one.quantized.levels[l].data) << "level " << l;
+      EXPECT_EQ(other.map.levels[l].data, one.map.levels[l].data) << "level " << l;
+    }
+  }
 }
 
 TEST(PipelineParams, ModesSetTheLearnerSwitches) {
