@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
 #include <ostream>
 #include <stdexcept>
+#include <utility>
 
 namespace odamot {
 
@@ -53,9 +53,9 @@ bool gridFriendly(const Box& b) {
 // candidate (iou() > 0 needs x and y extents that overlap) shares the cell of
 // the point (max of the left edges, max of the top edges) with it. The cell of
 // a coordinate is a monotonic function of it, which is all this needs: it
-// holds for the rounded arithmetic too. A candidate is then compared, with the
-// same iou(), only with the kept boxes of its cells, which gives the same
-// decisions as comparing it with every kept box.
+// holds for the rounded arithmetic too. A candidate is then compared only with
+// the kept boxes of its cells, by iou()'s own arithmetic on their corners and
+// areas, which gives the same decisions as comparing it with every kept box.
 class KeptBoxGrid {
  public:
   KeptBoxGrid(const std::vector<Box>& boxes, const std::vector<int>& order) : boxes_(boxes) {
@@ -80,38 +80,57 @@ class KeptBoxGrid {
     cell_w_ = cols_ > 1 ? (x2 - x1) / cols_ : 1.0;
     cell_h_ = rows_ > 1 ? (y2 - y1) / rows_ : 1.0;
     cells_.resize(static_cast<size_t>(cols_) * rows_);
-    seen_by_.assign(boxes.size(), -1);
   }
 
-  // True when a kept box overlaps boxes[i] by IoU above the threshold.
+  // True when a kept box overlaps boxes[i] by IoU above the threshold (>= 0).
   bool suppresses(int i, double iou_threshold) {
-    const Box& b = boxes_[i];
-    if (!(b.w > 0 && b.h > 0)) return false;  // iou() is 0 with every box
+    const Box& box = boxes_[i];
+    if (!(box.w > 0 && box.h > 0)) return false;  // iou() is 0 with every box
+    const Corners b = cornersOf(box);
     return forEachCellOf(b, [&](std::vector<int>& cell) {
       for (const int k : cell) {
         if (seen_by_[k] == i) continue;
         seen_by_[k] = i;
-        if (iou(b, boxes_[k]) > iou_threshold) return true;
+        const Corners& other = kept_[k];
+        // iou(boxes_[i], kept box): no intersection gives 0, which no
+        // threshold >= 0 is below.
+        const double iw = std::min(b.x2, other.x2) - std::max(b.x1, other.x1);
+        if (!(iw > 0)) continue;
+        const double ih = std::min(b.y2, other.y2) - std::max(b.y1, other.y1);
+        if (!(ih > 0)) continue;
+        const double inter = iw * ih;
+        const double uni = b.area + other.area - inter;
+        if ((uni > 0 ? inter / uni : 0.0) > iou_threshold) return true;
       }
       return false;
     });
   }
 
   void keep(int i) {
-    const Box& b = boxes_[i];
-    if (!(b.w > 0 && b.h > 0)) return;
+    const Box& box = boxes_[i];
+    if (!(box.w > 0 && box.h > 0)) return;
+    const Corners b = cornersOf(box);
+    const int slot = static_cast<int>(kept_.size());
+    kept_.push_back(b);
+    seen_by_.push_back(-1);
     forEachCellOf(b, [&](std::vector<int>& cell) {
-      cell.push_back(i);
+      cell.push_back(slot);
       return false;
     });
   }
 
  private:
+  // A box as iou() computes with it (area() is w * h for w, h > 0, else 0).
+  struct Corners {
+    double x1, y1, x2, y2, area;
+  };
+  static Corners cornersOf(const Box& b) { return {b.x, b.y, b.x2(), b.y2(), b.area()}; }
+
   // Calls visit(cell) for every cell box `b` touches, until visit returns
   // true; returns whether one did.
   template <class Visit>
-  bool forEachCellOf(const Box& b, Visit visit) {
-    const int c0 = col(b.x), c1 = col(b.x2()), r0 = row(b.y), r1 = row(b.y2());
+  bool forEachCellOf(const Corners& b, Visit visit) {
+    const int c0 = col(b.x1), c1 = col(b.x2), r0 = row(b.y1), r1 = row(b.y2);
     for (int r = r0; r <= r1; ++r) {
       for (int c = c0; c <= c1; ++c) {
         if (visit(cells_[static_cast<size_t>(r) * cols_ + c])) return true;
@@ -132,8 +151,9 @@ class KeptBoxGrid {
   const std::vector<Box>& boxes_;
   double origin_x_ = 0, origin_y_ = 0, cell_w_ = 1, cell_h_ = 1;
   int cols_ = 1, rows_ = 1;
-  std::vector<std::vector<int>> cells_;
-  std::vector<int> seen_by_;  // the candidate a kept box was last compared with
+  std::vector<std::vector<int>> cells_;  // slots of kept_
+  std::vector<Corners> kept_;
+  std::vector<int> seen_by_;  // per slot: the candidate it was last compared with
 };
 
 }  // namespace
@@ -144,9 +164,13 @@ std::vector<int> nonMaximumSuppression(const std::vector<Box>& boxes, const std:
     throw std::invalid_argument("nonMaximumSuppression: " + std::to_string(boxes.size()) + " boxes but " +
                                 std::to_string(scores.size()) + " scores");
   }
+  // Best score first, ties in index order. Sorted as (score, index) pairs,
+  // which the comparisons read without going back to `scores`.
+  std::vector<std::pair<double, int>> ranked(boxes.size());
+  for (size_t i = 0; i < boxes.size(); ++i) ranked[i] = {scores[i], static_cast<int>(i)};
+  std::stable_sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
   std::vector<int> order(boxes.size());
-  std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return scores[a] > scores[b]; });
+  for (size_t i = 0; i < ranked.size(); ++i) order[i] = ranked[i].second;
   std::vector<int> kept;
   const auto full = [&] { return max_kept >= 0 && static_cast<int>(kept.size()) >= max_kept; };
   // Disjoint boxes have IoU 0, which suppresses only below a threshold of 0;

@@ -41,9 +41,16 @@ std::vector<Proposal> HeadProposals::propose(const ProposalInput& input) const {
     throw std::invalid_argument("head proposals: need a cnn feature map with " + std::to_string(heads_.size()) +
                                 " levels");
   }
+  size_t candidates = 0;
+  for (size_t l = 0; l < heads_.size(); ++l) {
+    candidates += static_cast<size_t>(map->levels[l].rows) * map->levels[l].cols * heads_[l].anchors.size();
+  }
   std::vector<Box> boxes;
   std::vector<double> scores;
   std::vector<int> components;
+  boxes.reserve(candidates);
+  scores.reserve(candidates);
+  components.reserve(candidates);
   int first_component = 0;
   for (size_t l = 0; l < heads_.size(); ++l) {
     const features::YoloHead& head = heads_[l];
