@@ -543,14 +543,39 @@ class OwnConvolution : public cv::dnn::Layer {
   }
 
   // Pixels [0, count) of the planes at src (channel stride src_stride) into
-  // those at dst (dst_stride), on the calling thread: tiles of two
-  // kPointwiseTile, each done as two full blocks, or as one half block over
-  // the whole tile for the last 4 outputs; the last tile, and outputs left
-  // over, one value at a time.
+  // those at dst (dst_stride), on the calling thread: whole tiles of two
+  // kPointwiseTile in place, and the pixels after the last whole tile as a
+  // tile of their own, copied out and padded with zeros, so that they too go
+  // through the vector kernels (the padding's sums are not stored).
   void pointwiseRange(const float* src, size_t src_stride, float* dst, size_t dst_stride, int count) const {
+    const int whole = count / kPointwiseRangeTile * kPointwiseRangeTile;
+    pointwiseTiles(src, src_stride, dst, dst_stride, whole);
+    const int left = count - whole;
+    if (left == 0) return;
+    const size_t tile = kPointwiseRangeTile;
+    thread_local std::vector<float> in, out;
+    in.resize(static_cast<size_t>(shape_.inputs) * tile);
+    out.resize(static_cast<size_t>(shape_.outputs) * tile);
+    for (int c = 0; c < shape_.inputs; ++c) {
+      const float* from = src + static_cast<size_t>(c) * src_stride + whole;
+      float* to = in.data() + static_cast<size_t>(c) * tile;
+      for (int i = 0; i < left; ++i) to[i] = from[i];
+      for (int i = left; i < kPointwiseRangeTile; ++i) to[i] = 0.0f;
+    }
+    pointwiseTiles(in.data(), tile, out.data(), tile, kPointwiseRangeTile);
+    for (int k = 0; k < shape_.outputs; ++k) {
+      const float* from = out.data() + static_cast<size_t>(k) * tile;
+      float* to = dst + static_cast<size_t>(k) * dst_stride + whole;
+      for (int i = 0; i < left; ++i) to[i] = from[i];
+    }
+  }
+
+  // pointwiseRange's whole tiles (count a multiple of kPointwiseRangeTile),
+  // each done as two full blocks of outputs, or as one half block over the
+  // whole tile for the last 4 outputs; outputs left over one value at a time.
+  void pointwiseTiles(const float* src, size_t src_stride, float* dst, size_t dst_stride, int count) const {
     const int channels = shape_.inputs, outputs = shape_.outputs;
     for (int p0 = 0; p0 < count; p0 += kPointwiseRangeTile) {
-      const int tile = std::min(kPointwiseRangeTile, count - p0);
       for (int k0 = 0; k0 < outputs;) {
         const int left = outputs - k0;
         const int block = left >= kPointwiseBlock       ? kPointwiseBlock
@@ -560,15 +585,17 @@ class OwnConvolution : public cv::dnn::Layer {
         const float* b = bias_.data() + k0;
         const float* in = src + p0;
         float* out = dst + static_cast<size_t>(k0) * dst_stride + p0;
-        if (tile == kPointwiseRangeTile && block == kPointwiseBlock) {
+        if (block == kPointwiseBlock) {
           kernels_.pointwiseBlock(in, src_stride, channels, w, b, slope(), out, dst_stride);
           kernels_.pointwiseBlock(in + kPointwiseTile, src_stride, channels, w, b, slope(), out + kPointwiseTile,
                                   dst_stride);
-        } else if (tile == kPointwiseRangeTile && block == kPointwiseBlock / 2) {
+        } else if (block == kPointwiseBlock / 2) {
           kernels_.pointwiseHalfBlock(in, src_stride, channels, w, b, slope(), out, dst_stride);
         } else {
-          kernels_.pointwiseAny(in, src_stride, channels, w, b, block, tile, out, dst_stride);
-          for (int j = 0; j < block; ++j) applyActivation(out + static_cast<size_t>(j) * dst_stride, tile, slope());
+          kernels_.pointwiseAny(in, src_stride, channels, w, b, block, kPointwiseRangeTile, out, dst_stride);
+          for (int j = 0; j < block; ++j) {
+            applyActivation(out + static_cast<size_t>(j) * dst_stride, kPointwiseRangeTile, slope());
+          }
         }
         k0 += block;
       }
