@@ -16,17 +16,34 @@ std::ostream& operator<<(std::ostream& os, const Box& b) {
   return os << '[' << b.x << ' ' << b.y << ' ' << b.w << ' ' << b.h << ']';
 }
 
-double intersectionArea(const Box& a, const Box& b) {
-  const double iw = std::min(a.x2(), b.x2()) - std::max(a.x, b.x);
-  const double ih = std::min(a.y2(), b.y2()) - std::max(a.y, b.y);
+namespace {
+
+// A box as the overlap measures compute with it (area() is w * h for w, h > 0,
+// else 0); the NMS grid keeps its kept boxes in this form.
+struct Corners {
+  double x1, y1, x2, y2, area;
+};
+
+Corners cornersOf(const Box& b) { return {b.x, b.y, b.x2(), b.y2(), b.area()}; }
+
+double intersectionArea(const Corners& a, const Corners& b) {
+  const double iw = std::min(a.x2, b.x2) - std::max(a.x1, b.x1);
+  const double ih = std::min(a.y2, b.y2) - std::max(a.y1, b.y1);
   return iw > 0 && ih > 0 ? iw * ih : 0.0;
 }
 
-double iou(const Box& a, const Box& b) {
+double iou(const Corners& a, const Corners& b) {
   const double inter = intersectionArea(a, b);
-  const double uni = a.area() + b.area() - inter;
+  if (!(inter > 0)) return 0.0;  // what the division gives too, without it
+  const double uni = a.area + b.area - inter;
   return uni > 0 ? inter / uni : 0.0;
 }
+
+}  // namespace
+
+double intersectionArea(const Box& a, const Box& b) { return intersectionArea(cornersOf(a), cornersOf(b)); }
+
+double iou(const Box& a, const Box& b) { return iou(cornersOf(a), cornersOf(b)); }
 
 double intersectionOverOwnArea(const Box& own, const Box& other) {
   const double area = own.area();
@@ -54,8 +71,8 @@ bool gridFriendly(const Box& b) {
 // the point (max of the left edges, max of the top edges) with it. The cell of
 // a coordinate is a monotonic function of it, which is all this needs: it
 // holds for the rounded arithmetic too. A candidate is then compared only with
-// the kept boxes of its cells, by iou()'s own arithmetic on their corners and
-// areas, which gives the same decisions as comparing it with every kept box.
+// the kept boxes of its cells, by the same iou() on their corners and areas,
+// which gives the same decisions as comparing it with every kept box.
 class KeptBoxGrid {
  public:
   KeptBoxGrid(const std::vector<Box>& boxes, const std::vector<int>& order) : boxes_(boxes) {
@@ -91,16 +108,7 @@ class KeptBoxGrid {
       for (const int k : cell) {
         if (seen_by_[k] == i) continue;
         seen_by_[k] = i;
-        const Corners& other = kept_[k];
-        // iou(boxes_[i], kept box): no intersection gives 0, which no
-        // threshold >= 0 is below.
-        const double iw = std::min(b.x2, other.x2) - std::max(b.x1, other.x1);
-        if (!(iw > 0)) continue;
-        const double ih = std::min(b.y2, other.y2) - std::max(b.y1, other.y1);
-        if (!(ih > 0)) continue;
-        const double inter = iw * ih;
-        const double uni = b.area + other.area - inter;
-        if ((uni > 0 ? inter / uni : 0.0) > iou_threshold) return true;
+        if (iou(b, kept_[k]) > iou_threshold) return true;
       }
       return false;
     });
@@ -120,12 +128,6 @@ class KeptBoxGrid {
   }
 
  private:
-  // A box as iou() computes with it (area() is w * h for w, h > 0, else 0).
-  struct Corners {
-    double x1, y1, x2, y2, area;
-  };
-  static Corners cornersOf(const Box& b) { return {b.x, b.y, b.x2(), b.y2(), b.area()}; }
-
   // Calls visit(cell) for every cell box `b` touches, until visit returns
   // true; returns whether one did.
   template <class Visit>
