@@ -176,6 +176,12 @@ struct CnnExtractor::Network {
   cv::dnn::Net net;
   std::vector<std::string> outputs;  // the heads' input layers, finest first
   std::mutex mutex;                  // cv::dnn::Net::forward is not re-entrant
+  // The own convolution that reads the network's input (empty: none), and
+  // the blob it read last: OpenCV's own input buffer, which Net::setInput
+  // copies the blob into. A frame written there is not copied again
+  // (Mat::copyTo onto itself does nothing); anywhere else it would be.
+  std::string input_reader;
+  cv::Mat input;
 };
 
 CnnExtractor::CnnExtractor(const CnnParams& params) : pooler_(params), network_(std::make_unique<Network>()) {
@@ -216,12 +222,28 @@ CnnExtractor::CnnExtractor(const CnnParams& params) : pooler_(params), network_(
     // the stride-16 head's input was ready).
     if (params.convolutions == "own") detail::leaveUncomputed(network_->net, conv);
   }
-  if (params.convolutions == "own") detail::fuseBlocks(network_->net, network_->outputs);
+  if (params.convolutions == "own") {
+    detail::fuseBlocks(network_->net, network_->outputs);
+    for (const std::string& name : names) {
+      const std::vector<cv::Ptr<cv::dnn::Layer>> inputs = network_->net.getLayerInputs(network_->net.getLayerId(name));
+      if (inputs.size() == 1 && network_->net.getLayerId(inputs[0]->name) == 0 &&
+          detail::keepInput(network_->net, name)) {
+        network_->input_reader = name;
+        break;
+      }
+    }
+  }
 }
 
 CnnExtractor::~CnnExtractor() = default;
 
 cv::Mat CnnExtractor::inputBlob(const cv::Mat& image) const {
+  cv::Mat blob;
+  writeInputBlob(image, blob);
+  return blob;
+}
+
+void CnnExtractor::writeInputBlob(const cv::Mat& image, cv::Mat& blob) const {
   if (image.empty() || image.depth() != CV_8U || (image.channels() != 1 && image.channels() != 3)) {
     throw std::invalid_argument("CnnExtractor: expected a non-empty 8-bit grey or BGR image");
   }
@@ -237,7 +259,7 @@ cv::Mat CnnExtractor::inputBlob(const cv::Mat& image) const {
   const float scale = static_cast<float>(1.0 / 255);
   const float pad = static_cast<float>(kPadValue) * scale;
   const int sizes[] = {1, 3, g.height, g.width};
-  cv::Mat blob(4, sizes, CV_32F);
+  blob.create(4, sizes, CV_32F);
   const size_t plane = static_cast<size_t>(g.height) * g.width;
   // Rows are independent, so any thread count gives the same blob.
   cv::parallel_for_(cv::Range(0, g.height), [&](const cv::Range& rows) {
@@ -257,17 +279,19 @@ cv::Mat CnnExtractor::inputBlob(const cv::Mat& image) const {
       for (float* channel : {red, green, blue}) std::fill(channel + x, channel + g.width, pad);
     }
   });
-  return blob;
 }
 
 FeatureMap CnnExtractor::computeMap(const cv::Mat& image) const {
-  const cv::Mat blob = inputBlob(image);
   const CnnInputGeometry g = pooler_.inputGeometry(image.cols, image.rows);
   std::vector<cv::Mat> outputs;
   {
     const std::lock_guard<std::mutex> lock(network_->mutex);
-    network_->net.setInput(blob);
+    // Every value of the blob is written, whatever the buffer held.
+    writeInputBlob(image, network_->input);
+    network_->net.setInput(network_->input);
     network_->net.forward(outputs, network_->outputs);
+    network_->input =
+        network_->input_reader.empty() ? cv::Mat() : detail::keptInput(network_->net, network_->input_reader);
   }
 
   FeatureMap map;

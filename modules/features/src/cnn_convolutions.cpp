@@ -279,6 +279,7 @@ class OwnConvolution : public cv::dnn::Layer {
     std::vector<cv::Mat> inputs, outputs;
     inputs_array.getMatVector(inputs);
     outputs_array.getMatVector(outputs);
+    if (keep_input_) kept_input_ = inputs[0];
     if (!computed_) return;
     const cv::Mat& in = inputs[0];
     cv::Mat& out = outputs[0];
@@ -315,6 +316,9 @@ class OwnConvolution : public cv::dnn::Layer {
 
   // For a layer whose output nothing reads: forward writes nothing.
   void leaveUncomputed() { computed_ = false; }
+
+  void keepInput() { keep_input_ = true; }
+  const cv::Mat& keptInput() const { return kept_input_; }
 
   const ConvolutionShape& shape() const { return shape_; }
 
@@ -687,6 +691,8 @@ class OwnConvolution : public cv::dnn::Layer {
   float slope_ = 0;
   bool has_activation_ = false;
   bool computed_ = true;
+  bool keep_input_ = false;
+  cv::Mat kept_input_;  // the input of the last forward pass, with keep_input_
   // computeBlock's roles; the project layer holds the other two.
   enum class BlockRole { kNone, kExpand, kDepthwise, kProject };
   BlockRole block_role_ = BlockRole::kNone;
@@ -711,6 +717,18 @@ bool leaveUncomputed(cv::dnn::Net& net, const std::string& name) {
   if (own.empty()) return false;
   own->leaveUncomputed();
   return true;
+}
+
+bool keepInput(cv::dnn::Net& net, const std::string& name) {
+  const cv::Ptr<OwnConvolution> own = net.getLayer(name).dynamicCast<OwnConvolution>();
+  if (own.empty()) return false;
+  own->keepInput();
+  return true;
+}
+
+cv::Mat keptInput(cv::dnn::Net& net, const std::string& name) {
+  const cv::Ptr<OwnConvolution> own = net.getLayer(name).dynamicCast<OwnConvolution>();
+  return own.empty() ? cv::Mat() : own->keptInput();
 }
 
 bool kernelIsaAvailable(KernelIsa isa) {

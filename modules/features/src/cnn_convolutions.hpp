@@ -43,6 +43,15 @@ cv::dnn::Net readDarknetWithOwnConvolutions(const std::vector<uchar>& cfg, const
 // convolution (then it still runs).
 bool leaveUncomputed(cv::dnn::Net& net, const std::string& name);
 
+// Has the own convolution `name` of `net` keep (a header of) the input blob
+// it reads in each forward pass, for keptInput. False if `name` is not an
+// own convolution.
+bool keepInput(cv::dnn::Net& net, const std::string& name);
+
+// The input blob the own convolution `name` read in the last forward pass
+// (after keepInput; empty before the first pass or without keepInput).
+cv::Mat keptInput(cv::dnn::Net& net, const std::string& name);
+
 // Lets each block of own convolutions 1x1 -> depthwise (stride 1) -> 1x1
 // run as one over stripes of rows, its two intermediate maps kept in cache
 // (the same floats as layer by layer). A block qualifies when nothing but

@@ -120,6 +120,9 @@ class CnnExtractor : public FeatureExtractor {
   const CnnPooler& pooler() const { return pooler_; }
 
  private:
+  // inputBlob into `blob`, which is reused when it has the input's shape.
+  void writeInputBlob(const cv::Mat& image, cv::Mat& blob) const;
+
   struct Network;
   CnnPooler pooler_;
   std::unique_ptr<Network> network_;
