@@ -124,3 +124,9 @@ learner:
   # a few early targets cannot pull the category model onto the background:
   # tuned on the first 60 frames of KITTI 0017 (0: 36.52, 10: 40.00 % MOTA).
   category_prior_count: 10
+  # Eq. (3) averages the target models themselves (the paper), not their
+  # category shares trained against the heads' background only: chosen on
+  # KITTI 0017 (seeds 1-3: MOTA 64.12 / 64.16, HOTA 46.32 / 45.41, IDF1
+  # 69.31 / 67.60 without / with), reported on TUD-Campus (MOTA 63.14 /
+  # 62.58, HOTA 49.25 / 51.58, IDF1 64.45 / 70.91); docs/results.md.
+  category_background_negatives_only: false

@@ -65,6 +65,24 @@ LinearModel updateCategoryMean(const LinearModel& previous, double previous_coun
   return mean;
 }
 
+TargetSamples categoryShareSamples(const TargetSamples& samples, const LinearModel& generic) {
+  std::vector<Eigen::Index> background;
+  for (Eigen::Index r = 0; r < samples.negatives.rows(); ++r) {
+    if (generic.probability(generic.score(samples.negatives.row(r))) < 0.5) background.push_back(r);
+  }
+  TargetSamples share;
+  share.target_id = samples.target_id;
+  share.is_new = samples.is_new;
+  share.has_ended = samples.has_ended;
+  share.component = samples.component;
+  share.positives = samples.positives;
+  share.negatives.resize(static_cast<Eigen::Index>(background.size()), samples.negatives.cols());
+  for (std::size_t k = 0; k < background.size(); ++k) {
+    share.negatives.row(static_cast<Eigen::Index>(k)) = samples.negatives.row(background[k]);
+  }
+  return share;
+}
+
 LearnerParams LearnerParams::fromConfig(const ConfigSection& s) {
   LearnerParams p;
   // The variant switches are not keys: a profile's `mode` sets all three, so
@@ -81,6 +99,7 @@ LearnerParams LearnerParams::fromConfig(const ConfigSection& s) {
   s.read("epochs", p.epochs, Range<int>{0, 1000});
   s.read("balance_classes", p.balance_classes);
   s.read("category_prior_count", p.category_prior_count, Range<double>{0.0, 1e9});
+  s.read("category_background_negatives_only", p.category_background_negatives_only);
   int seed = static_cast<int>(p.seed);
   s.read("seed", seed, Range<int>{0, 2147483647});
   p.seed = static_cast<uint64_t>(seed);
@@ -103,6 +122,7 @@ MultiTaskLearner::MultiTaskLearner(LearnerParams params, std::vector<LinearModel
     zero.bias = 0;
     zero_models_.push_back(std::move(zero));
   }
+  generic_ = category_;
 }
 
 std::vector<MultiTaskLearner::WeightedSample> MultiTaskLearner::weightedSamples(const TargetSamples& s) const {
@@ -197,6 +217,7 @@ void MultiTaskLearner::update(const std::vector<TargetSamples>& frame_samples) {
     }
     if (s.is_new || (params_.adopt_unannounced_targets && !targets_.count(s.target_id))) {
       targets_.emplace(s.target_id, initialTargetModel(s.component));
+      if (keepsCategoryShares()) category_shares_.emplace(s.target_id, initialTargetModel(s.component));
       target_component_[s.target_id] = s.component;
     } else if (!targets_.count(s.target_id)) {
       throw std::invalid_argument("MultiTaskLearner: samples for target " + std::to_string(s.target_id) +
@@ -213,7 +234,14 @@ void MultiTaskLearner::update(const std::vector<TargetSamples>& frame_samples) {
     if (s.positives.rows() + s.negatives.rows() == 0) continue;
     LinearModel& model = targets_.at(s.target_id);
     runSgd(model, s, previous_category[s.component], static_cast<uint64_t>(frames_));
-    updated[s.component].push_back(&model);
+    if (keepsCategoryShares()) {
+      LinearModel& share = category_shares_.at(s.target_id);
+      runSgd(share, categoryShareSamples(s, generic_[s.component]), previous_category[s.component],
+             static_cast<uint64_t>(frames_));
+      updated[s.component].push_back(&share);
+    } else {
+      updated[s.component].push_back(&model);
+    }
   }
 
   if (params_.adapt_category) {
@@ -226,6 +254,7 @@ void MultiTaskLearner::update(const std::vector<TargetSamples>& frame_samples) {
   for (const auto& s : frame_samples) {
     if (s.has_ended) {
       targets_.erase(s.target_id);
+      category_shares_.erase(s.target_id);
       target_component_.erase(s.target_id);
     }
   }
@@ -247,6 +276,11 @@ void MultiTaskLearner::saveState(CheckpointWriter& out) const {
     out.i32(target_component_.at(id));
     out.f64s(model.weights.data(), static_cast<std::size_t>(model.weights.size()));
     out.f64(model.bias);
+    if (keepsCategoryShares()) {
+      const LinearModel& share = category_shares_.at(id);
+      out.f64s(share.weights.data(), static_cast<std::size_t>(share.weights.size()));
+      out.f64(share.bias);
+    }
   }
 }
 
@@ -264,18 +298,21 @@ void MultiTaskLearner::restoreState(CheckpointReader& in) {
     if (!(counts.back() >= 0) || !std::isfinite(counts.back())) in.fail("category count", "not a finite count >= 0");
   }
   std::map<int, LinearModel> targets;
+  std::map<int, LinearModel> shares;
   std::map<int, int> components;
   const uint64_t target_count = in.u64("targets");
   for (uint64_t k = 0; k < target_count; ++k) {
     const int id = in.i32("target id", targets.empty() ? 0 : targets.rbegin()->first + 1, 1 << 30);
     const int component = in.i32("target component", 0, static_cast<int>(category_.size()) - 1);
     targets.emplace(id, restoreModel(in, category_[component], "target weights"));
+    if (keepsCategoryShares()) shares.emplace(id, restoreModel(in, category_[component], "category share weights"));
     components[id] = component;
   }
   frames_ = frames;
   category_ = std::move(category);
   category_count_ = std::move(counts);
   targets_ = std::move(targets);
+  category_shares_ = std::move(shares);
   target_component_ = std::move(components);
 }
 

@@ -171,6 +171,74 @@ TEST(MultiTaskLearner, CategoryIsTheRunningMeanOfAllTargetModels) {
   EXPECT_EQ(learner.targetModels().size(), 2u);
 }
 
+// Negatives the category model accepts (people other than the target) among
+// ones it rejects.
+TargetSamples samplesAmongPeople(int id, Rng& rng, bool is_new = false) {
+  TargetSamples s = samplesFor(id, rng, is_new);
+  const features::DescriptorMatrix people = randomRows(rng, 3, 1.5f);
+  features::DescriptorMatrix negatives(s.negatives.rows() + people.rows(), kDim);
+  negatives << people.topRows(2), s.negatives, people.bottomRows(1);
+  s.negatives = negatives;
+  return s;
+}
+
+TEST(CategoryShareSamples, KeepThePositivesAndTheNegativesTheGenericModelRejects) {
+  Rng rng(11);
+  const TargetSamples s = samplesAmongPeople(4, rng, true);
+  const LinearModel generic = categoryModel();
+  const TargetSamples share = categoryShareSamples(s, generic);
+  EXPECT_EQ(share.target_id, 4);
+  EXPECT_TRUE(share.is_new);
+  EXPECT_EQ(share.positives, s.positives);
+  int kept = 0;
+  for (Eigen::Index r = 0; r < s.negatives.rows(); ++r) {
+    if (generic.probability(generic.score(s.negatives.row(r))) >= 0.5) continue;
+    ASSERT_LT(kept, share.negatives.rows());
+    EXPECT_EQ(share.negatives.row(kept), s.negatives.row(r)) << r;
+    ++kept;
+  }
+  EXPECT_EQ(kept, share.negatives.rows());
+  // The three people are left out, and at least the eight background windows' mean is kept.
+  EXPECT_LE(share.negatives.rows(), s.negatives.rows() - 3);
+  EXPECT_GE(share.negatives.rows(), 4);
+}
+
+TEST(MultiTaskLearner, WithCategorySharesTheCategoryIsTheirRunningMean) {
+  // Learner `shared` averages category shares; learner `plain` (the paper's
+  // Eq. (3)) is fed only what the shares learn from: its target models and
+  // category are then the shares and the category of `shared`, exactly,
+  // since both start from and are pulled towards the same w_bar.
+  LearnerParams with_shares = fastParams();
+  with_shares.category_background_negatives_only = true;
+  MultiTaskLearner shared(with_shares, {categoryModel()});
+  MultiTaskLearner plain(fastParams(), {categoryModel()});
+  MultiTaskLearner unshared(fastParams(), {categoryModel()});
+  Rng rng(9);
+  for (int frame = 0; frame < 5; ++frame) {
+    std::vector<TargetSamples> samples = {samplesAmongPeople(1, rng, frame == 0)};
+    if (frame >= 1) samples.push_back(samplesAmongPeople(2, rng, frame == 1));
+    std::vector<TargetSamples> share_samples;
+    for (const auto& s : samples) share_samples.push_back(categoryShareSamples(s, categoryModel()));
+    shared.update(samples);
+    plain.update(share_samples);
+    unshared.update(samples);
+    ASSERT_EQ(shared.categoryShares().size(), samples.size());
+    for (const auto& [id, model] : plain.targetModels()) {
+      EXPECT_EQ(shared.categoryShares().at(id).weights, model.weights) << frame;
+      EXPECT_EQ(shared.categoryShares().at(id).bias, model.bias) << frame;
+    }
+    EXPECT_EQ(shared.categoryModels()[0].weights, plain.categoryModels()[0].weights) << frame;
+    if (frame == 0) {
+      // The target model itself learns from every negative, as without shares.
+      EXPECT_EQ(shared.targetModels().at(1).weights, unshared.targetModels().at(1).weights);
+    }
+  }
+  // The people the shares do not learn against: the shares' mean accepts them more.
+  const features::DescriptorMatrix person = randomRows(rng, 1, 1.5f);
+  EXPECT_GT(shared.categoryModels()[0].score(person.row(0)), unshared.categoryModels()[0].score(person.row(0)));
+  EXPECT_TRUE(unshared.categoryShares().empty());
+}
+
 TEST(MultiTaskLearner, InitialTargetModelIsTheWarmStartOrZero) {
   LinearModel other = categoryModel();
   other.bias = 3;
@@ -320,11 +388,16 @@ std::vector<TargetSamples> scriptFrame(int f) {
   return frame;
 }
 
-TEST(MultiTaskLearner, RestoredAfterAnyFrameGoesOnExactlyAsTheUninterruptedOne) {
+class RestoredLearner : public ::testing::TestWithParam<bool> {};
+
+TEST_P(RestoredLearner, AfterAnyFrameGoesOnExactlyAsTheUninterruptedOne) {
+  // With category shares (the parameter), they are part of the state.
+  LearnerParams params = fastParams();
+  params.category_background_negatives_only = GetParam();
   LinearModel second = categoryModel();
   second.weights.reverseInPlace();
   auto run = [&](int restart_after) {
-    MultiTaskLearner learner(fastParams(), {categoryModel(), second});
+    MultiTaskLearner learner(params, {categoryModel(), second});
     std::vector<std::pair<std::vector<LinearModel>, std::map<int, LinearModel>>> out;
     for (int f = 0; f < 12; ++f) {
       learner.update(scriptFrame(f));
@@ -332,7 +405,7 @@ TEST(MultiTaskLearner, RestoredAfterAnyFrameGoesOnExactlyAsTheUninterruptedOne) 
       if (f == restart_after) {
         CheckpointWriter saved;
         learner.saveState(saved);
-        MultiTaskLearner restored(fastParams(), {categoryModel(), second});
+        MultiTaskLearner restored(params, {categoryModel(), second});
         CheckpointReader in(saved.payload(), "learner state");
         restored.restoreState(in);
         in.finish();
@@ -358,6 +431,8 @@ TEST(MultiTaskLearner, RestoredAfterAnyFrameGoesOnExactlyAsTheUninterruptedOne) 
     }
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(CategoryShares, RestoredLearner, ::testing::Bool());
 
 TEST(MultiTaskLearner, AStateThatDoesNotFitTheProfileIsACheckpointError) {
   // scriptFrame's targets use components 0 and 1.
@@ -398,6 +473,7 @@ TEST(LearnerParams, ReadsItsSection) {
       LearnerParams::fromConfig(ConfigSection::loadString("learner:\n  lambda: 0.5\n  epochs: 2\n").section("learner"));
   EXPECT_EQ(p.lambda, 0.5);
   EXPECT_EQ(p.epochs, 2);
+  EXPECT_FALSE(p.category_background_negatives_only);
   EXPECT_TRUE(p.warm_start && p.multi_task && p.adapt_category);
   EXPECT_THROW(LearnerParams::fromConfig(ConfigSection::loadString("l:\n  lamda: 1\n").section("l")), ConfigError);
 }

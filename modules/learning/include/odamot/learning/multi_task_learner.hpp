@@ -45,6 +45,19 @@ struct LearnerParams {
   // Count given to the pre-trained category model in Eq. (3) (N_bar(t0)); 0
   // is the paper's choice: w_bar(t) is the mean of the instance models only.
   double category_prior_count = 0;
+  // What Eq. (3) averages (a departure from the paper when on). Off: the
+  // target models w_i themselves, as the paper writes it. On: each target's
+  // category share c_i, a second model trained like w_i (the same warm start,
+  // anchor w_bar(t-1), steps and sample order) on its positives and only the
+  // negatives the pre-trained category model rejects (P < 0.5: its
+  // background). The negatives it accepts (the other targets, people nobody
+  // tracks, windows on the target itself) tell this person from other
+  // people: w_i learns to reject them, but a mean of models that reject them
+  // rejects people in general (docs/results.md, "what TUD-Campus's false
+  // positives are"). Eq. (3) then adapts the category towards the scene's
+  // people (paper §3.3: to lower the miss rate) and leaves rejecting
+  // what the generic detector accepts to the target models.
+  bool category_background_negatives_only = false;
   // Seed of the SGD sample order.
   uint64_t seed = 1;
   // Samples of a target never announced as new: an error (false), or the
@@ -75,8 +88,15 @@ struct TargetSamples {
 //   w_bar(t) = (N_bar(t-1) w_bar(t-1) + sum_i w_i(t)) / (N_bar(t-1) + N_t),
 // with `targets` the N_t models updated in frame t (weights and bias alike).
 // Returns `previous` when there are none.
+// (With LearnerParams::category_background_negatives_only the N_t models are
+// the targets' category shares, categoryShareSamples.)
 LinearModel updateCategoryMean(const LinearModel& previous, double previous_count,
                                const std::vector<const LinearModel*>& targets);
+
+// The samples a target's category share learns from
+// (LearnerParams::category_background_negatives_only): its positives and the
+// negatives `generic` (the pre-trained category component) rejects, P < 0.5.
+TargetSamples categoryShareSamples(const TargetSamples& samples, const LinearModel& generic);
 
 // Joint on-line learning of all target models with mean regularisation, and
 // the category adapter (paper §3.2-3.3).
@@ -117,12 +137,15 @@ class MultiTaskLearner {
   // N_bar(t) of component c: instance models averaged into w_bar so far.
   double categoryCount(int component) const { return category_count_.at(component); }
   const std::map<int, LinearModel>& targetModels() const { return targets_; }
+  // The targets' category shares (empty unless
+  // category_background_negatives_only and adapt_category).
+  const std::map<int, LinearModel>& categoryShares() const { return category_shares_; }
   int targetComponent(int target_id) const { return target_component_.at(target_id); }
   const LearnerParams& params() const { return params_; }
 
   // Everything the next frames depend on, for a restarted learner's
   // checkpoint: w_bar(t) and N_bar(t) per component, every live target's
-  // model and component, and the frame count that keys the SGD order's
+  // model, category share (if kept) and component, and the frame count that keys the SGD order's
   // stream. The learner that restores must be built from the same profile
   // (the pre-trained components give the models' feature kind and
   // geometry); restoreState() replaces its state and throws CheckpointError
@@ -154,8 +177,11 @@ class MultiTaskLearner {
   std::vector<LinearModel> category_;
   std::vector<double> category_count_;
   std::map<int, LinearModel> targets_;
+  std::map<int, LinearModel> category_shares_;
   std::map<int, int> target_component_;
+  std::vector<LinearModel> generic_;  // per component: the pre-trained model, folded
   double regularisation() const { return params_.multi_task ? params_.lambda : 0.0; }
+  bool keepsCategoryShares() const { return params_.adapt_category && params_.category_background_negatives_only; }
 
   std::vector<LinearModel> zero_models_;  // per component: CFT's initial models
   int frames_ = 0;                        // frames updated so far: the SGD order's stream
