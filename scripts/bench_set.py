@@ -162,6 +162,19 @@ def launch(args, profile, run_id, variables, extra=()):
     return run_dir, wall
 
 
+def features_cpu_split(run_dir):
+    """The features process's own CPU split (its last stderr line): start-up s, and per frame the stage and the rest."""
+    path = run_dir / "features.log"
+    text = path.read_text() if path.exists() else ""
+    found = re.findall(r"features: CPU s: start-up ([\d.]+); per frame over (\d+) frames: stage ([\d.]+), "
+                       r"the rest (-?[\d.]+)", text)
+    if not found:
+        return None
+    startup, frames, stage, rest = found[-1]
+    return {"startup_s": float(startup), "frames": int(frames), "stage_cpu_s_per_frame": float(stage),
+            "rest_cpu_s_per_frame": float(rest)}
+
+
 def per_frame(resources, frames):
     return {name: round(r["cpu_s"] / frames, 4) for name, r in resources.items() if frames > 0}
 
@@ -198,7 +211,8 @@ def realtime_run(args, run_id, config, source, speed, extra_vars):
             "cpu_s_per_frame": per_frame(resources, frames),
             "cpu_s_per_frame_total": round(sum(r["cpu_s"] for r in resources.values()) / max(frames, 1), 4),
             "peak_rss_mb": {n: round(r["peak_rss_kb"] / 1024, 1) for n, r in resources.items()},
-            "memory": memory_growth(run_dir), **log_size(run_dir, frames)}
+            "memory": memory_growth(run_dir), "features_split": features_cpu_split(run_dir),
+            **log_size(run_dir, frames)}
 
 
 def log_size(run_dir, frames):
@@ -364,7 +378,8 @@ def main():
                  "cpu_s_per_frame": per_frame(resources, frames),
                  "cpu_s_per_frame_total": round(sum(r["cpu_s"] for r in resources.values()) / max(frames, 1), 4),
                  "peak_rss_mb": {n: round(r["peak_rss_kb"] / 1024, 1) for n, r in resources.items()},
-                 "memory": memory_growth(run_dir)}
+                 "memory": memory_growth(run_dir),
+                 "features_split": features_cpu_split(run_dir)}
         entry.update(log_size(run_dir, frames))
         first_row = run_results.read_text().split("\n", 1)[0] if run_results is not None else ""
         if run_results is not None and "," not in first_row:
@@ -475,6 +490,16 @@ def print_table(r):
         print(f"\nAt the real rate (a frame every {b['period_ms']:.0f} ms) the set needs {b['cores_needed']:.2f} of "
               f"{b['cores']} cores (lockstep CPU s/frame x frames/s), and the features process "
               f"{b['features_cpu_ms_per_frame']:.0f} ms of CPU per frame; both must leave room for 0 drops.")
+    splits = [(label, r[key]["features_split"]) for key, label in
+              (("lockstep", "lockstep"), ("realtime", "real rate"), ("demo", "demo"))
+              if r.get(key, {}).get("features_split")]
+    if splits:
+        # The same stage as odamot-run's features thread, against what the process spends around it.
+        ref = r.get("run", {}).get("features_cpu_s_per_frame")
+        print("\nThe features process's CPU s (its own split): " + "; ".join(
+            f"{label}: stage {s['stage_cpu_s_per_frame']:.4f} a frame, the rest {s['rest_cpu_s_per_frame']:.4f}, "
+            f"start-up {s['startup_s']:.2f} s" for label, s in splits) +
+            (f" (odamot-run's features thread: {ref:.4f} a frame)" if ref is not None else "") + ".")
     print()
     ls = r.get("lockstep", {})
     rt = r.get("realtime", {})

@@ -63,6 +63,20 @@ def main():
                   "the stage threads' CPU is part of the process's")
         for name in ("odamot-run", "features", "flow", "tracker", "learner", "player", "lcm-logger"):
             check(r["rss_mb"].get(name, 0) > 0, f"peak RSS of {name}")
+        for key in ("lockstep", "realtime"):
+            # The features process's own split adds up to its CPU as the launcher measured it (rusage).
+            split = r[key].get("features_split") or {}
+            check(split.get("frames") == r[key]["processed"]["features"] if key == "realtime"
+                  else split.get("frames") == frames, f"{key}: the features split counts the frames processed: {split}")
+            if split:
+                total = split["startup_s"] + split["frames"] * (split["stage_cpu_s_per_frame"] +
+                                                                split["rest_cpu_s_per_frame"])
+                measured = r[key]["cpu_s_per_frame"]["features"] * r[key]["frames"]
+                check(split["stage_cpu_s_per_frame"] > 0 and split["startup_s"] > 0 and
+                      abs(total - measured) <= 0.05 * measured + 0.05,
+                      f"{key}: features split {split} adds up to {total:.3f} s against rusage's {measured:.3f} s")
+        check("The features process's CPU s (its own split): lockstep: stage" in result.stdout,
+              "the features split is printed")
         rt = r["realtime"]
         check(rt["frames"] == frames, "the real-rate player played every frame")
         check(r["realtime_drops"] == sum(rt["dropped"].values()), "realtime_drops is the sum over the four nodes")

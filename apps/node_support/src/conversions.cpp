@@ -75,7 +75,11 @@ header_t toMessage(const FrameHeader& header) {
 
 FrameHeader toFrameHeader(const header_t& header) { return {header.utime, header.sequence, header.frame}; }
 
-features_t toMessage(const pipeline::FeatureFrame& frame) {
+namespace {
+
+// FEATURES(t) of `frame` but for its levels' values (data), which the caller
+// copies or moves in.
+features_t featuresMessageWithoutValues(const pipeline::FeatureFrame& frame) {
   const features::QuantizedMap& map = frame.quantized;
   if (map.image_width != frame.image_width || map.image_height != frame.image_height) {
     throw std::invalid_argument("FeatureFrame " + std::to_string(frame.header.frame) + ": image " +
@@ -84,7 +88,7 @@ features_t toMessage(const pipeline::FeatureFrame& frame) {
                                 std::to_string(map.image_height));
   }
   features_t msg;
-  msg.header = toMessage(frame.header);
+  msg.header = nodes::toMessage(frame.header);
   msg.image_width = frame.image_width;
   msg.image_height = frame.image_height;
   msg.num_proposals = static_cast<int32_t>(frame.proposals.size());
@@ -111,9 +115,22 @@ features_t toMessage(const pipeline::FeatureFrame& frame) {
     level.channels = q.channels;
     level.channel_scale = q.channel_scale;
     level.size = static_cast<int32_t>(q.data.size());
-    level.data = q.data;
     msg.levels.push_back(std::move(level));
   }
+  return msg;
+}
+
+}  // namespace
+
+features_t toMessage(const pipeline::FeatureFrame& frame) {
+  features_t msg = featuresMessageWithoutValues(frame);
+  for (std::size_t i = 0; i < msg.levels.size(); ++i) msg.levels[i].data = frame.quantized.levels[i].data;
+  return msg;
+}
+
+features_t toMessage(pipeline::FeatureFrame&& frame) {
+  features_t msg = featuresMessageWithoutValues(frame);
+  for (std::size_t i = 0; i < msg.levels.size(); ++i) msg.levels[i].data = std::move(frame.quantized.levels[i].data);
   return msg;
 }
 

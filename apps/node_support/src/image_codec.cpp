@@ -72,4 +72,11 @@ cv::Mat decodeImage(const image_t& msg, std::string* damage) {
   return bgr;
 }
 
+cv::Mat viewOrDecodeImage(const image_t& msg, std::string* damage) {
+  if (msg.encoding != image_t::ENCODING_BGR) return decodeImage(msg, damage);
+  if (damage != nullptr) damage->clear();
+  // The transport's validation has checked that data holds width x height x 3 bytes.
+  return cv::Mat(msg.height, msg.width, CV_8UC3, const_cast<uint8_t*>(msg.data.data()));
+}
+
 }  // namespace odamot::nodes

@@ -64,6 +64,12 @@ TEST(Conversions, FeatureFrameOfTheRealStageRoundTrips) {
   }
   // What the tracker and the learner pool from is bit for bit the in-memory map.
   expectSameMap(back.map, frame.map);
+
+  // The features node's moving conversion gives the same bytes on the wire.
+  pipeline::FeatureFrame spent = frame;
+  const features_t moved = toMessage(std::move(spent));
+  EXPECT_EQ(transport::encodeMessage(moved), transport::encodeMessage(toMessage(frame)));
+  EXPECT_TRUE(spent.quantized.levels.front().data.empty());
 }
 
 // The CNN profile's stage on a real frame: the decoded FEATURES give the

@@ -39,6 +39,20 @@ TEST(ImageCodec, EveryEncodingRoundTrips) {
   EXPECT_LT(cv::norm(decodeImage(jpeg), bgr, cv::NORM_L1) / (bgr.total() * bgr.channels()), 3.0);
 }
 
+TEST(ImageCodec, RawBgrIsViewedInPlaceAndEveryOtherEncodingDecoded) {
+  const cv::Mat bgr = texturedImage(0);
+  const image_t raw = overTheWire(encoded(bgr, "raw"));
+  std::string damage = "stale";
+  const cv::Mat view = viewOrDecodeImage(raw, &damage);
+  EXPECT_EQ(damage, "");
+  EXPECT_EQ(view.data, raw.data.data());  // no copy
+  EXPECT_EQ(cv::norm(view, bgr, cv::NORM_INF), 0.0);
+  const image_t png = overTheWire(encoded(bgr, "png"));
+  const cv::Mat decoded = viewOrDecodeImage(png);
+  EXPECT_NE(decoded.data, png.data.data());
+  EXPECT_EQ(cv::norm(decoded, bgr, cv::NORM_INF), 0.0);
+}
+
 TEST(ImageCodec, GreyRawDecodesToBgr) {
   cv::Mat grey;
   cv::cvtColor(texturedImage(0), grey, cv::COLOR_BGR2GRAY);

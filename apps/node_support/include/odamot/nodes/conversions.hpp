@@ -37,6 +37,9 @@ FrameHeader toFrameHeader(const header_t& header);
 // FEATURES(t). Throws std::invalid_argument if the frame's and its map's image
 // sizes differ (only one travels).
 features_t toMessage(const pipeline::FeatureFrame& frame);
+// The same, the map's values moved out of `frame` instead of copied (the
+// features node, which sends its frame and keeps nothing of it).
+features_t toMessage(pipeline::FeatureFrame&& frame);
 // The frame with its map decoded (FeatureFrame::decode).
 pipeline::FeatureFrame toFeatureFrame(const features_t& msg);
 

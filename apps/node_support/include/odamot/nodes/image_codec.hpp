@@ -35,4 +35,10 @@ void encodeImage(const cv::Mat& bgr, const ImageEncodingParams& params, image_t&
 // cut short decodes with grey rows), else "".
 cv::Mat decodeImage(const image_t& msg, std::string* damage = nullptr);
 
+// As decodeImage, but raw BGR is not copied: the Mat is a read-only view of
+// `msg.data`, valid while `msg` lives and is unchanged. For a stage that only
+// reads the frame (the features node); one that keeps it (flow keeps the
+// previous image) takes decodeImage's own copy.
+cv::Mat viewOrDecodeImage(const image_t& msg, std::string* damage = nullptr);
+
 }  // namespace odamot::nodes
