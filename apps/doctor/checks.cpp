@@ -97,31 +97,35 @@ std::vector<Finding> checkReceiveBuffers(const BufferFacts& f) {
 }
 
 Finding checkMulticast(const MulticastFacts& f) {
-  Finding out{"multicast", Verdict::kOk, "", {}};
+  Finding out{f.channel.empty() ? "multicast" : "multicast " + f.channel, Verdict::kOk, "", {}};
+  const std::string bus = f.channel.empty() ? f.url : f.url + " (" + f.channel + "'s own bus)";
   const std::string route_fix = f.ttl == 0
                                     ? "sudo ip route add 224.0.0.0/4 dev lo"
                                     : "sudo ip route add 224.0.0.0/4 dev <interface of the robot's network, e.g. eth0>";
   if (!f.opened) {
     out.verdict = Verdict::kFail;
-    out.detail = "LCM cannot open " + f.url + ": " + f.open_error;
+    out.detail = "LCM cannot open " + bus + ": " + f.open_error;
     out.fix = {route_fix};
     return out;
   }
   if (!f.small_arrived) {
     out.verdict = Verdict::kFail;
-    out.detail = "a message published on " + f.url + " did not come back" +
+    out.detail = "a message published on " + bus + " did not come back" +
                  (f.route ? "" : ": no route covers the multicast group");
     out.fix = {route_fix};
+    // The run's bus may work where a port of its own is filtered: the set can
+    // then run with every channel on the run's bus.
+    if (!f.channel.empty()) out.fix.push_back("odamot-launch <profile> --dedicated-channels \"\"");
     return out;
   }
   if (!f.large_arrived) {
     out.verdict = Verdict::kFail;
-    out.detail = "a 1 kB message came back through " + f.url + ", a message of " + megabytes(f.large_bytes) +
+    out.detail = "a 1 kB message came back through " + bus + ", a message of " + megabytes(f.large_bytes) +
                  " did not: the receive buffer is too small";
     out.fix = {"sudo sysctl -w net.core.rmem_max=" + std::to_string(neededReceiveBuffer(f.large_bytes))};
     return out;
   }
-  out.detail = "a 1 kB and a " + megabytes(f.large_bytes) + " message published on " + f.url + " came back" +
+  out.detail = "a 1 kB and a " + megabytes(f.large_bytes) + " message published on " + bus + " came back" +
                (f.route ? "" : " (no explicit route: the kernel found one)");
   return out;
 }

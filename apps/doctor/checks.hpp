@@ -46,6 +46,7 @@ std::vector<Finding> checkReceiveBuffers(const BufferFacts& facts);
 
 struct MulticastFacts {
   std::string url;
+  std::string channel;         // "": the run's own bus; else the dedicated channel whose bus `url` is
   bool opened = false;         // LCM could open the URL
   std::string open_error;      // why not
   bool route = false;          // a route covers the group (/proc/net/route, default route included)
@@ -57,6 +58,7 @@ struct MulticastFacts {
 
 // Fails when LCM cannot open the URL or nothing comes back, with the `ip
 // route` line for the URL's ttl (lo for ttl=0, the network's interface else).
+// The check is "multicast", or "multicast <channel>" for a dedicated bus.
 Finding checkMulticast(const MulticastFacts& facts);
 
 struct DiskFacts {

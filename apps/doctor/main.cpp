@@ -32,6 +32,7 @@
 #include "odamot/pipeline/stages.hpp"
 #include "odamot/tools/repository.hpp"
 #include "odamot/track_list_t.hpp"
+#include "odamot/transport/channels.hpp"
 #include "odamot/transport/transport_params.hpp"
 
 namespace {
@@ -49,6 +50,10 @@ const CommandLineSpec& commandLineSpec() {
     s.option("config", "FILE", "the pipeline profile whose messages are sized",
              (root / "config" / "fast.yaml").string())
         .option("url", "URL", "the LCM URL of the set", "", "$LCM_DEFAULT_URL, else the nodes' default")
+        .option("dedicated-channels", "LIST",
+                "channels on a bus of their own, comma-separated (\"\" for none): each bus (the URL's port + "
+                "transport::dedicatedPortOffset) is checked with its channel's message size",
+                "IMAGE,FEATURES,FLOW", "the launch profiles' dedicated_channels")
         .option("source", "PATH", "size the messages on the first frames of this sequence or video", "",
                 "a --width x --height frame made here")
         .option("width", "N", "width of the frame made here (KITTI's)", "1242")
@@ -204,6 +209,26 @@ MulticastFacts probeMulticast(const std::string& url, int64_t large_bytes) {
   return f;
 }
 
+// The bus of dedicated channel `channel` with a message of that channel's size
+// (SAMPLES and MODEL_SNAPSHOTS at MODELS' size, which bounds them).
+Finding checkDedicatedBus(const std::string& url, const std::string& channel, const MessageSizes& s) {
+  namespace ch = transport::channels;
+  const int64_t bytes = channel == ch::kImage      ? s.image
+                        : channel == ch::kFeatures ? s.features
+                        : channel == ch::kFlow     ? s.flow
+                        : channel == ch::kTracks   ? s.tracks
+                                                   : s.models;
+  std::string bus_url;
+  try {
+    bus_url = transport::udpmUrlWithPortOffset(url, transport::dedicatedPortOffset(channel));
+  } catch (const std::exception& e) {
+    return {"multicast " + channel, Verdict::kFail, e.what(), {"odamot-launch <profile> --dedicated-channels \"\""}};
+  }
+  MulticastFacts f = probeMulticast(bus_url, bytes);
+  f.channel = channel;
+  return checkMulticast(f);
+}
+
 DiskFacts measureDisk(const fs::path& logs, const MessageSizes& s, double rate) {
   DiskFacts d;
   d.folder = logs.string();
@@ -273,6 +298,7 @@ std::vector<DigestFacts> measureDigests(const fs::path& models) {
 
 int main(int argc, char** argv) {
   std::string config, url, source, logs, models;
+  std::vector<std::string> dedicated;
   int width = 0, height = 0;
   double rate = 0;
   try {
@@ -285,6 +311,11 @@ int main(int argc, char** argv) {
     transport::TransportParams transport;
     transport.url = cl.get("url");
     url = transport.resolvedUrl();
+    try {
+      dedicated = transport::TransportParams::channelList(cl.get("dedicated-channels"), "--dedicated-channels");
+    } catch (const ConfigError& e) {
+      throw UsageError(e.what());
+    }
     source = cl.get("source");
     width = cl.integerAtLeast("width", 64);
     height = cl.integerAtLeast("height", 64);
@@ -316,6 +347,7 @@ int main(int argc, char** argv) {
     buffers.url = url;
     std::vector<Finding> findings = checkReceiveBuffers(buffers);
     findings.push_back(checkMulticast(probeMulticast(url, buffers.largest_message)));
+    for (const std::string& channel : dedicated) findings.push_back(checkDedicatedBus(url, channel, sizes));
     findings.push_back(checkDisk(measureDisk(logs, sizes, rate)));
     findings.push_back(checkCores(cores(), params.runtime.opencv_threads));
     for (Finding& f : checkDigests(measureDigests(models))) findings.push_back(f);

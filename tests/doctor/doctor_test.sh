@@ -9,7 +9,8 @@ out="$(mktemp)"
 trap 'rm -f "$out"' EXIT
 fail() { echo "FAIL: $*" >&2; cat "$out" >&2; exit 1; }
 set +e
-"$bin/odamot-doctor" --url "udpm://239.255.76.67:$((20000 + $$ % 30000))?ttl=0&recv_buf_size=8388608" > "$out"
+port=$((20000 + $$ % 30000))
+"$bin/odamot-doctor" --url "udpm://239.255.76.67:$port?ttl=0&recv_buf_size=8388608" > "$out"
 rc=$?
 set -e
 cat "$out"
@@ -30,4 +31,14 @@ fails=$(grep -c "^  FAIL" "$out" || true)
 awk '/^  FAIL/ { want = 1; next } want && /^        fix: / { want = 0 } /^  (ok|WARN|FAIL)/ && want { bad = 1 }
      END { exit bad || want }' "$out" || fail "a failed check without a fix line"
 grep -q "models: .*yolo-fastest-1.1.weights ok" "$out" || fail "the shipped model's digest was not checked"
+# The launch profiles' dedicated buses are checked each on its own port (the URL's + 1, + 2, + 3).
+offset=1
+for channel in IMAGE FEATURES FLOW; do
+  grep -Eq "^  (ok|FAIL) +multicast $channel: .*udpm://239.255.76.67:$((port + offset))\?ttl=0.*\($channel's own bus\)" "$out" ||
+    fail "no check of $channel's own bus on port $((port + offset))"
+  offset=$((offset + 1))
+done
+if grep -q "^  ok    multicast: " "$out"; then
+  grep -q "^  ok    multicast IMAGE: " "$out" || fail "the run's bus works on this host but IMAGE's own bus did not pass"
+fi
 echo "odamot-doctor: $fails failed check(s), exit $rc, as the kernel's settings say"

@@ -88,6 +88,25 @@ TEST(Doctor, MulticastFailuresGiveTheRouteForTheUrlsTtl) {
   EXPECT_THAT(r.detail, HasSubstr("the receive buffer is too small"));
   f.large_arrived = true;
   EXPECT_EQ(checkMulticast(f).verdict, Verdict::kOk);
+  EXPECT_EQ(checkMulticast(f).check, "multicast");
+}
+
+TEST(Doctor, ADedicatedBusIsCheckedUnderItsChannelsName) {
+  MulticastFacts f;
+  f.url = "udpm://239.255.76.67:7669?ttl=0";
+  f.channel = "FEATURES";
+  f.opened = true;
+  Finding r = checkMulticast(f);
+  EXPECT_EQ(r.check, "multicast FEATURES");
+  EXPECT_EQ(r.verdict, Verdict::kFail);
+  EXPECT_THAT(r.detail, HasSubstr("udpm://239.255.76.67:7669?ttl=0 (FEATURES's own bus) did not come back"));
+  EXPECT_THAT(r.fix,
+              ElementsAre("sudo ip route add 224.0.0.0/4 dev lo", "odamot-launch <profile> --dedicated-channels \"\""));
+  f.small_arrived = f.large_arrived = true;
+  f.large_bytes = 562000;
+  r = checkMulticast(f);
+  EXPECT_EQ(r.verdict, Verdict::kOk);
+  EXPECT_THAT(r.detail, HasSubstr("(FEATURES's own bus) came back"));
 }
 
 TEST(Doctor, DiskCoresAndDigests) {
