@@ -303,8 +303,10 @@ def main():
         demo_config = str(Path(args.demo_config).resolve()) if args.demo_config else demo_profile(root)
     args.logs.mkdir(parents=True, exist_ok=True)
     # A bus of its own: other runs on this host (tests, demos) never see this one; ports ten apart, so
-    # that the dedicated channels' buses (port + 1 to + 7) of one run are no other run's port.
-    port = 20000 + (os.getpid() % 4000) * 10
+    # that the dedicated channels' buses (port + 1 to + 7) of one run are no other run's port; below
+    # 32768, where the kernel gives out no ephemeral port (an ephemeral UDP port of any program on one
+    # of them would make LCM's bind fail).
+    port = 20000 + (os.getpid() % 1200) * 10
     args.url = f"udpm://239.255.76.67:{port}?ttl=0&recv_buf_size=8388608"
     args.prefix = "bench_"
     skip = set(filter(None, args.skip.split(",")))

@@ -9,7 +9,7 @@ out="$(mktemp)"
 trap 'rm -f "$out"' EXIT
 fail() { echo "FAIL: $*" >&2; cat "$out" >&2; exit 1; }
 set +e
-port=$((20000 + $$ % 30000))
+port=$((20000 + $$ % 12000)) # below the ephemeral ports (32768), dedicated buses included
 "$bin/odamot-doctor" --url "udpm://239.255.76.67:$port?ttl=0&recv_buf_size=8388608" > "$out"
 rc=$?
 set -e

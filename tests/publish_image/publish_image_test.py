@@ -20,7 +20,7 @@ from odamot import module_status_t
 
 def main():
     root, bin_dir = pathlib.Path(sys.argv[1]), pathlib.Path(sys.argv[2])
-    port = 20000 + (os.getpid() % 4000) * 10
+    port = 20000 + (os.getpid() % 1200) * 10  # below the ephemeral ports (32768), as bench_set.py
     url = f"udpm://239.255.76.67:{port}?ttl=0&recv_buf_size=8388608"
     prefix = f"pubimg{os.getpid()}_"
     image = root / "docs" / "images" / "demo-vtest-150.png"

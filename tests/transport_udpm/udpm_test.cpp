@@ -1,7 +1,11 @@
 // The node base across processes over real udpm multicast: delivery of
 // KITTI-sized images, garbage from another process, and SIGTERM/SIGINT.
 // Each test process uses its own port and channel prefix.
+#include <arpa/inet.h>
+#include <netinet/in.h>
 #include <signal.h>
+#include <sys/socket.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -188,6 +192,29 @@ TEST(TransportUdpm, ADedicatedChannelReachesItsSubscriberAndNotTheRunsBus) {
   EXPECT_GT(run_bus.count(bus.node().channel(channels::kStatus)), 0) << "the heartbeats stay on the run's bus";
   EXPECT_GT(run_bus.count(bus.node().channel(channels::kControl)), 0) << "the ACKs stay on the run's bus";
   EXPECT_EQ(image_bus.count(bus.node().channel(channels::kStatus)), 0);
+}
+
+// A dedicated channel's port held by a socket that does not share it (as any
+// UDP socket's ephemeral port may be): subscribing says so, naming the URL,
+// where LCM's wrapper alone would hand back a subscription that crashes.
+TEST(TransportUdpm, APortHeldByAnotherSocketIsReportedNotACrash) {
+  TransportParams params = Bus::params({std::string(channels::kImage)});
+  const std::string image_url = params.channelUrl(channels::kImage);
+  const int held = ::socket(AF_INET, SOCK_DGRAM, 0);
+  ASSERT_GE(held, 0);
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_addr.s_addr = htonl(INADDR_ANY);
+  address.sin_port = htons(static_cast<uint16_t>(odamot::testing::uniqueTestPort() + 1));
+  ASSERT_EQ(::bind(held, reinterpret_cast<const sockaddr*>(&address), sizeof address), 0) << image_url;
+  Node node("held", params);
+  EXPECT_THAT([&] { node.subscribe<image_t>(channels::kImage, [](const image_t&) {}); },
+              ::testing::ThrowsMessage<TransportError>(::testing::AllOf(
+                  HasSubstr("cannot receive '" + node.channel(channels::kImage) + "' on URL '" + image_url + "'"),
+                  HasSubstr("held by another program"))));
+  ::close(held);
+  // Once the port is free the same node subscribes.
+  EXPECT_NO_THROW(node.subscribe<image_t>(channels::kImage, [](const image_t&) {}));
 }
 
 TEST(TransportUdpm, GarbageFromAnotherProcessIsCountedAndTheNodeGoesOn) {

@@ -21,7 +21,8 @@ import numpy as np
 from odamot import header_t, image_t, module_status_t, track_list_t, track_t
 
 PID = os.getpid()
-URL = f"udpm://239.255.76.67:{20000 + PID % 30000}?ttl=0&recv_buf_size=8388608"
+# Below the ephemeral ports (32768), dedicated buses included (odamot_test/unique_bus.hpp).
+URL = f"udpm://239.255.76.67:{20000 + PID % 12000}?ttl=0&recv_buf_size=8388608"
 PREFIX = f"v{PID}_"
 WIDTH, HEIGHT = 320, 240
 BACKGROUND = (96, 112, 128)  # BGR

@@ -98,7 +98,19 @@ void Node::subscribeRaw(std::string_view base, int queue_capacity, const char* t
   s->type_name = type_name;
   s->capacity = queue_capacity > 0 ? queue_capacity : params_.queue_capacity;
   s->handler = std::move(handler);
-  s->subscription = busFor(base, true).subscribe(s->channel, &Subscriber::onMessage, s.get());
+  lcm::LCM& bus = busFor(base, true);
+  // udpm opens its receive socket on the first subscribe or fileno. When it
+  // cannot (bind fails: the port is held by a socket that does not share it,
+  // such as another program's ephemeral port), lcm_subscribe gives no
+  // subscription, which LCM's C++ wrapper does not check: the fileno is
+  // asked for first, and its failure reported.
+  if (bus.getFileno() < 0) {
+    throw TransportError(name_ + ": cannot receive '" + s->channel + "' on URL '" + params_.channelUrl(base) +
+                         "': LCM could not open its receive socket (its own message is above). Is the port "
+                         "held by another program? Ports below net.ipv4.ip_local_port_range (32768) are never "
+                         "given out as ephemeral ports");
+  }
+  s->subscription = bus.subscribe(s->channel, &Subscriber::onMessage, s.get());
   if (s->subscription == nullptr) {
     throw TransportError(name_ + ": cannot subscribe to '" + s->channel + "'");
   }
