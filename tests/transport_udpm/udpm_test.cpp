@@ -155,6 +155,14 @@ class Listener {
     while (lcm_.handleTimeout(0) > 0) {
     }
   }
+  // Handles messages until `channel` has `n` or `timeout` passed: LCM's
+  // receive thread may still be reassembling the last image when the
+  // sender is done.
+  void drainUntil(const std::string& channel, int n, milliseconds timeout) {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    while (count(channel) < n && std::chrono::steady_clock::now() < deadline) lcm_.handleTimeout(20);
+    drain();
+  }
   int count(const std::string& channel) const {
     const auto it = received_.find(channel);
     return it == received_.end() ? 0 : it->second;
@@ -184,9 +192,9 @@ TEST(TransportUdpm, ADedicatedChannelReachesItsSubscriberAndNotTheRunsBus) {
   }
   bus.node().sendEndOfSequence(frameHeader(kFrames - 1));
   EXPECT_EQ(echo.waitExit(milliseconds(3000)), 0);
-  run_bus.drain();
-  image_bus.drain();
   const std::string image = bus.node().channel(channels::kImage);
+  run_bus.drain();
+  image_bus.drainUntil(image, kFrames, milliseconds(3000));
   EXPECT_EQ(image_bus.count(image), kFrames);
   EXPECT_EQ(run_bus.count(image), 0) << "the images went out on the run's bus too";
   EXPECT_GT(run_bus.count(bus.node().channel(channels::kStatus)), 0) << "the heartbeats stay on the run's bus";
@@ -194,19 +202,26 @@ TEST(TransportUdpm, ADedicatedChannelReachesItsSubscriberAndNotTheRunsBus) {
   EXPECT_EQ(image_bus.count(bus.node().channel(channels::kStatus)), 0);
 }
 
-// A dedicated channel's port held by a socket that does not share it (as any
-// UDP socket's ephemeral port may be): subscribing says so, naming the URL,
-// where LCM's wrapper alone would hand back a subscription that crashes.
+// A dedicated channel's port held by a socket that does not share it, as any
+// UDP socket's ephemeral port is: subscribing says so, naming the URL, where
+// LCM's wrapper alone would hand back a subscription that crashes. The port
+// held is one the kernel gives out (bind to port 0), so no other test's bus
+// (all below 32768) is in the way.
 TEST(TransportUdpm, APortHeldByAnotherSocketIsReportedNotACrash) {
-  TransportParams params = Bus::params({std::string(channels::kImage)});
-  const std::string image_url = params.channelUrl(channels::kImage);
   const int held = ::socket(AF_INET, SOCK_DGRAM, 0);
   ASSERT_GE(held, 0);
   sockaddr_in address{};
   address.sin_family = AF_INET;
   address.sin_addr.s_addr = htonl(INADDR_ANY);
-  address.sin_port = htons(static_cast<uint16_t>(odamot::testing::uniqueTestPort() + 1));
-  ASSERT_EQ(::bind(held, reinterpret_cast<const sockaddr*>(&address), sizeof address), 0) << image_url;
+  ASSERT_EQ(::bind(held, reinterpret_cast<const sockaddr*>(&address), sizeof address), 0);
+  socklen_t length = sizeof address;
+  ASSERT_EQ(::getsockname(held, reinterpret_cast<sockaddr*>(&address), &length), 0);
+  const int image_port = ntohs(address.sin_port);
+  TransportParams params = Bus::params({std::string(channels::kImage)});
+  params.url = "udpm://239.255.76.67:" + std::to_string(image_port - dedicatedPortOffset(channels::kImage)) +
+               "?ttl=0&recv_buf_size=8388608";
+  const std::string image_url = params.channelUrl(channels::kImage);
+  ASSERT_NE(image_url.find(":" + std::to_string(image_port) + "?"), std::string::npos) << image_url;
   Node node("held", params);
   EXPECT_THAT([&] { node.subscribe<image_t>(channels::kImage, [](const image_t&) {}); },
               ::testing::ThrowsMessage<TransportError>(::testing::AllOf(
