@@ -51,6 +51,21 @@ std::vector<uchar> cfgForTheMap(const std::string& path) {
   return std::vector<uchar>(text.begin(), text.end());
 }
 
+// One row of BGR bytes into the R, G and B float planes, times `scale`:
+// each value one exact conversion and one rounded product, so every
+// instruction set gives the same floats (the baseline's cannot load the
+// interleaved bytes as vectors; AVX2's and AVX-512's can).
+__attribute__((target_clones("avx512f", "avx2", "default"))) void planesOfRow(const uchar* __restrict pixel, int width,
+                                                                              float scale, float* __restrict red,
+                                                                              float* __restrict green,
+                                                                              float* __restrict blue) {
+  for (int x = 0; x < width; ++x) {
+    blue[x] = static_cast<float>(pixel[3 * x]) * scale;
+    green[x] = static_cast<float>(pixel[3 * x + 1]) * scale;
+    red[x] = static_cast<float>(pixel[3 * x + 2]) * scale;
+  }
+}
+
 }  // namespace
 
 CnnParams CnnParams::fromConfig(const ConfigSection& s) {
@@ -269,12 +284,8 @@ void CnnExtractor::writeInputBlob(const cv::Mat& image, cv::Mat& blob) const {
       float* blue = green + plane;
       int x = 0;
       if (y < g.resized_height) {
-        const uchar* pixel = resized.ptr<uchar>(y);
-        for (; x < g.resized_width; ++x, pixel += 3) {
-          blue[x] = static_cast<float>(pixel[0]) * scale;
-          green[x] = static_cast<float>(pixel[1]) * scale;
-          red[x] = static_cast<float>(pixel[2]) * scale;
-        }
+        planesOfRow(resized.ptr<uchar>(y), g.resized_width, scale, red, green, blue);
+        x = g.resized_width;
       }
       for (float* channel : {red, green, blue}) std::fill(channel + x, channel + g.width, pad);
     }
