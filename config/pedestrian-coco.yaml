@@ -118,6 +118,11 @@ tracker:
     # MOTA 64.16 / 63.90, HOTA 46.47 / 44.38 %; 2 leaves KITTI 0017 as without
     # the rule), reported on TUD-Campus (63.23 %; 3 would give 64.07).
     min_supported_frames: 2
+    # Not lost when its box, without a detection, reaches past the image's
+    # left or right edge: alone the rule changes neither visible sequence (no
+    # such frame), with learner.category_background_negatives_only it removes
+    # TUD-Campus's coasting boxes of people who left (docs/results.md).
+    lost_leaving_image: false
 
 learner:
   # Eq. (3) with the pre-trained heads counted as 10 instance models, so that

@@ -38,6 +38,9 @@ std::vector<CategoryScore> scoresAsDetections(std::vector<CategoryScore> scores,
   return scores;
 }
 
+// TrackerParams::lost_leaving_image: past the left or right edge.
+bool reachesOutsideImage(const Box& b, const FrameInput& in) { return b.x < 0 || b.x + b.w > in.image_width; }
+
 void saveBox(CheckpointWriter& out, const Box& b) {
   const double values[4] = {b.x, b.y, b.w, b.h};
   out.f64s(values, 4);
@@ -70,6 +73,7 @@ TrackerParams TrackerParams::fromConfig(const ConfigSection& s) {
   s.read("max_lost_frames", p.max_lost_frames, Range<int>{0, 1000});
   s.read("max_unsupported_frames", p.max_unsupported_frames, Range<int>{-1, 1000});
   s.read("min_supported_frames", p.min_supported_frames, Range<int>{0, 1000});
+  s.read("lost_leaving_image", p.lost_leaving_image);
   s.read("merge_iou", p.merge_iou, Range<double>{0.0, 1.0});
   s.read("merge_frames", p.merge_frames, Range<int>{0, 1000});
   s.read("negatives_near", p.negatives_near, Range<int>{0, 10000});
@@ -142,7 +146,7 @@ FrameOutput Tracker::update(const FrameInput& in, const AppearanceScorer& scorer
   }
   detectNewTargets(in, detection_scores);
   mergeOverlapping();
-  verifyWithOwnModels(scorer);
+  verifyWithOwnModels(in, scorer);
   FrameOutput out;
   out.tracks = currentTracks();
   out.samples = mineSamples(in, proposal_scores);
@@ -345,7 +349,7 @@ void Tracker::mergeOverlapping() {
   overlap_frames_ = std::move(next);
 }
 
-void Tracker::verifyWithOwnModels(const AppearanceScorer& scorer) {
+void Tracker::verifyWithOwnModels(const FrameInput& in, const AppearanceScorer& scorer) {
   std::vector<Target*> checked;
   std::vector<ScoringRequest> requests;
   for (auto& t : targets_) {
@@ -363,7 +367,8 @@ void Tracker::verifyWithOwnModels(const AppearanceScorer& scorer) {
     if (t.supported) t.supported_frames = std::min(t.supported_frames + 1, params_.min_supported_frames);
     const bool unconfirmed =
         (params_.max_unsupported_frames >= 0 && t.unsupported_frames > params_.max_unsupported_frames) ||
-        (!t.supported && t.supported_frames < params_.min_supported_frames);
+        (!t.supported && t.supported_frames < params_.min_supported_frames) ||
+        (params_.lost_leaving_image && reachesOutsideImage(t.box, in));
     const bool rejected =
         own < params_.lost_threshold || scores[k].category[0] < params_.lost_category_threshold || unconfirmed;
     // The detector's word outweighs the models' in a frame it finds the

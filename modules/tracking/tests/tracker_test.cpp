@@ -494,12 +494,12 @@ class DetectorSilentAfter : public OverlapScorer {
 // The first frame the target is not tracked (-1: tracked throughout 10
 // frames), with the detector silent after `last_detected`, and the tracker
 // restarted from its checkpoint after frame `restart_after` (-1: never).
-int firstUntrackedFrame(const TrackerParams& params, int last_detected, int restart_after) {
+int firstUntrackedFrame(const TrackerParams& params, int last_detected, int restart_after, double start_x = 20) {
   auto tracker = std::make_unique<Tracker>(params);
   DetectorSilentAfter scorer;
   scorer.last_detected = last_detected;
   const auto flow = uniformFlow(4, 0);
-  Box object{20, 40, 40, 80};
+  Box object{start_x, 40, 40, 80};
   for (int f = 0; f < 10; ++f) {
     if (f > 0) object.x += 4;
     scorer.frame = f;
@@ -549,6 +549,19 @@ TEST(Tracker, ATargetSupportedInFewerThanNFramesIsLostWithoutADetection) {
   EXPECT_EQ(firstUntrackedFrame(supportedWith(-1, 0), 1, -1), -1);
 }
 
+// With lost_leaving_image, a target no detection supports is lost in the
+// first frame its box reaches outside the image (the object's right edge is
+// at 638, 642, 646 in frames 1, 2, 3 of the 640-pixel-wide frame); a
+// supported one is not, and without the rule it goes on with its own model.
+TEST(Tracker, AnUnsupportedTargetLeavingTheImageIsLost) {
+  TrackerParams leaving = supportedWith(-1, 0);
+  leaving.lost_leaving_image = true;
+  EXPECT_EQ(firstUntrackedFrame(leaving, 1, -1, 594), 2);
+  EXPECT_EQ(firstUntrackedFrame(leaving, 3, -1, 594), 4);
+  EXPECT_EQ(firstUntrackedFrame(leaving, 1, -1, 20), -1);
+  EXPECT_EQ(firstUntrackedFrame(supportedWith(-1, 0), 1, -1, 594), -1);
+}
+
 TEST(TrackerParams, ReadsEveryKeyOfItsSection) {
   const auto p = TrackerParams::fromConfig(ConfigSection::loadString(R"(odamot:
   reacquire_min_scale: 0.25
@@ -566,6 +579,7 @@ TEST(TrackerParams, ReadsEveryKeyOfItsSection) {
   generic_detection_threshold: 0.55
   max_unsupported_frames: 4
   min_supported_frames: 2
+  lost_leaving_image: true
   particle_filter:
     num_particles: 50
 )")
@@ -585,6 +599,7 @@ TEST(TrackerParams, ReadsEveryKeyOfItsSection) {
   EXPECT_EQ(p.generic_detection_threshold, 0.55);
   EXPECT_EQ(p.max_unsupported_frames, 4);
   EXPECT_EQ(p.min_supported_frames, 2);
+  EXPECT_TRUE(p.lost_leaving_image);
   EXPECT_EQ(p.particle_filter.num_particles, 50);
   EXPECT_THROW(
       TrackerParams::fromConfig(ConfigSection::loadString("odamot:\n  reacquire_max_scale: 0.5\n").section("odamot")),

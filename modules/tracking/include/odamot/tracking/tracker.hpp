@@ -55,6 +55,13 @@ struct TrackerParams {
   // rests on one detection, and its own model, warm-started from the
   // category model that fired, cannot yet vouch for it (as SORT's min_hits).
   int min_supported_frames = 0;
+  // ... and a target no detection supports whose box reaches past the
+  // image's left or right edge is lost (false: off): it is leaving the view,
+  // where the detector falls silent first, while its own model, scoring the
+  // cells of the part still inside, goes on accepting it. Not the top and
+  // bottom edges: the bottom one cuts people close to the camera who are
+  // still in view (checked on KITTI 0017, docs/results.md).
+  bool lost_leaving_image = false;
   double merge_iou = 0.3;
   int merge_frames = 3;
   // Negatives per target and frame (paper §3.2, "no teleportation, no
@@ -190,7 +197,7 @@ class Tracker {
   std::vector<Detection> supportWithDetections(const FrameInput& in, const std::vector<CategoryScore>& proposal_scores);
   void detectNewTargets(const FrameInput& in, const std::vector<CategoryScore>& proposal_scores);
   void mergeOverlapping();
-  void verifyWithOwnModels(const AppearanceScorer& scorer);
+  void verifyWithOwnModels(const FrameInput& in, const AppearanceScorer& scorer);
   std::vector<TrackedObject> currentTracks() const;
   std::vector<SampleBoxes> mineSamples(const FrameInput& in, const std::vector<CategoryScore>& proposal_scores) const;
   std::vector<Box> mineNegatives(const Target& target, const FrameInput& in, const std::vector<Box>& positives,
