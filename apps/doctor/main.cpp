@@ -53,7 +53,7 @@ const CommandLineSpec& commandLineSpec() {
         .option("dedicated-channels", "LIST",
                 "channels on a bus of their own, comma-separated (\"\" for none): each bus (the URL's port + "
                 "transport::dedicatedPortOffset) is checked with its channel's message size",
-                "IMAGE,FEATURES,FLOW,SAMPLES,MODELS", "the launch profiles' dedicated_channels")
+                "IMAGE,FEATURES,FLOW", "the launch profiles' dedicated_channels")
         .option("source", "PATH", "size the messages on the first frames of this sequence or video", "",
                 "a --width x --height frame made here")
         .option("width", "N", "width of the frame made here (KITTI's)", "1242")
@@ -210,7 +210,7 @@ MulticastFacts probeMulticast(const std::string& url, int64_t large_bytes) {
 }
 
 // The bus of dedicated channel `channel` with a message of that channel's size
-// (SAMPLES and MODEL_SNAPSHOTS, which are not measured here, at MODELS' size).
+// (SAMPLES and MODEL_SNAPSHOTS at MODELS' size, which bounds them).
 Finding checkDedicatedBus(const std::string& url, const std::string& channel, const MessageSizes& s) {
   namespace ch = transport::channels;
   const int64_t bytes = channel == ch::kImage      ? s.image

@@ -67,8 +67,7 @@ const CommandLineSpec& commandLineSpec() {
     s.option("url", "URL", "LCM URL", "", "$LCM_DEFAULT_URL, else the nodes' default")
         .option("prefix", "P", "the run's channel prefix")
         .option("dedicated-channels", "LIST",
-                "the run's channels on a bus of their own, comma-separated (the launch profiles': "
-                "IMAGE,FEATURES,FLOW,SAMPLES,MODELS; the viewer reads IMAGE, TRACKS and STATUS)",
+                "the run's channels on a bus of their own, comma-separated (the launch profiles': IMAGE,FEATURES,FLOW)",
                 "", "none")
         .option("log", "FILE", "an lcm-logger log with the TRACKS (and STATUS) of a run, instead of LCM")
         .option("source", "PATH", "with --log: the run's input (sequence folder, video), drawn on")

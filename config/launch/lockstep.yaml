@@ -16,15 +16,13 @@ url: ""
 # ports) do not see each other.
 channel_prefix: ""
 # Channels on a bus of their own: the url's group at its port + 1 (IMAGE),
-# + 2 (FEATURES), + 3 (FLOW), + 5 (SAMPLES), + 6 (MODELS)
-# (transport::dedicatedPortOffset). On one bus every process receives and
-# reads in every datagram of every message, images and feature maps included,
-# and is woken for each; on their own buses only their subscribers are
-# (docs/benchmarks.md, "Dedicated buses"). What stays on the url: STATUS,
-# CONTROL and TRACKS, which the logger records. [] puts everything on the url;
+# + 2 (FEATURES), + 3 (FLOW) (transport::dedicatedPortOffset). On one bus
+# every process receives and reads in every datagram of every message,
+# images and feature maps included; on their own buses only their subscribers
+# do (docs/benchmarks.md, "Dedicated buses"). [] puts everything on the url;
 # a channel the logger records stays there (odamot-launch --dedicated-channels
 # replaces the list). Passed to every process as ${dedicated_channels}.
-dedicated_channels: [IMAGE, FEATURES, FLOW, SAMPLES, MODELS]
+dedicated_channels: [IMAGE, FEATURES, FLOW]
 # Seconds a process may take until its heartbeat is on STATUS.
 start_timeout_s: 60
 # Seconds between SIGINT and SIGKILL when the set is stopped.

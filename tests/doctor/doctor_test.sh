@@ -31,12 +31,12 @@ fails=$(grep -c "^  FAIL" "$out" || true)
 awk '/^  FAIL/ { want = 1; next } want && /^        fix: / { want = 0 } /^  (ok|WARN|FAIL)/ && want { bad = 1 }
      END { exit bad || want }' "$out" || fail "a failed check without a fix line"
 grep -q "models: .*yolo-fastest-1.1.weights ok" "$out" || fail "the shipped model's digest was not checked"
-# The launch profiles' dedicated buses are checked each on its own port (the URL's + 1, + 2, + 3, + 5, + 6).
-for channel_offset in IMAGE:1 FEATURES:2 FLOW:3 SAMPLES:5 MODELS:6; do
-  channel=${channel_offset%:*}
-  offset=${channel_offset#*:}
+# The launch profiles' dedicated buses are checked each on its own port (the URL's + 1, + 2, + 3).
+offset=1
+for channel in IMAGE FEATURES FLOW; do
   grep -Eq "^  (ok|FAIL) +multicast $channel: .*udpm://239.255.76.67:$((port + offset))\?ttl=0.*\($channel's own bus\)" "$out" ||
     fail "no check of $channel's own bus on port $((port + offset))"
+  offset=$((offset + 1))
 done
 if grep -q "^  ok    multicast: " "$out"; then
   grep -q "^  ok    multicast IMAGE: " "$out" || fail "the run's bus works on this host but IMAGE's own bus did not pass"

@@ -112,16 +112,16 @@ std::string argumentOf(const std::vector<std::string>& command, const std::strin
 TEST(LaunchConfig, EveryProcessGetsTheDedicatedChannelsButARecordedOneStaysOnTheRunsBus) {
   const std::string path = std::string(ODAMOT_SOURCE_DIR) + "/config/launch/realtime.yaml";
   const LaunchConfig shipped = LaunchConfig::load(path, {}, kBuiltins);
-  EXPECT_THAT(shipped.dedicated_channels, ::testing::ElementsAre("IMAGE", "FEATURES", "FLOW", "SAMPLES", "MODELS"));
+  EXPECT_THAT(shipped.dedicated_channels, ::testing::ElementsAre("IMAGE", "FEATURES", "FLOW"));
   for (const ProcessSpec& p : shipped.processes) {
-    EXPECT_EQ(argumentOf(p.command, "--dedicated-channels"), "IMAGE,FEATURES,FLOW,SAMPLES,MODELS") << p.name;
+    EXPECT_EQ(argumentOf(p.command, "--dedicated-channels"), "IMAGE,FEATURES,FLOW") << p.name;
   }
   LaunchOverrides recording_images;
   recording_images.logger_channels = std::vector<std::string>{"IMAGE", "TRACKS", "STATUS"};
   const LaunchConfig recorded = LaunchConfig::load(path, {}, kBuiltins, recording_images);
-  EXPECT_THAT(recorded.dedicated_channels, ::testing::ElementsAre("FEATURES", "FLOW", "SAMPLES", "MODELS"));
+  EXPECT_THAT(recorded.dedicated_channels, ::testing::ElementsAre("FEATURES", "FLOW"));
   EXPECT_THAT(recorded.kept_for_recording, ::testing::ElementsAre("IMAGE"));
-  EXPECT_EQ(argumentOf(recorded.processes.back().command, "--dedicated-channels"), "FEATURES,FLOW,SAMPLES,MODELS");
+  EXPECT_EQ(argumentOf(recorded.processes.back().command, "--dedicated-channels"), "FEATURES,FLOW");
   LaunchOverrides one_bus;
   one_bus.dedicated_channels = std::vector<std::string>{};
   EXPECT_EQ(argumentOf(LaunchConfig::load(path, {}, kBuiltins, one_bus).processes[0].command, "--dedicated-channels"),
