@@ -112,6 +112,7 @@ void CheckpointReader::raw(void* out, std::size_t size, const char* field) {
     fail(field, "needs " + std::to_string(size) + " bytes, " + std::to_string(payload_.size() - pos_) +
                     " left (truncated payload)");
   }
+  if (size == 0) return;  // an empty array's data() may be null, which memcpy must not get
   std::memcpy(out, payload_.data() + pos_, size);
   pos_ += size;
 }

@@ -57,6 +57,21 @@ TEST(Checkpoint, RoundTripKeepsHeaderAndEveryField) {
   EXPECT_NO_THROW(c.payload.finish());
 }
 
+TEST(Checkpoint, EmptyArraysRoundTrip) {
+  CheckpointWriter w;
+  w.str("");
+  w.f64s(std::vector<double>{});
+  w.i32s({});
+  w.bytes({});
+  const std::vector<uint8_t> bytes = encodeCheckpoint(exampleHeader(), w.payload());
+  Checkpoint c = decodeCheckpoint(bytes.data(), bytes.size(), "x");
+  EXPECT_EQ(c.payload.str("name"), "");
+  EXPECT_TRUE(c.payload.f64s("weights").empty());
+  EXPECT_TRUE(c.payload.i32s("ids").empty());
+  EXPECT_TRUE(c.payload.bytes("image").empty());
+  EXPECT_NO_THROW(c.payload.finish());
+}
+
 TEST(Checkpoint, EveryTruncationIsAClearError) {
   const std::vector<uint8_t> bytes = encodeCheckpoint(exampleHeader(), examplePayload());
   for (std::size_t size = 0; size < bytes.size(); ++size) {
