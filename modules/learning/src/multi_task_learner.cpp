@@ -4,6 +4,7 @@
 #include <numeric>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "odamot/common/random.hpp"
 
@@ -70,16 +71,12 @@ TargetSamples categoryShareSamples(const TargetSamples& samples, const LinearMod
   for (Eigen::Index r = 0; r < samples.negatives.rows(); ++r) {
     if (generic.probability(generic.score(samples.negatives.row(r))) < 0.5) background.push_back(r);
   }
-  TargetSamples share;
-  share.target_id = samples.target_id;
-  share.is_new = samples.is_new;
-  share.has_ended = samples.has_ended;
-  share.component = samples.component;
-  share.positives = samples.positives;
-  share.negatives.resize(static_cast<Eigen::Index>(background.size()), samples.negatives.cols());
+  features::DescriptorMatrix negatives(static_cast<Eigen::Index>(background.size()), samples.negatives.cols());
   for (std::size_t k = 0; k < background.size(); ++k) {
-    share.negatives.row(static_cast<Eigen::Index>(k)) = samples.negatives.row(background[k]);
+    negatives.row(static_cast<Eigen::Index>(k)) = samples.negatives.row(background[k]);
   }
+  TargetSamples share = samples;  // every field as the target's, but the negatives
+  share.negatives = std::move(negatives);
   return share;
 }
 

@@ -39,7 +39,7 @@ std::vector<CategoryScore> scoresAsDetections(std::vector<CategoryScore> scores,
 }
 
 // TrackerParams::lost_leaving_image: past the left or right edge.
-bool reachesOutsideImage(const Box& b, const FrameInput& in) { return b.x < 0 || b.x + b.w > in.image_width; }
+bool reachesOutsideImage(const Box& b, const FrameInput& in) { return b.x < 0 || b.x2() > in.image_width; }
 
 void saveBox(CheckpointWriter& out, const Box& b) {
   const double values[4] = {b.x, b.y, b.w, b.h};
