@@ -44,10 +44,15 @@ std::vector<int> killFrames(uint64_t seed, int frames) {
 // SIGKILL process `exe` once module `watched` has published its output of
 // frame `after` (FEATURES, FLOW, TRACKS or MODELS: the output itself, not the
 // once-a-second STATUS, which may come frames later, after the node's exit).
+// With `hold_player`, the player is stopped (SIGSTOP) once `watched` has
+// published one more frame after the kill, and continued once the killed
+// process runs again: the restart then comes before the run's end however
+// fast the machine is, and at least one frame is published while it is down.
 struct Kill {
   int after;
   std::string exe;
   std::string watched;
+  bool hold_player = false;
 };
 
 struct KilledRun {
@@ -99,13 +104,31 @@ KilledRun lockstepKilling(const std::string& name, const std::string& launch_pro
     const std::optional<pid_t> pid = findProcess(kill.exe, out.run.prefix);
     if (!pid || finished(kill.watched) < kill.after) break;
     ::kill(*pid, SIGKILL);
-    out.killed_at[kill.exe].push_back(finished(kill.watched));
+    const int killed_after = finished(kill.watched);
+    out.killed_at[kill.exe].push_back(killed_after);
+    std::optional<pid_t> held;
+    if (kill.hold_player) {
+      const auto published = std::chrono::steady_clock::now() + seconds(30);
+      while (finished(kill.watched) <= killed_after && std::chrono::steady_clock::now() < published &&
+             launcher.running()) {
+        bus.spinOnce(5);
+        launcher.poll();
+      }
+      held = findProcess("odamot-player", out.run.prefix);
+      if (held) ::kill(*held, SIGSTOP);
+    }
     // Until the launcher has started the next one (a new pid).
     const auto restarted = std::chrono::steady_clock::now() + seconds(30);
     while (std::chrono::steady_clock::now() < restarted) {
       const std::optional<pid_t> now = findProcess(kill.exe, out.run.prefix);
       if (now && *now != *pid) break;
       bus.spinOnce(20);
+    }
+    if (held) {
+      // Time for the new process to subscribe: a frame it still misses is
+      // one more that summary.txt names, which the test allows.
+      std::this_thread::sleep_for(milliseconds(300));
+      ::kill(*held, SIGCONT);
     }
   }
   out.run.exit_code = launcher.waitExit(seconds(600));
@@ -201,10 +224,11 @@ std::string rowsOfFrames(const std::string& results, const std::set<int>& frames
 }
 
 // lcm-logger is killed once, after TRACKS(1): the launcher restarts it into
-// outputs.part1.lcmlog (after 0.75 s, so that frames are published meanwhile,
-// and before the last of the 8 frames left, which take about 2 s unloaded) and names the frames
-// neither part holds; odamot-log-results reads the parts as one log, and its
-// result is the uninterrupted run's without exactly those frames.
+// outputs.part1.lcmlog (after 0.75 s; the player is held from TRACKS(2) until
+// then, so that frames are published meanwhile and the restart comes before
+// the run's end on any machine) and names the frames neither part holds;
+// odamot-log-results reads the parts as one log, and its result is the
+// uninterrupted run's without exactly those frames.
 void expectARestartedLoggerMissesOnlyTheFramesItNames(const std::string& tag, const std::string& profile,
                                                       const std::string& source, int frames,
                                                       const std::string& category, const std::string& expected) {
@@ -218,7 +242,7 @@ void expectARestartedLoggerMissesOnlyTheFramesItNames(const std::string& tag, co
   std::ofstream(launch_profile) << text;
 
   const KilledRun killed = lockstepKilling(tag + "_logger", launch_profile.string(), profile, source, frames,
-                                           {{1, "lcm-logger", "tracker"}});
+                                           {{1, "lcm-logger", "tracker", true}});
   ASSERT_EQ(killed.killed_at.size(), 1u) << killed.run.summary();
   ASSERT_EQ(killed.run.exit_code, 0) << killed.run.summary();
   const std::string summary = killed.run.summary();
