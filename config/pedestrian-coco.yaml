@@ -135,3 +135,18 @@ learner:
   # 69.31 / 67.60 without / with), reported on TUD-Campus (MOTA 63.14 /
   # 62.58, HOTA 49.25 / 51.58, IDF1 64.45 / 70.91); docs/results.md.
   category_background_negatives_only: false
+  # Eq. (3) moves w_bar at most 5 % of the way to the mean of the frame's
+  # target models (the running mean's own step, N_t / (N_bar + N_t), is 23 %
+  # in a first frame of 3 targets against the prior count 10; it falls below
+  # 5 % once N_bar passes about 20 times the frame's targets, after which
+  # this changes nothing). 1: the running mean as the paper writes it.
+  # Chosen on KITTI 0017 over particle seeds 1-6 (MOTA mean 64.18 at 1;
+  # 0.01: 64.40, 0.03: 64.53, 0.05: 64.53 with the higher HOTA and IDF1,
+  # 0.07: 64.49, 0.1: 64.38), reported on TUD-Campus (62.95 -> 63.37);
+  # chosen on TUD-Campus it is 0.05 too; docs/results.md.
+  category_max_step: 0.05
+  # Also category shares, without the negatives YOLO's own score accepts
+  # (>= this; 0: off). Off: with the step above it cost 0.13 MOTA on KITTI
+  # 0017 (the tuning sequence) and gained 0.47 on TUD-Campus at 0.6 (seeds
+  # 1-6); docs/results.md.
+  category_share_detection_threshold: 0

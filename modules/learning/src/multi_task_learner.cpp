@@ -66,18 +66,71 @@ LinearModel updateCategoryMean(const LinearModel& previous, double previous_coun
   return mean;
 }
 
-TargetSamples categoryShareSamples(const TargetSamples& samples, const LinearModel& generic) {
-  std::vector<Eigen::Index> background;
+LinearModel updateCategoryBoundedStep(const LinearModel& previous, double previous_count,
+                                      const std::vector<const LinearModel*>& targets, double max_step) {
+  if (targets.empty()) return previous;
+  const double n = static_cast<double>(targets.size());
+  const double running_mean_step = n / (previous_count + n);
+  if (running_mean_step <= max_step) return updateCategoryMean(previous, previous_count, targets);
+  const double step = max_step;
+  Eigen::VectorXd weight_mean = Eigen::VectorXd::Zero(previous.weights.size());
+  double bias_mean = 0;
+  for (const LinearModel* w : targets) {
+    weight_mean += w->weights;
+    bias_mean += w->bias;
+  }
+  weight_mean /= n;
+  bias_mean /= n;
+  LinearModel moved = previous;
+  moved.weights = previous.weights + step * (weight_mean - previous.weights);
+  moved.bias = previous.bias + step * (bias_mean - previous.bias);
+  return moved;
+}
+
+namespace {
+
+// `samples` with only the negatives `keep` accepts (by row), their proposal
+// scores alongside.
+template <typename Keep>
+TargetSamples withNegativesWhere(const TargetSamples& samples, Keep keep) {
+  const bool scored = !samples.negative_proposal_scores.empty();
+  std::vector<Eigen::Index> kept;
   for (Eigen::Index r = 0; r < samples.negatives.rows(); ++r) {
-    if (generic.probability(generic.score(samples.negatives.row(r))) < 0.5) background.push_back(r);
+    if (keep(r)) kept.push_back(r);
   }
-  features::DescriptorMatrix negatives(static_cast<Eigen::Index>(background.size()), samples.negatives.cols());
-  for (std::size_t k = 0; k < background.size(); ++k) {
-    negatives.row(static_cast<Eigen::Index>(k)) = samples.negatives.row(background[k]);
+  TargetSamples out = samples;  // every field as the target's, but the negatives
+  out.negatives.resize(static_cast<Eigen::Index>(kept.size()), samples.negatives.cols());
+  out.negative_proposal_scores.clear();
+  for (std::size_t k = 0; k < kept.size(); ++k) {
+    out.negatives.row(static_cast<Eigen::Index>(k)) = samples.negatives.row(kept[k]);
+    if (scored) out.negative_proposal_scores.push_back(samples.negative_proposal_scores[kept[k]]);
   }
-  TargetSamples share = samples;  // every field as the target's, but the negatives
-  share.negatives = std::move(negatives);
-  return share;
+  return out;
+}
+
+void checkProposalScores(const TargetSamples& s) {
+  if (!s.negative_proposal_scores.empty() &&
+      s.negative_proposal_scores.size() != static_cast<std::size_t>(s.negatives.rows())) {
+    throw std::invalid_argument("MultiTaskLearner: target " + std::to_string(s.target_id) + ": " +
+                                std::to_string(s.negative_proposal_scores.size()) + " proposal scores for " +
+                                std::to_string(s.negatives.rows()) + " negatives");
+  }
+}
+
+}  // namespace
+
+TargetSamples categoryShareSamples(const TargetSamples& samples, const LinearModel& generic) {
+  return withNegativesWhere(samples, [&](Eigen::Index r) {
+    return generic.probability(generic.score(samples.negatives.row(r))) < 0.5;
+  });
+}
+
+TargetSamples withoutDetectedNegatives(const TargetSamples& samples, double threshold) {
+  checkProposalScores(samples);
+  if (samples.negative_proposal_scores.empty()) return samples;
+  // A NaN score (not a proposal) compares false: the window stays.
+  return withNegativesWhere(samples,
+                            [&](Eigen::Index r) { return !(samples.negative_proposal_scores[r] >= threshold); });
 }
 
 LearnerParams LearnerParams::fromConfig(const ConfigSection& s) {
@@ -97,6 +150,8 @@ LearnerParams LearnerParams::fromConfig(const ConfigSection& s) {
   s.read("balance_classes", p.balance_classes);
   s.read("category_prior_count", p.category_prior_count, Range<double>{0.0, 1e9});
   s.read("category_background_negatives_only", p.category_background_negatives_only);
+  s.read("category_share_detection_threshold", p.category_share_detection_threshold, Range<double>{0.0, 1e9});
+  s.read("category_max_step", p.category_max_step, Range<double>{0.0, 1.0});
   int seed = static_cast<int>(p.seed);
   s.read("seed", seed, Range<int>{0, 2147483647});
   p.seed = static_cast<uint64_t>(seed);
@@ -208,6 +263,7 @@ void MultiTaskLearner::update(const std::vector<TargetSamples>& frame_samples) {
     const int dim = static_cast<int>(category_[s.component].weights.size());
     checkDescriptors(s.positives, dim, s.target_id, "positives");
     checkDescriptors(s.negatives, dim, s.target_id, "negatives");
+    checkProposalScores(s);
     if (s.is_new && targets_.count(s.target_id)) {
       throw std::invalid_argument("MultiTaskLearner: target " + std::to_string(s.target_id) +
                                   " is announced as new but already exists");
@@ -233,8 +289,7 @@ void MultiTaskLearner::update(const std::vector<TargetSamples>& frame_samples) {
     runSgd(model, s, previous_category[s.component], static_cast<uint64_t>(frames_));
     if (keepsCategoryShares()) {
       LinearModel& share = category_shares_.at(s.target_id);
-      runSgd(share, categoryShareSamples(s, generic_[s.component]), previous_category[s.component],
-             static_cast<uint64_t>(frames_));
+      runSgd(share, shareSamples(s), previous_category[s.component], static_cast<uint64_t>(frames_));
       updated[s.component].push_back(&share);
     } else {
       updated[s.component].push_back(&model);
@@ -243,7 +298,8 @@ void MultiTaskLearner::update(const std::vector<TargetSamples>& frame_samples) {
 
   if (params_.adapt_category) {
     for (int c = 0; c < components; ++c) {
-      category_[c] = updateCategoryMean(previous_category[c], category_count_[c], updated[c]);
+      category_[c] =
+          updateCategoryBoundedStep(previous_category[c], category_count_[c], updated[c], params_.category_max_step);
       category_count_[c] += static_cast<double>(updated[c].size());
     }
   }
@@ -256,6 +312,16 @@ void MultiTaskLearner::update(const std::vector<TargetSamples>& frame_samples) {
     }
   }
   ++frames_;
+}
+
+TargetSamples MultiTaskLearner::shareSamples(const TargetSamples& samples) const {
+  TargetSamples share = params_.category_background_negatives_only
+                            ? categoryShareSamples(samples, generic_[samples.component])
+                            : samples;
+  if (params_.category_share_detection_threshold > 0) {
+    share = withoutDetectedNegatives(share, params_.category_share_detection_threshold);
+  }
+  return share;
 }
 
 void MultiTaskLearner::saveState(CheckpointWriter& out) const {

@@ -1,6 +1,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
 #include <map>
 
 #include "odamot/common/random.hpp"
@@ -135,6 +138,67 @@ TEST(UpdateCategoryMean, IsEquation3) {
   EXPECT_EQ(updateCategoryMean(previous, 0, {}).weights, previous.weights);
 }
 
+TEST(UpdateCategoryBoundedStep, BoundsTheRunningMeansStep) {
+  LinearModel previous;
+  previous.weights = Eigen::Vector2d(1, -2);
+  previous.bias = 0.5;
+  LinearModel a = previous, b = previous;
+  a.weights = Eigen::Vector2d(4, 0);
+  a.bias = 2;
+  b.weights = Eigen::Vector2d(-2, 6);
+  b.bias = -3;
+  // The mean of a and b is (1, 3), bias -0.5; with N_bar(t-1) = 2 the running
+  // mean's step is 2 / 4 = 0.5.
+  const LinearModel within = updateCategoryBoundedStep(previous, 2, {&a, &b}, 0.5);
+  const LinearModel mean = updateCategoryMean(previous, 2, {&a, &b});
+  EXPECT_EQ(within.weights, mean.weights);
+  EXPECT_EQ(within.bias, mean.bias);
+  EXPECT_EQ(within.weights, Eigen::Vector2d(1, 0.5));
+  // At most a quarter of the way: (1, -2) + 0.25 ((1, 3) - (1, -2)), bias 0.5 + 0.25 (-0.5 - 0.5).
+  const LinearModel bounded = updateCategoryBoundedStep(previous, 2, {&a, &b}, 0.25);
+  EXPECT_EQ(bounded.weights, Eigen::Vector2d(1, -0.75));
+  EXPECT_EQ(bounded.bias, 0.25);
+  // A large N_bar(t-1): the running mean's small step, unbounded.
+  EXPECT_EQ(updateCategoryBoundedStep(previous, 1e6, {&a, &b}, 0.25).weights,
+            updateCategoryMean(previous, 1e6, {&a, &b}).weights);
+  EXPECT_EQ(updateCategoryBoundedStep(previous, 2, {}, 0.25).weights, previous.weights);
+}
+
+TEST(MultiTaskLearner, CategoryMovesByTheBoundedStep) {
+  // With category_max_step, w_bar follows w_bar(t-1) + s (mean_i w_i(t) -
+  // w_bar(t-1)), s = min(N_t / (N_bar(t-1) + N_t), 0.1), recomputed here from
+  // the target models; N_bar counts every model.
+  LearnerParams p = fastParams();
+  p.category_max_step = 0.1;
+  MultiTaskLearner bounded(p, {categoryModel()});
+  MultiTaskLearner plain(fastParams(), {categoryModel()});
+  Rng rng(5);
+  LinearModel expected = categoryModel();
+  double count = 0;
+  for (int frame = 0; frame < 8; ++frame) {
+    std::vector<TargetSamples> samples = {samplesFor(1, rng, frame == 0)};
+    if (frame >= 2) samples.push_back(samplesFor(2, rng, frame == 2));
+    bounded.update(samples);
+    plain.update(samples);
+    Eigen::VectorXd mean = Eigen::VectorXd::Zero(kDim);
+    double bias = 0;
+    for (const auto& [id, model] : bounded.targetModels()) {
+      mean += model.weights / static_cast<double>(samples.size());
+      bias += model.bias / static_cast<double>(samples.size());
+    }
+    const double n = static_cast<double>(samples.size());
+    const double step = std::min(n / (count + n), 0.1);
+    expected.weights += step * (mean - expected.weights);
+    expected.bias += step * (bias - expected.bias);
+    count += n;
+    EXPECT_LT((bounded.categoryModels()[0].weights - expected.weights).norm(), 1e-12) << frame;
+    EXPECT_NEAR(bounded.categoryModels()[0].bias, expected.bias, 1e-12) << frame;
+    EXPECT_DOUBLE_EQ(bounded.categoryCount(0), count);
+  }
+  // The plain running mean (prior count 0) took the first target model whole.
+  EXPECT_GT((plain.categoryModels()[0].weights - bounded.categoryModels()[0].weights).norm(), 1e-6);
+}
+
 TEST(MultiTaskLearner, CategoryIsTheRunningMeanOfAllTargetModels) {
   // Eq. (3) against a direct mean over the recorded history of every w_i(t).
   Rng rng(5);
@@ -237,6 +301,77 @@ TEST(MultiTaskLearner, WithCategorySharesTheCategoryIsTheirRunningMean) {
   const features::DescriptorMatrix person = randomRows(rng, 1, 1.5f);
   EXPECT_GT(shared.categoryModels()[0].score(person.row(0)), unshared.categoryModels()[0].score(person.row(0)));
   EXPECT_TRUE(unshared.categoryShares().empty());
+}
+
+// samplesAmongPeople's negatives with proposal scores: the people are
+// proposals the detector accepts (0.9, 0.6, 0.95), the first background
+// window a proposal it doubts (0.3), the others not proposals (NaN).
+TargetSamples scoredSamplesAmongPeople(int id, Rng& rng, bool is_new = false) {
+  TargetSamples s = samplesAmongPeople(id, rng, is_new);
+  s.negative_proposal_scores.assign(static_cast<std::size_t>(s.negatives.rows()),
+                                    std::numeric_limits<double>::quiet_NaN());
+  s.negative_proposal_scores[0] = 0.9;
+  s.negative_proposal_scores[1] = 0.6;
+  s.negative_proposal_scores[2] = 0.3;
+  s.negative_proposal_scores.back() = 0.95;
+  return s;
+}
+
+TEST(WithoutDetectedNegatives, LeavesOutTheProposalsScoredAtOrAboveTheThreshold) {
+  Rng rng(13);
+  const TargetSamples s = scoredSamplesAmongPeople(4, rng, true);
+  const TargetSamples share = withoutDetectedNegatives(s, 0.6);
+  EXPECT_EQ(share.target_id, 4);
+  EXPECT_TRUE(share.is_new);
+  EXPECT_EQ(share.positives, s.positives);
+  ASSERT_EQ(share.negatives.rows(), s.negatives.rows() - 3);
+  ASSERT_EQ(share.negative_proposal_scores.size(), static_cast<std::size_t>(share.negatives.rows()));
+  // Rows 2 .. n-2 of the original, in order, with their scores.
+  for (Eigen::Index r = 0; r < share.negatives.rows(); ++r) {
+    EXPECT_EQ(share.negatives.row(r), s.negatives.row(r + 2)) << r;
+  }
+  EXPECT_EQ(share.negative_proposal_scores[0], 0.3);
+  EXPECT_TRUE(std::isnan(share.negative_proposal_scores[1]));
+  // Above 0.9 only the last person goes; without scores nothing does.
+  EXPECT_EQ(withoutDetectedNegatives(s, 0.91).negatives.rows(), s.negatives.rows() - 1);
+  TargetSamples unscored = s;
+  unscored.negative_proposal_scores.clear();
+  EXPECT_EQ(withoutDetectedNegatives(unscored, 0.6).negatives, s.negatives);
+  unscored.negative_proposal_scores = {0.5};
+  EXPECT_THAT([&] { withoutDetectedNegatives(unscored, 0.6); },
+              ::testing::ThrowsMessage<std::invalid_argument>(::testing::HasSubstr("1 proposal scores for 11")));
+}
+
+TEST(MultiTaskLearner, WithoutDetectedNegativesTheCategoryIsTheSharesRunningMean) {
+  // As WithCategorySharesTheCategoryIsTheirRunningMean, for the shares that
+  // learn without the negatives the detector accepts.
+  LearnerParams without_detections = fastParams();
+  without_detections.category_share_detection_threshold = 0.6;
+  MultiTaskLearner shared(without_detections, {categoryModel()});
+  MultiTaskLearner plain(fastParams(), {categoryModel()});
+  MultiTaskLearner unshared(fastParams(), {categoryModel()});
+  Rng rng(9);
+  for (int frame = 0; frame < 5; ++frame) {
+    std::vector<TargetSamples> samples = {scoredSamplesAmongPeople(1, rng, frame == 0)};
+    if (frame >= 1) samples.push_back(scoredSamplesAmongPeople(2, rng, frame == 1));
+    std::vector<TargetSamples> share_samples;
+    for (const auto& s : samples) share_samples.push_back(withoutDetectedNegatives(s, 0.6));
+    shared.update(samples);
+    plain.update(share_samples);
+    unshared.update(samples);
+    ASSERT_EQ(shared.categoryShares().size(), samples.size());
+    for (const auto& [id, model] : plain.targetModels()) {
+      EXPECT_EQ(shared.categoryShares().at(id).weights, model.weights) << frame;
+      EXPECT_EQ(shared.categoryShares().at(id).bias, model.bias) << frame;
+    }
+    EXPECT_EQ(shared.categoryModels()[0].weights, plain.categoryModels()[0].weights) << frame;
+    if (frame == 0) {
+      // The target model itself learns from every negative, as without shares.
+      EXPECT_EQ(shared.targetModels().at(1).weights, unshared.targetModels().at(1).weights);
+    }
+  }
+  const features::DescriptorMatrix person = randomRows(rng, 1, 1.5f);
+  EXPECT_GT(shared.categoryModels()[0].score(person.row(0)), unshared.categoryModels()[0].score(person.row(0)));
 }
 
 TEST(MultiTaskLearner, InitialTargetModelIsTheWarmStartOrZero) {
@@ -383,17 +518,23 @@ std::vector<TargetSamples> scriptFrame(int f) {
     if (f < first || f > last) continue;
     TargetSamples s = samplesFor(id, rng, f == first, id % 2);
     s.has_ended = f == last;
+    for (Eigen::Index r = 0; r < s.negatives.rows(); ++r) s.negative_proposal_scores.push_back(rng.uniform());
     frame.push_back(std::move(s));
   }
   return frame;
 }
 
-class RestoredLearner : public ::testing::TestWithParam<bool> {};
+// The learner options a restart must carry through: none, the two kinds of
+// category shares (their models are part of the state), the bounded step.
+enum class RestoredOption { kNone, kBackgroundShares, kSharesWithoutDetections, kBoundedStep };
+
+class RestoredLearner : public ::testing::TestWithParam<RestoredOption> {};
 
 TEST_P(RestoredLearner, AfterAnyFrameGoesOnExactlyAsTheUninterruptedOne) {
-  // With category shares (the parameter), they are part of the state.
   LearnerParams params = fastParams();
-  params.category_background_negatives_only = GetParam();
+  params.category_background_negatives_only = GetParam() == RestoredOption::kBackgroundShares;
+  if (GetParam() == RestoredOption::kSharesWithoutDetections) params.category_share_detection_threshold = 0.5;
+  if (GetParam() == RestoredOption::kBoundedStep) params.category_max_step = 0.3;
   LinearModel second = categoryModel();
   second.weights.reverseInPlace();
   auto run = [&](int restart_after) {
@@ -432,7 +573,9 @@ TEST_P(RestoredLearner, AfterAnyFrameGoesOnExactlyAsTheUninterruptedOne) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(CategoryShares, RestoredLearner, ::testing::Bool());
+INSTANTIATE_TEST_SUITE_P(LearnerOptions, RestoredLearner,
+                         ::testing::Values(RestoredOption::kNone, RestoredOption::kBackgroundShares,
+                                           RestoredOption::kSharesWithoutDetections, RestoredOption::kBoundedStep));
 
 TEST(MultiTaskLearner, AStateThatDoesNotFitTheProfileIsACheckpointError) {
   // scriptFrame's targets use components 0 and 1.
@@ -474,8 +617,18 @@ TEST(LearnerParams, ReadsItsSection) {
   EXPECT_EQ(p.lambda, 0.5);
   EXPECT_EQ(p.epochs, 2);
   EXPECT_FALSE(p.category_background_negatives_only);
+  EXPECT_EQ(p.category_share_detection_threshold, 0);
+  EXPECT_EQ(p.category_max_step, 1);
   EXPECT_TRUE(p.warm_start && p.multi_task && p.adapt_category);
   EXPECT_THROW(LearnerParams::fromConfig(ConfigSection::loadString("l:\n  lamda: 1\n").section("l")), ConfigError);
+  const auto q = LearnerParams::fromConfig(
+      ConfigSection::loadString("learner:\n  category_share_detection_threshold: 0.6\n  category_max_step: 0.05\n")
+          .section("learner"));
+  EXPECT_EQ(q.category_share_detection_threshold, 0.6);
+  EXPECT_EQ(q.category_max_step, 0.05);
+  EXPECT_THROW(LearnerParams::fromConfig(
+                   ConfigSection::loadString("learner:\n  category_max_step: 1.5\n").section("learner")),
+               ConfigError);
 }
 
 TEST(LearnerParams, VariantSwitchesAreNotKeys) {

@@ -1,7 +1,10 @@
 #include "odamot/pipeline/stages.hpp"
 
 #include <algorithm>
+#include <array>
 #include <exception>
+#include <limits>
+#include <map>
 #include <stdexcept>
 
 #include <opencv2/core/utility.hpp>
@@ -228,6 +231,23 @@ void TrackerStage::restoreState(CheckpointReader& in) {
   sort_.restoreState(in);
 }
 
+std::vector<double> negativeProposalScores(const std::vector<proposals::Proposal>& proposals,
+                                           const std::vector<Box>& negatives) {
+  std::map<std::array<double, 4>, double> score_of;
+  for (const proposals::Proposal& p : proposals) {
+    const std::array<double, 4> box{p.box.x, p.box.y, p.box.w, p.box.h};
+    const auto [at, inserted] = score_of.emplace(box, p.objectness);
+    if (!inserted) at->second = std::max(at->second, p.objectness);
+  }
+  std::vector<double> scores;
+  scores.reserve(negatives.size());
+  for (const Box& b : negatives) {
+    const auto at = score_of.find({b.x, b.y, b.w, b.h});
+    scores.push_back(at == score_of.end() ? std::numeric_limits<double>::quiet_NaN() : at->second);
+  }
+  return scores;
+}
+
 LearnerStage::LearnerStage(const PipelineParams& params, std::shared_ptr<const features::FeaturePooler> pooler)
     : pooler_(std::move(pooler)), learner_(params.learner, loadGenericDetector(params.detector, *pooler_).components) {}
 
@@ -255,6 +275,9 @@ ModelFrame LearnerStage::process(const FeatureFrame& features, const TrackFrame&
     t.component = s.component;
     t.positives = poolOrEmpty(*pooler_, features.map, s.positives, g);
     t.negatives = poolOrEmpty(*pooler_, features.map, s.negatives, g);
+    if (learner_.params().category_share_detection_threshold > 0) {
+      t.negative_proposal_scores = negativeProposalScores(features.proposals, s.negatives);
+    }
     samples.push_back(std::move(t));
   }
   learner_.update(samples);

@@ -1,3 +1,4 @@
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -12,6 +13,7 @@
 #include "odamot/io/kitti_labels.hpp"
 #include "odamot/io/synthetic.hpp"
 #include "odamot/pipeline/in_memory_pipeline.hpp"
+#include "odamot/pipeline/stages.hpp"
 #include "odamot_test/yolo_model.hpp"
 
 namespace odamot::pipeline {
@@ -111,6 +113,35 @@ TEST(InMemoryPipeline, RunsEveryStageAndIsDeterministic) {
   EXPECT_NE(a.category.front(), a.category.back());
   const Recorded cft = runOnce(Mode::kCft);
   EXPECT_EQ(cft.category.front(), cft.category.back());
+}
+
+TEST(NegativeProposalScores, AreTheScoresOfTheProposalsWithTheSameBox) {
+  std::vector<proposals::Proposal> props(3);
+  props[0].box = {10, 20, 30, 40};
+  props[0].objectness = 0.7;
+  props[1].box = {50, 20, 30, 40};
+  props[1].objectness = 0.2;
+  props[2].box = {10, 20, 30, 40};  // the same box decoded twice: the higher score
+  props[2].objectness = 0.9;
+  const std::vector<double> scores =
+      negativeProposalScores(props, {{50, 20, 30, 40}, {10, 20, 30, 40}, {10, 20, 30, 41}});
+  ASSERT_EQ(scores.size(), 3u);
+  EXPECT_EQ(scores[0], 0.2);
+  EXPECT_EQ(scores[1], 0.9);
+  EXPECT_TRUE(std::isnan(scores[2]));
+}
+
+TEST(LearnerStage, TheCategorySharesWithoutDetectionsSeeTheProposalsScores) {
+  // A threshold no proposal reaches: the shares learn what the target models
+  // do, and the category is the plain one bit for bit. A threshold some
+  // reach: the stage has told the learner which negatives are proposals the
+  // detector accepts, and the category differs.
+  const Recorded plain = runOnce(Mode::kOdamot);
+  const Recorded unreached = runOnce(Mode::kOdamot, {"learner.category_share_detection_threshold=1e9"});
+  const Recorded reached = runOnce(Mode::kOdamot, {"learner.category_share_detection_threshold=1e-9"});
+  EXPECT_EQ(unreached.category, plain.category);
+  EXPECT_EQ(reached.tracks.front(), plain.tracks.front());
+  EXPECT_NE(reached.category.back(), plain.category.back());
 }
 
 // The parallel schedule (the default) computes what the sequential one does:

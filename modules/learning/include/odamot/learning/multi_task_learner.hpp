@@ -58,6 +58,26 @@ struct LearnerParams {
   // people (paper §3.3: to lower the miss rate) and leaves rejecting
   // what the generic detector accepts to the target models.
   bool category_background_negatives_only = false;
+  // Also category shares (a departure from the paper when > 0): each share
+  // learns without the negatives the proposal method's own score accepts,
+  // at or above this (the heads: YOLO's sigmoid(objectness) * sigmoid(class
+  // logit), TargetSamples::negative_proposal_scores); the other negatives
+  // (near windows, other targets, the proposals it doubts) stay. On these
+  // sequences the hard negatives are mostly people nobody tracks, which YOLO
+  // accepts; the category should not learn to reject them, the target
+  // models still do. 0: off. With category_background_negatives_only too, a
+  // negative either rule leaves out is left out.
+  double category_share_detection_threshold = 0;
+  // The largest step Eq. (3) takes per frame (a departure from the paper
+  // when below 1): w_bar(t) = w_bar(t-1) + s (m_t - w_bar(t-1)), m_t the
+  // mean of the N_t models averaged, s = min(N_t / (N_bar(t-1) + N_t),
+  // category_max_step). The running mean's own step is largest in the first
+  // frames (few models, small N_bar: 3 targets against the prior count 10
+  // move w_bar 23 % of the way), where the instance models have seen only a
+  // few windows; bounded, the first frames cannot pull w_bar far, and once
+  // N_bar is large the step is the running mean's again. N_bar still counts
+  // every model averaged. 1: Eq. (3) itself.
+  double category_max_step = 1;
   // Seed of the SGD sample order.
   uint64_t seed = 1;
   // Samples of a target never announced as new: an error (false), or the
@@ -82,6 +102,11 @@ struct TargetSamples {
   int component = 0;
   features::DescriptorMatrix positives;
   features::DescriptorMatrix negatives;
+  // Per negative, the proposal method's own score when the window is one of
+  // the frame's proposals, NaN when it is not (near windows, other targets);
+  // empty: not known (no negative is then a detection for
+  // LearnerParams::category_share_detection_threshold).
+  std::vector<double> negative_proposal_scores;
 };
 
 // Paper Eq. (3), the category adapter: the running mean of all instance models,
@@ -93,10 +118,24 @@ struct TargetSamples {
 LinearModel updateCategoryMean(const LinearModel& previous, double previous_count,
                                const std::vector<const LinearModel*>& targets);
 
+// Eq. (3) with its step bounded (LearnerParams::category_max_step): the
+// running mean's step s = N_t / (N_bar(t-1) + N_t), at most max_step:
+// w_bar(t) = w_bar(t-1) + s (m_t - w_bar(t-1)), m_t the mean of `targets`.
+// Where the bound does not bite it is updateCategoryMean, to the bit. Returns
+// `previous` when there are none.
+LinearModel updateCategoryBoundedStep(const LinearModel& previous, double previous_count,
+                                      const std::vector<const LinearModel*>& targets, double max_step);
+
 // The samples a target's category share learns from
 // (LearnerParams::category_background_negatives_only): its positives and the
 // negatives `generic` (the pre-trained category component) rejects, P < 0.5.
 TargetSamples categoryShareSamples(const TargetSamples& samples, const LinearModel& generic);
+
+// The samples without the negatives the proposal method itself detects
+// (LearnerParams::category_share_detection_threshold): those whose
+// negative_proposal_scores entry is >= `threshold`. Throws
+// std::invalid_argument when the scores do not match the negatives.
+TargetSamples withoutDetectedNegatives(const TargetSamples& samples, double threshold);
 
 // Joint on-line learning of all target models with mean regularisation, and
 // the category adapter (paper §3.2-3.3).
@@ -137,8 +176,8 @@ class MultiTaskLearner {
   // N_bar(t) of component c: instance models averaged into w_bar so far.
   double categoryCount(int component) const { return category_count_.at(component); }
   const std::map<int, LinearModel>& targetModels() const { return targets_; }
-  // The targets' category shares (empty unless
-  // category_background_negatives_only and adapt_category).
+  // The targets' category shares (empty unless adapt_category and
+  // category_background_negatives_only or category_share_detection_threshold).
   const std::map<int, LinearModel>& categoryShares() const { return category_shares_; }
   int targetComponent(int target_id) const { return target_component_.at(target_id); }
   const LearnerParams& params() const { return params_; }
@@ -181,7 +220,12 @@ class MultiTaskLearner {
   std::map<int, int> target_component_;
   std::vector<LinearModel> generic_;  // per component: the pre-trained model, folded
   double regularisation() const { return params_.multi_task ? params_.lambda : 0.0; }
-  bool keepsCategoryShares() const { return params_.adapt_category && params_.category_background_negatives_only; }
+  bool keepsCategoryShares() const {
+    return params_.adapt_category &&
+           (params_.category_background_negatives_only || params_.category_share_detection_threshold > 0);
+  }
+  // What target `samples`' category share learns from.
+  TargetSamples shareSamples(const TargetSamples& samples) const;
 
   std::vector<LinearModel> zero_models_;  // per component: CFT's initial models
   int frames_ = 0;                        // frames updated so far: the SGD order's stream

@@ -37,6 +37,14 @@ std::shared_ptr<const features::FeaturePooler> createPooler(const FeatureStagePa
 ModelFrame initialModels(const PipelineParams& params, const features::FeaturePooler& pooler,
                          const std::string& sequence = "");
 
+// Per window of `negatives`, the proposal method's own score
+// (Proposal::objectness) of the proposal with that very box (the tracker
+// copies its far negatives from the proposals, box for box; the highest if
+// several share it), NaN for a window that is no proposal: what
+// learning::TargetSamples::negative_proposal_scores holds.
+std::vector<double> negativeProposalScores(const std::vector<proposals::Proposal>& proposals,
+                                           const std::vector<Box>& negatives);
+
 // Proposals and the dense feature map of a frame (process `features`).
 class FeatureStage {
  public:
