@@ -89,6 +89,13 @@ tracker:
   odamot:
     # Particles also weighed by their best overlap with the proposals.
     box_agreement_floor: 0.05
+    # Particles also weighed by their overlap with the box the target's head
+    # (level, anchor) decodes at their centre cell (1: off). Off: at 0.05 it
+    # gave KITTI 0017 the same MOTA over particle seeds 1-6 with a lower HOTA
+    # (TUD-Campus +0.14); with longer coasting (lost_category_threshold 0,
+    # max_unsupported_frames 2) it gains on both, but that pair loses on
+    # KITTI 0017 (results.md, "issue 11, session 8, tracker").
+    head_box_floor: 1.0
     # A tracked target takes the box of the detection (P > 0.3) it overlaps
     # by IoU >= 0.5, matched one to one; the detections lead: a supported
     # target is not lost in that frame, a lost one is re-found only on a

@@ -189,12 +189,15 @@ TrackerStage::TrackerStage(const PipelineParams& params, std::shared_ptr<const f
       params_(params.tracker),
       pooler_(std::move(pooler)),
       tracker_(params.tracker.odamot),
-      sort_(params.tracker.sort) {}
+      sort_(params.tracker.sort) {
+  const features::CnnPooler* cnn = cnnPoolerOf(*pooler_);
+  if (params.detector.model == "heads" && cnn != nullptr) heads_ = &cnn->model().heads;
+}
 
 TrackFrame TrackerStage::process(const FeatureFrame& features, const FlowFrame& flow, const ModelFrame& models) {
   TrackFrame out;
   out.header = features.header;
-  const tracking::LinearAppearanceScorer scorer(*pooler_, features.map, models.models);
+  const tracking::LinearAppearanceScorer scorer(*pooler_, features.map, models.models, heads_);
   const std::vector<Box> boxes = features.proposalBoxes();
   const std::vector<int> components = features.proposalComponents();
   if (mode_ == Mode::kSort) {

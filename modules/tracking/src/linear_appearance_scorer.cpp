@@ -1,5 +1,6 @@
 #include "odamot/tracking/linear_appearance_scorer.hpp"
 
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -7,9 +8,37 @@
 
 namespace odamot::tracking {
 
+namespace {
+
+double sigmoid(double x) { return x >= 0 ? 1.0 / (1.0 + std::exp(-x)) : std::exp(x) / (1.0 + std::exp(x)); }
+
+}  // namespace
+
+std::vector<Box> AppearanceScorer::decodedBoxes(const std::vector<Box>& boxes, int) const {
+  return std::vector<Box>(boxes.size());
+}
+
+Box headBoxAt(const features::YoloHead& head, const features::FeatureLevel& level, int anchor, double x, double y) {
+  const double col = std::floor(x / level.cell_size), row = std::floor(y / level.cell_size);
+  if (!(col >= 0 && col < level.cols && row >= 0 && row < level.rows)) return {};
+  const Eigen::Map<const Eigen::VectorXf> cell(
+      &level.data[(static_cast<std::size_t>(row) * level.cols + static_cast<std::size_t>(col)) * level.channels],
+      level.channels);
+  auto entry = [&](int e) {
+    const int r = head.row(anchor, e);
+    return static_cast<double>(head.weights.row(r).transpose().dot(cell) + head.bias(r));
+  };
+  const double cx = (col + sigmoid(entry(features::kYoloTx))) * level.cell_size;
+  const double cy = (row + sigmoid(entry(features::kYoloTy))) * level.cell_size;
+  const double w = head.anchors[anchor][0] * std::exp(entry(features::kYoloTw)) / level.scale;
+  const double h = head.anchors[anchor][1] * std::exp(entry(features::kYoloTh)) / level.scale;
+  return {cx - w / 2, cy - h / 2, w, h};
+}
+
 LinearAppearanceScorer::LinearAppearanceScorer(const features::FeaturePooler& pooler, const features::FeatureMap& map,
-                                               const AppearanceModels& models)
-    : pooler_(pooler), map_(map), models_(models) {
+                                               const AppearanceModels& models,
+                                               const std::vector<features::YoloHead>* heads)
+    : pooler_(pooler), map_(map), models_(models), heads_(heads) {
   if (models_.category.empty()) throw std::invalid_argument("LinearAppearanceScorer: no category model");
 }
 
@@ -82,6 +111,34 @@ std::vector<TargetScores> LinearAppearanceScorer::scoreTargets(const std::vector
     }
   }
   return out;
+}
+
+std::vector<Box> LinearAppearanceScorer::decodedBoxes(const std::vector<Box>& boxes, int component) const {
+  if (heads_ == nullptr) return AppearanceScorer::decodedBoxes(boxes, component);
+  if (map_.levels.size() != heads_->size()) {
+    throw std::invalid_argument("LinearAppearanceScorer: a map of " + std::to_string(map_.levels.size()) +
+                                " levels for " + std::to_string(heads_->size()) + " heads");
+  }
+  int first = 0;
+  for (std::size_t l = 0; l < heads_->size(); ++l) {
+    const features::YoloHead& head = (*heads_)[l];
+    const int anchors = static_cast<int>(head.anchors.size());
+    if (component >= first && component < first + anchors) {
+      const features::FeatureLevel& level = map_.levels[l];
+      if (level.channels != head.channels) {
+        throw std::invalid_argument("LinearAppearanceScorer: level " + std::to_string(l) + " has " +
+                                    std::to_string(level.channels) + " channels, its head reads " +
+                                    std::to_string(head.channels));
+      }
+      std::vector<Box> out;
+      out.reserve(boxes.size());
+      for (const Box& b : boxes) out.push_back(headBoxAt(head, level, component - first, b.cx(), b.cy()));
+      return out;
+    }
+    first += anchors;
+  }
+  throw std::invalid_argument("LinearAppearanceScorer: component " + std::to_string(component) + " of " +
+                              std::to_string(first) + " head anchors");
 }
 
 }  // namespace odamot::tracking

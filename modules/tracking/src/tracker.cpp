@@ -86,6 +86,7 @@ TrackerParams TrackerParams::fromConfig(const ConfigSection& s) {
   s.read("near_negative_attempts", p.near_negative_attempts, Range<int>{1, 1000});
   s.read("hard_negative_fraction", p.hard_negative_fraction, Range<double>{0.0, 1.0});
   s.read("box_agreement_floor", p.box_agreement_floor, Range<double>{0.0, 1.0});
+  s.read("head_box_floor", p.head_box_floor, Range<double>{0.0, 1.0});
   s.read("support_threshold", p.support_threshold, Range<double>{0.0, 1.0});
   s.read("support_iou", p.support_iou, Range<double>{0.0, 1.0});
   s.read("support_box_weight", p.support_box_weight, Range<double>{0.0, 1.0});
@@ -162,6 +163,10 @@ double boxAgreement(const Box& box, const std::vector<Box>& proposals, const std
   return best;
 }
 
+double headBoxAgreement(const Box& box, const Box& decoded, double floor) {
+  return decoded.isValid() ? std::max(floor, iou(box, decoded)) : 1.0;
+}
+
 // One Sequential Importance Sampling step per tracked target (paper §4.2):
 // predict with the flow, weigh by the observation likelihood, estimate, and
 // resample when degenerate. The step is split into these calls so that the
@@ -190,11 +195,14 @@ void Tracker::moveTargets(const FrameInput& in, const AppearanceScorer& scorer,
   const std::vector<TargetScores> scores = scorer.scoreTargets(requests);
   for (std::size_t k = 0; k < moving.size(); ++k) {
     Target& t = *moving[k];
+    const std::vector<Box>& particles = t.filter.particles();
+    const std::vector<Box> decoded =
+        params_.head_box_floor < 1 ? scorer.decodedBoxes(particles, t.component) : std::vector<Box>();
     std::vector<double> likelihood(scores[k].target.size());
     for (std::size_t p = 0; p < likelihood.size(); ++p) {
-      likelihood[p] =
-          observationLikelihood(scores[k].target[p], scores[k].category[p]) *
-          boxAgreement(t.filter.particles()[p], agreeing, agreeing_probability, params_.box_agreement_floor);
+      likelihood[p] = observationLikelihood(scores[k].target[p], scores[k].category[p]) *
+                      boxAgreement(particles[p], agreeing, agreeing_probability, params_.box_agreement_floor);
+      if (!decoded.empty()) likelihood[p] *= headBoxAgreement(particles[p], decoded[p], params_.head_box_floor);
     }
     t.filter.weigh(likelihood);
     t.box = t.filter.estimate();

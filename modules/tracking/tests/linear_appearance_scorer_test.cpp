@@ -4,7 +4,9 @@
 
 #include "odamot/detector/scoring.hpp"
 #include "odamot/features/fhog.hpp"
+#include "odamot/proposals/head_proposals.hpp"
 #include "odamot/tracking/linear_appearance_scorer.hpp"
+#include "odamot_test/yolo_model.hpp"
 
 namespace odamot::tracking {
 namespace {
@@ -92,6 +94,44 @@ TEST(LinearAppearanceScorer, RejectsUnknownTargetsAndComponents) {
   const LinearAppearanceScorer scorer(fhog, map, models);
   EXPECT_THROW(scorer.scoreTargets({{3, 0, {{10, 10, 40, 40}}}}), std::invalid_argument);
   EXPECT_THROW(scorer.scoreTargets({{3, 2, {{10, 10, 40, 40}}}}), std::invalid_argument);
+}
+
+// The box decoded at a box's centre cell is the head proposal of that cell
+// and anchor (HeadProposals decodes every cell), for every component; a
+// scorer without heads, and a point off the map, decode none.
+TEST(LinearAppearanceScorer, DecodesAtABoxsCentreTheHeadProposalOfThatCellAndAnchor) {
+  const cv::Mat image = testing::vtestFrame(10);
+  ASSERT_FALSE(image.empty()) << testing::kVtestVideo;
+  const features::CnnExtractor cnn(testing::yoloFastestParams());
+  const features::FeatureMap map = cnn.computeMap(image);
+  const std::vector<features::YoloHead>& heads = cnn.pooler().model().heads;
+  proposals::HeadProposalParams all;
+  all.top_k = 1000000;
+  all.nms_iou = 1.0;  // nothing suppressed
+  const std::vector<proposals::Proposal> decoded = proposals::HeadProposals(all, heads, 0).propose({image, &map, 0});
+  AppearanceModels models;
+  models.category.resize(6);  // the heads' six anchors; decoding scores nothing
+  const LinearAppearanceScorer scorer(cnn.pooler(), map, models, &heads);
+  const Box inside{0, 0, static_cast<double>(image.cols), static_cast<double>(image.rows)};
+  int compared = 0;
+  for (const proposals::Proposal& p : decoded) {
+    if (intersectionOverOwnArea(p.box, inside) < 1 || p.box.x <= 0 || p.box.y <= 0 || p.box.x2() >= image.cols ||
+        p.box.y2() >= image.rows) {
+      continue;  // clipped by the proposals
+    }
+    const Box again = scorer.decodedBoxes({p.box}, p.component).at(0);
+    ASSERT_TRUE(again.isValid()) << p.box;
+    EXPECT_NEAR(again.x, p.box.x, 1e-3) << p.component;
+    EXPECT_NEAR(again.y, p.box.y, 1e-3) << p.component;
+    EXPECT_NEAR(again.w, p.box.w, 1e-3) << p.component;
+    EXPECT_NEAR(again.h, p.box.h, 1e-3) << p.component;
+    ++compared;
+  }
+  EXPECT_GT(compared, 1000);
+  EXPECT_FALSE(scorer.decodedBoxes({{-100, -100, 20, 20}}, 0).at(0).isValid());
+  EXPECT_THROW(scorer.decodedBoxes({inside}, 6), std::invalid_argument);
+  const LinearAppearanceScorer without(cnn.pooler(), map, models);
+  EXPECT_FALSE(without.decodedBoxes({decoded.front().box}, decoded.front().component).at(0).isValid());
 }
 
 }  // namespace

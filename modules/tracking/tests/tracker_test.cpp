@@ -249,6 +249,59 @@ TEST(Tracker, MergesTracksThatOverlapForMoreThanTFrames) {
   EXPECT_EQ(tracked_count[7], 1);
 }
 
+// Every window scores 0.9 under every model, and the detector decodes
+// `decoded_as` wherever it is asked: only the likelihood's scale term tells
+// the particles' sizes apart.
+class DecodingScorer : public OverlapScorer {
+ public:
+  Box decoded_as;
+  std::vector<CategoryScore> scoreCategory(const std::vector<Box>& boxes, const std::vector<int>&) const override {
+    return std::vector<CategoryScore>(boxes.size(), {0.9, 0});
+  }
+  std::vector<TargetScores> scoreTargets(const std::vector<ScoringRequest>& requests) const override {
+    std::vector<TargetScores> out;
+    for (const auto& r : requests) {
+      out.push_back({std::vector<double>(r.boxes.size(), 0.9), std::vector<double>(r.boxes.size(), 0.9)});
+    }
+    return out;
+  }
+  std::vector<Box> decodedBoxes(const std::vector<Box>& boxes, int) const override {
+    return std::vector<Box>(boxes.size(), decoded_as);
+  }
+};
+
+TEST(Tracker, TheHeadBoxTermPullsTheParticlesTowardsTheDecodedSize) {
+  auto heightAfter20Frames = [](double floor) {
+    TrackerParams params;
+    params.head_box_floor = floor;
+    params.particle_filter.initial_relative_sigma = 0.1;
+    params.particle_filter.min_relative_sigma = 0.1;
+    Tracker tracker(params);
+    DecodingScorer scorer;
+    scorer.decoded_as = {100, 30, 40, 100};
+    const auto still = uniformFlow(0, 0);
+    double height = 0;
+    for (int f = 0; f < 20; ++f) {
+      // A 40x60 detection centred on the decoded box starts the target.
+      const std::vector<Box> proposals = f == 0 ? std::vector<Box>{{100, 50, 40, 60}} : std::vector<Box>{};
+      const FrameOutput out = tracker.update({f, 640, 240, proposals, f > 0 ? &still : nullptr, {}, {}}, scorer);
+      EXPECT_EQ(out.tracks.size(), 1u) << "frame " << f;
+      if (!out.tracks.empty()) height = out.tracks[0].box.h;
+    }
+    return height;
+  };
+  const double with_term = heightAfter20Frames(0.05), without = heightAfter20Frames(1.0);
+  EXPECT_GT(with_term, without + 10) << "with the term " << with_term << ", without " << without;
+  EXPECT_LT(with_term, 105);
+}
+
+TEST(HeadBoxAgreement, IsTheOverlapWithTheDecodedBoxAboveTheFloor) {
+  const Box box{0, 0, 10, 20};
+  EXPECT_DOUBLE_EQ(headBoxAgreement(box, {0, 0, 10, 40}, 0.1), 0.5);
+  EXPECT_DOUBLE_EQ(headBoxAgreement(box, {100, 0, 10, 20}, 0.1), 0.1);
+  EXPECT_DOUBLE_EQ(headBoxAgreement(box, Box{}, 0.1), 1.0);  // nothing decoded
+}
+
 TEST(Tracker, MinesPositivesAndNegativesForTrackedTargets) {
   const ScriptRun run =
       runScript(TrackerParams{}, {{20, 40, 40, 80}, {300, 60, 50, 100}}, 3, [](int, int) { return false; });
@@ -580,6 +633,7 @@ TEST(TrackerParams, ReadsEveryKeyOfItsSection) {
   max_unsupported_frames: 4
   min_supported_frames: 2
   lost_leaving_image: true
+  head_box_floor: 0.2
   particle_filter:
     num_particles: 50
 )")
@@ -600,6 +654,7 @@ TEST(TrackerParams, ReadsEveryKeyOfItsSection) {
   EXPECT_EQ(p.max_unsupported_frames, 4);
   EXPECT_EQ(p.min_supported_frames, 2);
   EXPECT_TRUE(p.lost_leaving_image);
+  EXPECT_EQ(p.head_box_floor, 0.2);
   EXPECT_EQ(p.particle_filter.num_particles, 50);
   EXPECT_THROW(
       TrackerParams::fromConfig(ConfigSection::loadString("odamot:\n  reacquire_max_scale: 0.5\n").section("odamot")),

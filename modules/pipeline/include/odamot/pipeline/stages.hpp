@@ -6,6 +6,7 @@
 #include <opencv2/core.hpp>
 
 #include "odamot/detector/linear_model.hpp"
+#include "odamot/features/darknet.hpp"
 #include "odamot/features/extractor.hpp"
 #include "odamot/flow/optical_flow.hpp"
 #include "odamot/learning/multi_task_learner.hpp"
@@ -86,6 +87,9 @@ class TrackerStage {
   Mode mode_;
   TrackerStageParams params_;
   std::shared_ptr<const features::FeaturePooler> pooler_;
+  // The detection heads the category components were imported from
+  // (detector.model heads), whose boxes the tracker may decode; else null.
+  const std::vector<features::YoloHead>* heads_ = nullptr;
   tracking::Tracker tracker_;
   tracking::SortTracker sort_;
 };

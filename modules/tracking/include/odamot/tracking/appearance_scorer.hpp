@@ -39,6 +39,11 @@ class AppearanceScorer {
                                                    const std::vector<int>& components) const = 0;
   // One TargetScores per request, in order. Throws for an unknown target.
   virtual std::vector<TargetScores> scoreTargets(const std::vector<ScoringRequest>& requests) const = 0;
+  // Per box: the box the generic detector's category `component` itself
+  // decodes at the cell of the box's centre (a ConvNet head's box
+  // regression), or an invalid Box{} where it decodes none. The default
+  // decodes none (detectors without box regression: DPM, fhog templates).
+  virtual std::vector<Box> decodedBoxes(const std::vector<Box>& boxes, int component) const;
 };
 
 }  // namespace odamot::tracking

@@ -93,6 +93,15 @@ struct TrackerParams {
   // max_j P(x_j | z; w_bar) IoU(x, x_j)). The floor keeps a target whose
   // detector is silent (occlusion) on its own models; 1 switches the term off.
   double box_agreement_floor = 1.0;
+  // The particle likelihood's scale term (a departure from paper §4.1, as
+  // the box term): a ConvNet head scores a box by its centre cell alone, but
+  // it also regresses the box of its anchor at that cell. Each particle is
+  // weighed by H(x) = max(head_box_floor, IoU(x, b(x))), b(x) the box the
+  // target's component decodes at the cell of x's centre
+  // (AppearanceScorer::decodedBoxes): particles of the size the detector
+  // reads at their centre weigh more. 1 switches the term off; detectors
+  // without box regression decode nothing and leave H = 1.
+  double head_box_floor = 1.0;
   // Detection support (a departure from the paper): after the particle
   // step, tracked targets and the frame's detections (proposals whose
   // category probability exceeds support_threshold, after NMS) are matched
@@ -159,6 +168,11 @@ inline double observationLikelihood(double target_probability, double category_p
 // category probabilities p_j.
 double boxAgreement(const Box& box, const std::vector<Box>& proposals, const std::vector<double>& probabilities,
                     double floor);
+
+// The scale term of the particle likelihood (TrackerParams::head_box_floor):
+// max(floor, IoU(box, decoded)) with `decoded` the box the detector decodes
+// at box's centre; 1 when it decodes none (an invalid box).
+double headBoxAgreement(const Box& box, const Box& decoded, double floor);
 
 struct FrameOutput {
   std::vector<TrackedObject> tracks;  // tracked, lost and (in their last frame) ended targets, by id
