@@ -267,22 +267,23 @@ TEST(CategoryShareSamples, KeepThePositivesAndTheNegativesTheGenericModelRejects
   EXPECT_GE(share.negatives.rows(), 4);
 }
 
-TEST(MultiTaskLearner, WithCategorySharesTheCategoryIsTheirRunningMean) {
-  // Learner `shared` averages category shares; learner `plain` (the paper's
-  // Eq. (3)) is fed only what the shares learn from: its target models and
-  // category are then the shares and the category of `shared`, exactly,
-  // since both start from and are pulled towards the same w_bar.
-  LearnerParams with_shares = fastParams();
-  with_shares.category_background_negatives_only = true;
+// Learner `shared` (params `with_shares`) averages category shares; learner
+// `plain` (the paper's Eq. (3)) is fed only what the shares learn from
+// (`shareOf` each target's samples): its target models and category are then
+// the shares and the category of `shared`, exactly, since both start from and
+// are pulled towards the same w_bar.
+template <typename MakeSamples, typename ShareOf>
+void expectTheCategoryIsTheSharesRunningMean(const LearnerParams& with_shares, MakeSamples makeSamples,
+                                             ShareOf shareOf) {
   MultiTaskLearner shared(with_shares, {categoryModel()});
   MultiTaskLearner plain(fastParams(), {categoryModel()});
   MultiTaskLearner unshared(fastParams(), {categoryModel()});
   Rng rng(9);
   for (int frame = 0; frame < 5; ++frame) {
-    std::vector<TargetSamples> samples = {samplesAmongPeople(1, rng, frame == 0)};
-    if (frame >= 1) samples.push_back(samplesAmongPeople(2, rng, frame == 1));
+    std::vector<TargetSamples> samples = {makeSamples(1, rng, frame == 0)};
+    if (frame >= 1) samples.push_back(makeSamples(2, rng, frame == 1));
     std::vector<TargetSamples> share_samples;
-    for (const auto& s : samples) share_samples.push_back(categoryShareSamples(s, categoryModel()));
+    for (const auto& s : samples) share_samples.push_back(shareOf(s));
     shared.update(samples);
     plain.update(share_samples);
     unshared.update(samples);
@@ -301,6 +302,14 @@ TEST(MultiTaskLearner, WithCategorySharesTheCategoryIsTheirRunningMean) {
   const features::DescriptorMatrix person = randomRows(rng, 1, 1.5f);
   EXPECT_GT(shared.categoryModels()[0].score(person.row(0)), unshared.categoryModels()[0].score(person.row(0)));
   EXPECT_TRUE(unshared.categoryShares().empty());
+}
+
+TEST(MultiTaskLearner, WithCategorySharesTheCategoryIsTheirRunningMean) {
+  LearnerParams with_shares = fastParams();
+  with_shares.category_background_negatives_only = true;
+  expectTheCategoryIsTheSharesRunningMean(
+      with_shares, [](int id, Rng& rng, bool is_new) { return samplesAmongPeople(id, rng, is_new); },
+      [](const TargetSamples& s) { return categoryShareSamples(s, categoryModel()); });
 }
 
 // samplesAmongPeople's negatives with proposal scores: the people are
@@ -343,35 +352,12 @@ TEST(WithoutDetectedNegatives, LeavesOutTheProposalsScoredAtOrAboveTheThreshold)
 }
 
 TEST(MultiTaskLearner, WithoutDetectedNegativesTheCategoryIsTheSharesRunningMean) {
-  // As WithCategorySharesTheCategoryIsTheirRunningMean, for the shares that
-  // learn without the negatives the detector accepts.
+  // The shares that learn without the negatives the detector accepts.
   LearnerParams without_detections = fastParams();
   without_detections.category_share_detection_threshold = 0.6;
-  MultiTaskLearner shared(without_detections, {categoryModel()});
-  MultiTaskLearner plain(fastParams(), {categoryModel()});
-  MultiTaskLearner unshared(fastParams(), {categoryModel()});
-  Rng rng(9);
-  for (int frame = 0; frame < 5; ++frame) {
-    std::vector<TargetSamples> samples = {scoredSamplesAmongPeople(1, rng, frame == 0)};
-    if (frame >= 1) samples.push_back(scoredSamplesAmongPeople(2, rng, frame == 1));
-    std::vector<TargetSamples> share_samples;
-    for (const auto& s : samples) share_samples.push_back(withoutDetectedNegatives(s, 0.6));
-    shared.update(samples);
-    plain.update(share_samples);
-    unshared.update(samples);
-    ASSERT_EQ(shared.categoryShares().size(), samples.size());
-    for (const auto& [id, model] : plain.targetModels()) {
-      EXPECT_EQ(shared.categoryShares().at(id).weights, model.weights) << frame;
-      EXPECT_EQ(shared.categoryShares().at(id).bias, model.bias) << frame;
-    }
-    EXPECT_EQ(shared.categoryModels()[0].weights, plain.categoryModels()[0].weights) << frame;
-    if (frame == 0) {
-      // The target model itself learns from every negative, as without shares.
-      EXPECT_EQ(shared.targetModels().at(1).weights, unshared.targetModels().at(1).weights);
-    }
-  }
-  const features::DescriptorMatrix person = randomRows(rng, 1, 1.5f);
-  EXPECT_GT(shared.categoryModels()[0].score(person.row(0)), unshared.categoryModels()[0].score(person.row(0)));
+  expectTheCategoryIsTheSharesRunningMean(
+      without_detections, [](int id, Rng& rng, bool is_new) { return scoredSamplesAmongPeople(id, rng, is_new); },
+      [](const TargetSamples& s) { return withoutDetectedNegatives(s, 0.6); });
 }
 
 TEST(MultiTaskLearner, InitialTargetModelIsTheWarmStartOrZero) {
