@@ -120,33 +120,35 @@ TEST(MultiTaskLearner, SgdLowersTheTargetObjective) {
   EXPECT_LT(after, before);
 }
 
+// w_bar(t-1) = ((1, -2), 0.5) and two target models, ((4, 0), 2) and ((-2, 6), -3).
+struct CategoryAndTwoTargets {
+  LinearModel previous, a, b;
+};
+
+CategoryAndTwoTargets categoryAndTwoTargets() {
+  CategoryAndTwoTargets m;
+  m.previous.weights = Eigen::Vector2d(1, -2);
+  m.previous.bias = 0.5;
+  m.a.weights = Eigen::Vector2d(4, 0);
+  m.a.bias = 2;
+  m.b.weights = Eigen::Vector2d(-2, 6);
+  m.b.bias = -3;
+  return m;
+}
+
 TEST(UpdateCategoryMean, IsEquation3) {
-  LinearModel previous;
-  previous.weights = Eigen::Vector2d(1, -2);
-  previous.bias = 0.5;
-  LinearModel a = previous, b = previous;
-  a.weights = Eigen::Vector2d(4, 0);
-  a.bias = 2;
-  b.weights = Eigen::Vector2d(-2, 6);
-  b.bias = -1;
+  const auto [previous, a, b] = categoryAndTwoTargets();
   // (N_bar(t-1) w_bar(t-1) + w_a + w_b) / (N_bar(t-1) + 2) with N_bar(t-1) = 2.
   const LinearModel mean = updateCategoryMean(previous, 2, {&a, &b});
   EXPECT_EQ(mean.weights, Eigen::Vector2d(1, 0.5));
-  EXPECT_EQ(mean.bias, 0.5);
+  EXPECT_EQ(mean.bias, 0.0);
   // N_bar(t-1) = 0 (the paper's start): the mean of the instances alone.
   EXPECT_EQ(updateCategoryMean(previous, 0, {&a, &b}).weights, Eigen::Vector2d(1, 3));
   EXPECT_EQ(updateCategoryMean(previous, 0, {}).weights, previous.weights);
 }
 
 TEST(UpdateCategoryBoundedStep, BoundsTheRunningMeansStep) {
-  LinearModel previous;
-  previous.weights = Eigen::Vector2d(1, -2);
-  previous.bias = 0.5;
-  LinearModel a = previous, b = previous;
-  a.weights = Eigen::Vector2d(4, 0);
-  a.bias = 2;
-  b.weights = Eigen::Vector2d(-2, 6);
-  b.bias = -3;
+  const auto [previous, a, b] = categoryAndTwoTargets();
   // The mean of a and b is (1, 3), bias -0.5; with N_bar(t-1) = 2 the running
   // mean's step is 2 / 4 = 0.5.
   const LinearModel within = updateCategoryBoundedStep(previous, 2, {&a, &b}, 0.5);
