@@ -228,13 +228,19 @@ void ConfigSection::read(const std::string& key, std::string& value, const std::
 
 void ConfigSection::finish() const {
   for (const auto& kv : *node_) {
+    const int line = lineOf(kv.first);
+    const std::string at = *file_ + (line > 0 ? ":" + std::to_string(line) : std::string());
+    // YAML allows a sequence or a mapping as a key (`? [a, b] : 1`); no key of ours is one.
+    if (!kv.first.IsScalar()) {
+      throw ConfigError(at + ": a key in '" + (path_.empty() ? std::string("the top level") : path_) +
+                        "' is a YAML sequence or mapping; expected a key name");
+    }
     const std::string key = kv.first.as<std::string>();
     if (used_->count(key) == 0) {
       std::string known;
       for (const auto& k : *used_) known += (known.empty() ? "" : ", ") + k;
-      const int line = lineOf(kv.first);
-      throw ConfigError(*file_ + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": unknown key '" +
-                        joinPath(path_, key) + "'" + (known.empty() ? "" : " (known keys: " + known + ")"));
+      throw ConfigError(at + ": unknown key '" + joinPath(path_, key) + "'" +
+                        (known.empty() ? "" : " (known keys: " + known + ")"));
     }
   }
 }

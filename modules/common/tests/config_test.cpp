@@ -61,6 +61,15 @@ TEST(Config, UnknownKeyNamesFileLineAndKey) {
               HasSubstr("test.yaml:3: unknown key 'tracker.partcles'"));
 }
 
+// YAML allows a sequence or a mapping as a key; ours are names, so such a
+// key is a ConfigError with its line, not yaml-cpp's conversion exception
+// (which the yaml_profiles fuzzer reached).
+TEST(Config, AKeyThatIsNotANameIsAnError) {
+  EXPECT_THAT(errorOf("tracker:\n  particles: 5\n  ? [a, b]\n  : 7\n"),
+              HasSubstr("test.yaml:3: a key in 'tracker' is a YAML sequence or mapping; expected a key name"));
+  EXPECT_THAT(errorOf("tracker:\n  ? {a: 1}\n  : 7\n"), HasSubstr("test.yaml:2: a key in 'tracker'"));
+}
+
 TEST(Config, WrongTypeNamesTheKeyAndWhatWasExpected) {
   EXPECT_THAT(errorOf("tracker:\n  particles: many\n"),
               HasSubstr("test.yaml:2: key 'tracker.particles': expected an integer, got 'many'"));

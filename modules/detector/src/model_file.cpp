@@ -27,6 +27,10 @@ class StrictReader {
   // The keys of `map`, all of which must be in `allowed`.
   void onlyKeys(const YAML::Node& map, const std::string& where, const std::set<std::string>& allowed) const {
     for (const auto& entry : map) {
+      if (!entry.first.IsScalar()) {
+        throw error(entry.first, where.empty() ? "(top level)" : where,
+                    "a key is a YAML sequence or mapping; expected a key name");
+      }
       const std::string key = entry.first.as<std::string>();
       if (!allowed.count(key)) throw error(entry.first, where.empty() ? key : where + "." + key, "unknown key");
     }

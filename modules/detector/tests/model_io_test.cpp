@@ -153,6 +153,9 @@ TEST(ModelFile, CorruptFilesGiveFileLineAndKey) {
     return inputErrorOf([&] { loadModelFile(path); });
   };
   EXPECT_THAT(withEdit("bias:", "bais:"), AllOf(HasSubstr(path + ":"), HasSubstr("components[0].bais': unknown key")));
+  // A YAML sequence as a key (`? [a, b]`) is an InputError too, not yaml-cpp's conversion exception.
+  EXPECT_THAT(withEdit("bias:", "? [a, b]\n    : 1\n    bias:"),
+              AllOf(HasSubstr(path + ":"), HasSubstr("components[0]': a key is a YAML sequence or mapping")));
   EXPECT_THAT(withEdit("format: [^\n]*", "format: other"), HasSubstr("is not odamot-linear-model-1"));
   EXPECT_THAT(withEdit("rows: 1", "rows: one"), HasSubstr("components[0].rows': expected an integer"));
   EXPECT_THAT(withEdit("weights: \\[[-0-9.e]+", "weights: [.nan"),
