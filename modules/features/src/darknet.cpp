@@ -1,6 +1,7 @@
 #include "odamot/features/darknet.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -387,6 +388,17 @@ DarknetModel loadDarknetModel(const DarknetFiles& files) {
     }
   }
   return model;
+}
+
+double sigmoid(double x) { return x >= 0 ? 1.0 / (1.0 + std::exp(-x)) : std::exp(x) / (1.0 + std::exp(x)); }
+
+Box decodeYoloBox(const YoloHead& head, const FeatureLevel& level, int anchor, int row, int col, double tx,
+                  double ty, double tw, double th) {
+  const double cx = (col + sigmoid(tx)) * level.cell_size;
+  const double cy = (row + sigmoid(ty)) * level.cell_size;
+  const double w = head.anchors[anchor][0] * std::exp(tw) / level.scale;
+  const double h = head.anchors[anchor][1] * std::exp(th) / level.scale;
+  return {cx - w / 2, cy - h / 2, w, h};
 }
 
 }  // namespace odamot::features

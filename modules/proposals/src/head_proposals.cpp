@@ -1,6 +1,5 @@
 #include "odamot/proposals/head_proposals.hpp"
 
-#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -9,11 +8,6 @@
 #include "odamot/common/box.hpp"
 
 namespace odamot::proposals {
-namespace {
-
-double sigmoid(double x) { return x >= 0 ? 1.0 / (1.0 + std::exp(-x)) : std::exp(x) / (1.0 + std::exp(x)); }
-
-}  // namespace
 
 HeadProposalParams HeadProposalParams::fromConfig(const ConfigSection& s) {
   HeadProposalParams p;
@@ -83,14 +77,12 @@ std::vector<Proposal> HeadProposals::propose(const ProposalInput& input) const {
         const Eigen::Index cell = static_cast<Eigen::Index>(r) * level.cols + c;
         for (int a = 0; a < anchors; ++a) {
           const float* t = &out(cell, a * entries);
-          double score = sigmoid(t[features::kYoloObjectness]);
-          if (class_index_ >= 0) score *= sigmoid(t[5]);
+          double score = features::sigmoid(t[features::kYoloObjectness]);
+          if (class_index_ >= 0) score *= features::sigmoid(t[5]);
           if (score < params_.min_score) continue;
-          const double cx = (c + sigmoid(t[features::kYoloTx])) * level.cell_size;
-          const double cy = (r + sigmoid(t[features::kYoloTy])) * level.cell_size;
-          const double bw = head.anchors[a][0] * std::exp(static_cast<double>(t[features::kYoloTw])) / level.scale;
-          const double bh = head.anchors[a][1] * std::exp(static_cast<double>(t[features::kYoloTh])) / level.scale;
-          const Box box = clip({cx - bw / 2, cy - bh / 2, bw, bh}, map->image_width, map->image_height);
+          const Box box = clip(features::decodeYoloBox(head, level, a, r, c, t[features::kYoloTx], t[features::kYoloTy],
+                                                       t[features::kYoloTw], t[features::kYoloTh]),
+                               map->image_width, map->image_height);
           if (!box.isValid()) continue;
           boxes.push_back(box);
           scores.push_back(score);

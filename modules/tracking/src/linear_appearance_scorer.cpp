@@ -8,12 +8,6 @@
 
 namespace odamot::tracking {
 
-namespace {
-
-double sigmoid(double x) { return x >= 0 ? 1.0 / (1.0 + std::exp(-x)) : std::exp(x) / (1.0 + std::exp(x)); }
-
-}  // namespace
-
 std::vector<Box> AppearanceScorer::decodedBoxes(const std::vector<Box>& boxes, int) const {
   return std::vector<Box>(boxes.size());
 }
@@ -28,11 +22,9 @@ Box headBoxAt(const features::YoloHead& head, const features::FeatureLevel& leve
     const int r = head.row(anchor, e);
     return static_cast<double>(head.weights.row(r).transpose().dot(cell) + head.bias(r));
   };
-  const double cx = (col + sigmoid(entry(features::kYoloTx))) * level.cell_size;
-  const double cy = (row + sigmoid(entry(features::kYoloTy))) * level.cell_size;
-  const double w = head.anchors[anchor][0] * std::exp(entry(features::kYoloTw)) / level.scale;
-  const double h = head.anchors[anchor][1] * std::exp(entry(features::kYoloTh)) / level.scale;
-  return {cx - w / 2, cy - h / 2, w, h};
+  return features::decodeYoloBox(head, level, anchor, static_cast<int>(row), static_cast<int>(col),
+                                 entry(features::kYoloTx), entry(features::kYoloTy), entry(features::kYoloTw),
+                                 entry(features::kYoloTh));
 }
 
 LinearAppearanceScorer::LinearAppearanceScorer(const features::FeaturePooler& pooler, const features::FeatureMap& map,

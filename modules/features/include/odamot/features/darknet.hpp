@@ -18,6 +18,9 @@
 
 #include <Eigen/Core>
 
+#include "odamot/common/box.hpp"
+#include "odamot/features/feature_map.hpp"
+
 namespace odamot::features {
 
 struct DarknetFiles {
@@ -53,6 +56,19 @@ struct YoloHead {
   int outputsPerAnchor() const { return 5 + classes; }
   int row(int anchor, int entry) const { return anchor * outputsPerAnchor() + entry; }
 };
+
+// The logistic function of the heads' outputs, written for both signs so
+// that exp never overflows.
+double sigmoid(double x);
+
+// The box anchor `anchor` of `head` decodes at cell (row, col) of `level`
+// (the head's input map) from its outputs tx, ty, tw, th there, in image
+// pixels and unclipped, as darknet's [yolo] layer: centre ((col +
+// sigmoid(tx)), (row + sigmoid(ty))) cells, size anchor * exp(tw, th) /
+// scale. The one decoding of proposals::HeadProposals and the tracker's
+// scale term (tracking::headBoxAt).
+Box decodeYoloBox(const YoloHead& head, const FeatureLevel& level, int anchor, int row, int col, double tx,
+                  double ty, double tw, double th);
 
 struct DarknetModel {
   DarknetFiles files;

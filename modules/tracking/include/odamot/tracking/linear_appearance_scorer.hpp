@@ -50,10 +50,9 @@ class LinearAppearanceScorer : public AppearanceScorer {
 };
 
 // The box `head` decodes for `anchor` at the cell of `level` that contains
-// the image point (x, y), in image pixels and unclipped, as
-// proposals::HeadProposals decodes every cell: centre ((col + sigmoid(tx)),
-// (row + sigmoid(ty))) cells, size anchor * exp(tw, th) / scale. An invalid
-// Box{} when the point lies outside the level's grid.
+// the image point (x, y) (features::decodeYoloBox, as proposals::HeadProposals
+// decodes every cell). An invalid Box{} when the point lies outside the
+// level's grid.
 Box headBoxAt(const features::YoloHead& head, const features::FeatureLevel& level, int anchor, double x, double y);
 
 }  // namespace odamot::tracking
