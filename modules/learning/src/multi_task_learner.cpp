@@ -48,21 +48,31 @@ LinearModel restoreModel(CheckpointReader& in, const LinearModel& like, const ch
   return model;
 }
 
+// The sum of the weights and of the biases of `models`, each of `dim` weights.
+struct ModelSum {
+  Eigen::VectorXd weights;
+  double bias = 0;
+};
+
+ModelSum sumOfModels(Eigen::Index dim, const std::vector<const LinearModel*>& models) {
+  ModelSum sum{Eigen::VectorXd::Zero(dim)};
+  for (const LinearModel* w : models) {
+    sum.weights += w->weights;
+    sum.bias += w->bias;
+  }
+  return sum;
+}
+
 }  // namespace
 
 LinearModel updateCategoryMean(const LinearModel& previous, double previous_count,
                                const std::vector<const LinearModel*>& targets) {
   if (targets.empty()) return previous;
-  Eigen::VectorXd weight_sum = Eigen::VectorXd::Zero(previous.weights.size());
-  double bias_sum = 0;
-  for (const LinearModel* w : targets) {
-    weight_sum += w->weights;
-    bias_sum += w->bias;
-  }
+  const ModelSum sum = sumOfModels(previous.weights.size(), targets);
   const double total = previous_count + static_cast<double>(targets.size());
   LinearModel mean = previous;
-  mean.weights = (previous_count * previous.weights + weight_sum) / total;
-  mean.bias = (previous_count * previous.bias + bias_sum) / total;
+  mean.weights = (previous_count * previous.weights + sum.weights) / total;
+  mean.bias = (previous_count * previous.bias + sum.bias) / total;
   return mean;
 }
 
@@ -70,20 +80,11 @@ LinearModel updateCategoryBoundedStep(const LinearModel& previous, double previo
                                       const std::vector<const LinearModel*>& targets, double max_step) {
   if (targets.empty()) return previous;
   const double n = static_cast<double>(targets.size());
-  const double running_mean_step = n / (previous_count + n);
-  if (running_mean_step <= max_step) return updateCategoryMean(previous, previous_count, targets);
-  const double step = max_step;
-  Eigen::VectorXd weight_mean = Eigen::VectorXd::Zero(previous.weights.size());
-  double bias_mean = 0;
-  for (const LinearModel* w : targets) {
-    weight_mean += w->weights;
-    bias_mean += w->bias;
-  }
-  weight_mean /= n;
-  bias_mean /= n;
+  if (n / (previous_count + n) <= max_step) return updateCategoryMean(previous, previous_count, targets);
+  const ModelSum sum = sumOfModels(previous.weights.size(), targets);
   LinearModel moved = previous;
-  moved.weights = previous.weights + step * (weight_mean - previous.weights);
-  moved.bias = previous.bias + step * (bias_mean - previous.bias);
+  moved.weights = previous.weights + max_step * (sum.weights / n - previous.weights);
+  moved.bias = previous.bias + max_step * (sum.bias / n - previous.bias);
   return moved;
 }
 
